@@ -1,0 +1,76 @@
+"""The Python API: load a manifest, build the stack, run it, get the metrics back.
+
+    >>> import gaitstack
+    >>> manifest = gaitstack.load_manifest("integration/manifests/quickstart.toml",
+    ...                                    overrides={"task.params.duration": 2.0})
+    >>> result = gaitstack.build(manifest).run(write=False)
+    >>> result.metrics["fell"]
+    False
+"""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+from typing import Any
+
+from gaitstack import manifest as _manifest
+from gaitstack.errors import ManifestError
+from gaitstack.manifest import Manifest
+from gaitstack.stack import RunResult, Stack
+
+
+def apply_overrides(raw: dict[str, Any], overrides: dict[str, Any] | None) -> dict[str, Any]:
+    """Set dotted keys (``"controller.params.kp_scale"``) in a parsed manifest (copied)."""
+    if not overrides:
+        return raw
+    out = copy.deepcopy(raw)
+    for dotted, value in overrides.items():
+        node = out
+        parts = dotted.split(".")
+        for part in parts[:-1]:
+            child = node.setdefault(part, {})
+            if not isinstance(child, dict):
+                raise ManifestError(f"cannot set '{dotted}': '{part}' is not a table", where="overrides")
+            node = child
+        node[parts[-1]] = value
+    return out
+
+
+def load_manifest(path: str | Path, overrides: dict[str, Any] | None = None) -> Manifest:
+    """Read and validate a manifest file, with optional dotted-key overrides."""
+    if not overrides:
+        return _manifest.load_manifest(path)
+    path = Path(path)
+    if not path.is_file():
+        return _manifest.load_manifest(path)  # raises the missing-file error
+    text = path.read_text()
+    raw = apply_overrides(_manifest.parse_toml(text, str(path)), overrides)
+    return _manifest.validate_manifest(raw, source=str(path), text=text, path=path)
+
+
+def loads_manifest(text: str, overrides: dict[str, Any] | None = None) -> Manifest:
+    """Validate a manifest given as TOML text."""
+    raw = apply_overrides(_manifest.parse_toml(text), overrides)
+    return _manifest.validate_manifest(raw, text=text)
+
+
+def build(manifest: Manifest | str | Path) -> Stack:
+    """Assemble the stack a manifest describes."""
+    if not isinstance(manifest, Manifest):
+        manifest = load_manifest(manifest)
+    return Stack.from_manifest(manifest)
+
+
+def run(
+    manifest: Manifest | str | Path,
+    *,
+    out: str | Path | None = None,
+    write: bool = True,
+    progress: bool = False,
+    overrides: dict[str, Any] | None = None,
+) -> RunResult:
+    """Load (if a path), build and run; returns the metrics, recording and run folder."""
+    if not isinstance(manifest, Manifest):
+        manifest = load_manifest(manifest, overrides)
+    return build(manifest).run(out, write=write, progress=progress)

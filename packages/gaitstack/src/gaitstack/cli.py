@@ -1,0 +1,204 @@
+"""The ``gaitstack`` command line.
+
+User mistakes (unknown names, bad parameters, missing files, malformed TOML, broken robot files)
+print one paragraph to stderr and exit with code 2; they never show a traceback.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import tomllib
+from pathlib import Path
+from typing import Annotated, Any, Optional
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from gaitstack.errors import GaitstackError
+
+app = typer.Typer(
+    name="gaitstack", help="Legged-robot locomotion stacks in MuJoCo, assembled from TOML manifests.",
+    no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False,
+)
+console = Console()
+err_console = Console(stderr=True)
+
+EXIT_USER_ERROR = 2
+
+
+def _parse_set(values: list[str] | None) -> dict[str, Any]:
+    overrides: dict[str, Any] = {}
+    for item in values or []:
+        if "=" not in item:
+            raise GaitstackError(f"--set expects KEY=VALUE, got '{item}'", where="--set",
+                                 fix="For example --set task.params.duration=5")
+        key, value = item.split("=", 1)
+        try:
+            overrides[key.strip()] = tomllib.loads(f"v = {value}")["v"]
+        except tomllib.TOMLDecodeError:
+            overrides[key.strip()] = value  # a bare string
+    return overrides
+
+
+@app.command()
+def run(
+    manifest: Annotated[Path, typer.Argument(help="manifest TOML file")],
+    out: Annotated[Optional[Path], typer.Option("--out", help="run folder (default runs/<name>-<time>/)")] = None,
+    video: Annotated[Optional[bool], typer.Option("--video/--no-video", help="override run.video")] = None,
+    set_: Annotated[Optional[list[str]], typer.Option("--set", help="override a key: --set task.params.duration=5")] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar")] = False,
+) -> None:
+    """Run a manifest and write its run folder."""
+    from gaitstack import api
+
+    overrides = _parse_set(set_)
+    if video is not None:
+        overrides["run.video"] = video
+    loaded = api.load_manifest(manifest, overrides)
+    stack = api.build(loaded)
+    result = stack.run(out, progress=not quiet and sys.stderr.isatty())
+    _print_metrics(result.metrics)
+    console.print(f"run folder: [bold]{result.run_dir}[/]")
+
+
+def _print_metrics(metrics: dict[str, Any]) -> None:
+    table = Table(title=f"{metrics.get('name', 'run')}", show_header=True)
+    table.add_column("metric")
+    table.add_column("value", justify="right")
+    for key in ("success", "fell", "fall_reason", "duration_s", "distance_m", "realtime_factor"):
+        value = metrics.get(key)
+        table.add_row(key, f"{value:.3f}" if isinstance(value, float) else str(value))
+    for comp in ("vx", "vy", "yaw_rate"):
+        table.add_row(f"mean|max abs error {comp}",
+                      f"{metrics['mean_abs_error'][comp]:.3f} | {metrics['max_abs_error'][comp]:.3f}")
+    console.print(table)
+
+
+@app.command()
+def validate(manifest: Annotated[Path, typer.Argument(help="manifest TOML file")]) -> None:
+    """Validate a manifest (both phases) without running it."""
+    from gaitstack import api
+
+    loaded = api.load_manifest(manifest)
+    console.print(
+        f"[green]valid[/]: {manifest} (robot {loaded.robot.spec.name}, controller {loaded.controller.spec.name}, "
+        f"task {loaded.task.spec.name}, terrain {[t.spec.name for t in loaded.terrains]})"
+    )
+
+
+@app.command()
+def plugins(as_json: Annotated[bool, typer.Option("--json", help="machine-readable output")] = False) -> None:
+    """List plugins: name, distribution, version, status and hooks."""
+    from gaitstack.plugin_manager import get_plugin_manager
+
+    infos = get_plugin_manager().plugins()
+    if as_json:
+        typer.echo(json.dumps([i.as_dict() for i in infos], indent=2))
+        return
+    table = Table(title="gaitstack plugins")
+    for col in ("name", "distribution", "version", "status", "hooks / error"):
+        table.add_column(col)
+    for info in infos:
+        status = {"loaded": "[green]loaded[/]", "failed": "[red]failed[/]"}.get(info.status, info.status)
+        table.add_row(info.name, info.distribution, info.version, status, info.error or ", ".join(info.hooks))
+    console.print(table)
+
+
+@app.command()
+def components(
+    kind: Annotated[Optional[str], typer.Argument(help="robots, terrains, controllers or tasks")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="machine-readable output")] = False,
+) -> None:
+    """List registered components with their providers and parameters."""
+    from gaitstack.registry import KINDS, get_registry, kind_plural
+
+    registry = get_registry()
+    kinds = [kind_plural(kind)] if kind else list(KINDS)
+    listing: dict[str, list[dict[str, Any]]] = {}
+    for k in kinds:
+        listing[k] = []
+        for name, spec in sorted(registry.specs(k).items()):
+            params = []
+            for pname, field in spec.params.model_fields.items():
+                default = "required" if field.is_required() else repr(field.get_default(call_default_factory=True))
+                params.append({"name": pname, "type": _type_name(field.annotation), "default": default,
+                               "description": field.description or ""})
+            listing[k].append({"name": name, "provider": spec.provider, "summary": spec.summary, "params": params})
+    if as_json:
+        typer.echo(json.dumps(listing, indent=2))
+        return
+    for k, items in listing.items():
+        table = Table(title=k, show_lines=True)
+        for col in ("name", "provider", "summary / parameters"):
+            table.add_column(col)
+        for item in items:
+            lines = [item["summary"]] + [
+                f"  [cyan]{p['name']}[/] ({p['type']}, {p['default']}): {p['description']}" for p in item["params"]
+            ]
+            table.add_row(item["name"], item["provider"], "\n".join(lines))
+        console.print(table)
+
+
+def _type_name(annotation: Any) -> str:
+    return getattr(annotation, "__name__", None) or str(annotation).replace("typing.", "")
+
+
+@app.command()
+def schema(
+    out: Annotated[Optional[Path], typer.Option("--out", help="write to this file instead of stdout")] = None,
+) -> None:
+    """Print the JSON Schema of manifests for the installed plugins."""
+    from gaitstack.manifest import manifest_json_schema
+
+    text = json.dumps(manifest_json_schema(), indent=2)
+    if out is None:
+        typer.echo(text)
+    else:
+        out.write_text(text + "\n")
+        console.print(f"schema written to {out}")
+
+
+def _add_plugin_commands() -> None:
+    from gaitstack.plugin_manager import get_plugin_manager
+
+    manager = get_plugin_manager()
+    for impl in manager.hook.gaitstack_cli.get_hookimpls():
+        try:
+            impl.function(app=app)
+        except Exception as exc:  # a plugin's broken CLI hook must not break the CLI
+            manager.mark_failed(impl.plugin_name, exc)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``gaitstack`` script; returns the exit code."""
+    try:
+        _add_plugin_commands()
+        app(args=argv, standalone_mode=False)
+    except GaitstackError as exc:
+        err_console.print(f"[bold red]error:[/] {exc.message}", highlight=False, soft_wrap=True)
+        return EXIT_USER_ERROR
+    except typer.Exit as exc:
+        return exc.exit_code
+    except KeyboardInterrupt:
+        err_console.print("interrupted")
+        return 130
+    except Exception as exc:
+        import click
+
+        if isinstance(exc, click.ClickException):
+            exc.show()
+            return exc.exit_code
+        if isinstance(exc, click.exceptions.Abort):
+            return 1
+        raise
+    return 0
+
+
+def _script() -> None:
+    sys.exit(main())
+
+
+if __name__ == "__main__":
+    _script()

@@ -1,0 +1,58 @@
+"""The controller interface and the context a controller is reset with."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import Any
+
+import mujoco
+
+from gaitstack.robot import RobotDescription
+from gaitstack.types import JointCommand, RobotState, VelocityCommand
+from gaitstack.world.builder import RobotIndices, World
+
+
+@dataclass(frozen=True)
+class ControlContext:
+    """What a controller may know about the system it drives.
+
+    Attributes
+    ----------
+    robot: the robot folder's description (poses, gains, limits, joint groups)
+    world: the compiled world (model, terrain, ground height lookup)
+    physics_dt: physics step [s]
+    control_dt: control period [s]; ``compute`` is called once per period
+    """
+
+    robot: RobotDescription
+    world: World
+    physics_dt: float
+    control_dt: float
+
+    @property
+    def model(self) -> mujoco.MjModel:
+        return self.world.model
+
+    @property
+    def indices(self) -> RobotIndices:
+        return self.world.indices
+
+
+class Controller(ABC):
+    """Turns the sensed state and a velocity command into a joint command, once per control tick."""
+
+    def reset(self, context: ControlContext, state: RobotState) -> None:  # noqa: B027 - optional
+        """Called once before the first tick."""
+
+    @abstractmethod
+    def compute(self, state: RobotState, command: VelocityCommand) -> JointCommand:
+        """The joint command to hold until the next tick."""
+
+    def signals(self) -> dict[str, Any]:
+        """Controller-internal signals to record this tick (scalars or small arrays)."""
+        return {}
+
+    def metrics(self) -> dict[str, Any]:
+        """Controller figures for metrics.json (solve counts, fallbacks, ...)."""
+        return {}

@@ -1,0 +1,102 @@
+"""Hook specifications: the whole plugin surface of gaitstack.
+
+Registration hooks are named ``gaitstack_<plural noun>()`` and yield (or return an iterable of)
+spec records from :mod:`gaitstack.specs`. Lifecycle hooks are few and called with keywords.
+A plugin is a module of ``@gaitstack.hookimpl`` functions named in the ``gaitstack`` entry-point group.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import TYPE_CHECKING, Any
+
+import pluggy
+
+from gaitstack.specs import ControllerSpec, RobotSpec, TaskSpec, TerrainSpec
+
+if TYPE_CHECKING:
+    import typer
+
+    from gaitstack.stack import RunResult, Stack
+
+PROJECT = "gaitstack"
+hookspec = pluggy.HookspecMarker(PROJECT)
+hookimpl = pluggy.HookimplMarker(PROJECT)
+
+
+@hookspec
+def gaitstack_robots() -> Iterable[RobotSpec]:
+    """Register robot folders.
+
+    Example plugin::
+
+        from pathlib import Path
+        import gaitstack
+
+        @gaitstack.hookimpl
+        def gaitstack_robots():
+            yield gaitstack.RobotSpec("my-dog", "My 12-DoF dog", Path(__file__).parent / "my-dog")
+    """
+
+
+@hookspec
+def gaitstack_terrains() -> Iterable[TerrainSpec]:
+    """Register terrain features that the world builder adds to the MuJoCo model.
+
+    Example plugin::
+
+        import gaitstack
+        from gaitstack.world.terrain import Terrain
+
+        @gaitstack.hookimpl
+        def gaitstack_terrains():
+            yield gaitstack.TerrainSpec("pillar", "A pillar at (2, 0)", factory=lambda p: Pillar())
+    """
+
+
+@hookspec
+def gaitstack_controllers() -> Iterable[ControllerSpec]:
+    """Register controllers that turn a robot state and a velocity command into a joint command.
+
+    Example plugin::
+
+        import gaitstack
+
+        @gaitstack.hookimpl
+        def gaitstack_controllers():
+            yield gaitstack.ControllerSpec("limp", "Zero torque", factory=lambda p: Limp(), params=LimpParams)
+    """
+
+
+@hookspec
+def gaitstack_tasks() -> Iterable[TaskSpec]:
+    """Register tasks: they give the command, decide termination and success, and add metrics.
+
+    Example plugin::
+
+        import gaitstack
+
+        @gaitstack.hookimpl
+        def gaitstack_tasks():
+            yield gaitstack.TaskSpec("jump", "Jump once", factory=lambda p: Jump(p), params=JumpParams)
+    """
+
+
+@hookspec
+def gaitstack_cli(app: typer.Typer) -> None:
+    """Add subcommands to the ``gaitstack`` CLI: ``@app.command("plan") def plan(...): ...``."""
+
+
+@hookspec
+def gaitstack_stack_assembled(stack: Stack) -> None:
+    """Called once the stack is built from a manifest, before any physics step."""
+
+
+@hookspec
+def gaitstack_before_run(stack: Stack, run_dir: Any) -> None:
+    """Called right before the run loop starts; ``run_dir`` is a Path or None (no folder)."""
+
+
+@hookspec
+def gaitstack_after_run(stack: Stack, result: RunResult) -> None:
+    """Called after the run loop ends and metrics are computed, before the run folder is closed."""

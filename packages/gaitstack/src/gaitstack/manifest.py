@@ -1,0 +1,257 @@
+"""Manifests: TOML files that name registered components, validated in two phases.
+
+Phase 1 validates the skeleton (sections, names, run settings) with ``extra="forbid"``.
+Phase 2 looks every component up in the registry and validates its ``params`` against the
+component's own ``Params`` model. Every failure is a :class:`~gaitstack.errors.ManifestError` that
+says where (``controller.params.kp``), what, what exists and the nearest match.
+
+Example::
+
+    name = "a1-stand"
+    seed = 0
+    [robot]
+    name = "a1"
+    [world]
+    terrain = [{ name = "flat", params = { friction = 0.8 } }]
+    [controller]
+    name = "pd-hold"
+    [task]
+    name = "stand"
+    params = { duration = 5.0 }
+    [run]
+    physics_dt = 0.001
+    control_dt = 0.002
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, create_model
+
+from gaitstack.errors import ManifestError
+from gaitstack.registry import Registry, get_registry
+from gaitstack.specs import Params
+
+SECTION_KINDS = {"robot": "robots", "controller": "controllers", "task": "tasks"}
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class ComponentRef(_Strict):
+    """A registered component by name, with its parameters."""
+
+    name: str = Field(..., description="registered component name")
+    params: dict[str, Any] = Field(default_factory=dict, description="the component's parameters")
+
+
+class WorldSection(_Strict):
+    terrain: list[ComponentRef] = Field(
+        default_factory=lambda: [ComponentRef(name="flat")], description="terrain features, composed in order"
+    )
+
+
+class RunSection(_Strict):
+    physics_dt: float = Field(0.001, gt=0, le=0.05, description="physics step [s]")
+    control_dt: float = Field(0.002, gt=0, le=1.0, description="control period [s], a multiple of physics_dt")
+    detect_falls: bool = Field(True, description="end the run when the robot falls")
+    video: bool = Field(False, description="render an MP4 offscreen")
+    video_fps: int = Field(30, ge=1, le=120, description="video frame rate [1/s]")
+    video_size: tuple[int, int] = Field((640, 480), description="video (width, height) [px]")
+    plots: bool = Field(True, description="write PNG plots into the run folder")
+
+
+class ManifestModel(_Strict):
+    """The manifest skeleton (phase 1)."""
+
+    name: str = Field(..., pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", description="run name, used for the run folder")
+    description: str = ""
+    seed: int = Field(0, ge=0, description="seed of every random number generator of the run")
+    robot: ComponentRef
+    world: WorldSection = Field(default_factory=WorldSection)
+    controller: ComponentRef
+    task: ComponentRef
+    run: RunSection = Field(default_factory=RunSection)
+
+
+@dataclass(frozen=True)
+class ResolvedComponent:
+    """A component after phase 2: its spec and its validated params."""
+
+    where: str
+    spec: Any
+    params: Params
+
+
+@dataclass(frozen=True)
+class Manifest:
+    """A fully validated manifest."""
+
+    model: ManifestModel
+    robot: ResolvedComponent
+    terrains: tuple[ResolvedComponent, ...]
+    controller: ResolvedComponent
+    task: ResolvedComponent
+    source: Path | None
+    text: str
+
+    @property
+    def name(self) -> str:
+        return self.model.name
+
+    @property
+    def run(self) -> RunSection:
+        return self.model.run
+
+
+def _location(loc: tuple) -> str:
+    return ".".join(str(p) for p in loc)
+
+
+def _raise_validation(exc: ValidationError, prefix: str, model: type[BaseModel], source: str) -> None:
+    """Turn pydantic's first error into a ManifestError with where / what / choices."""
+    err = exc.errors()[0]
+    loc = tuple(err["loc"])
+    where = _location((prefix, *loc) if prefix else loc) if loc or prefix else "manifest"
+    kind = err["type"]
+    if kind == "extra_forbidden":
+        key = str(loc[-1])
+        parent = _submodel(model, loc[:-1])
+        fields = list(parent.model_fields) if parent is not None else None
+        raise ManifestError(
+            f"unknown key '{key}'", where=f"{source}: {where}", choices=fields, got=key,
+            fix="Remove it or correct its spelling",
+        ) from None
+    if kind == "missing":
+        raise ManifestError(f"required key '{loc[-1]}' is missing", where=f"{source}: {where}") from None
+    got = err.get("input")
+    shown = repr(got) if not isinstance(got, dict) else "a table"
+    raise ManifestError(f"{err['msg']} (got {shown})", where=f"{source}: {where}") from None
+
+
+def _submodel(model: type[BaseModel], loc: tuple) -> type[BaseModel] | None:
+    current: Any = model
+    for part in loc:
+        if isinstance(part, int):
+            continue
+        if not (isinstance(current, type) and issubclass(current, BaseModel)) or part not in current.model_fields:
+            return None
+        annotation = current.model_fields[part].annotation
+        args = getattr(annotation, "__args__", ())
+        candidates = [annotation, *args]
+        current = next((c for c in candidates if isinstance(c, type) and issubclass(c, BaseModel)), None)
+        if current is None:
+            return None
+    return current if isinstance(current, type) and issubclass(current, BaseModel) else None
+
+
+def parse_toml(text: str, source: str = "manifest") -> dict[str, Any]:
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ManifestError(f"malformed TOML: {exc}", where=source, fix="Check the line named above") from None
+
+
+def validate_manifest(
+    raw: dict[str, Any], *, source: str = "manifest", registry: Registry | None = None, text: str = "",
+    path: Path | None = None,
+) -> Manifest:
+    """Validate a parsed manifest in two phases; raise ManifestError on the first problem."""
+    registry = registry or get_registry()
+    try:
+        skeleton = ManifestModel.model_validate(raw)
+    except ValidationError as exc:
+        _raise_validation(exc, "", ManifestModel, source)
+        raise  # unreachable
+
+    def resolve(kind: str, ref: ComponentRef, where: str) -> ResolvedComponent:
+        spec = registry.get(kind, ref.name, where=f"{source}: {where}.name")
+        try:
+            params = spec.params.model_validate(ref.params)
+        except ValidationError as exc:
+            _raise_validation(exc, f"{where}.params", spec.params, source)
+            raise
+        return ResolvedComponent(where, spec, params)
+
+    from gaitstack.errors import RegistryError
+
+    try:
+        robot = resolve("robots", skeleton.robot, "robot")
+        terrains = tuple(
+            resolve("terrains", ref, f"world.terrain[{i}]") for i, ref in enumerate(skeleton.world.terrain)
+        )
+        controller = resolve("controllers", skeleton.controller, "controller")
+        task = resolve("tasks", skeleton.task, "task")
+    except RegistryError as exc:
+        raise ManifestError(exc.what, where=exc.where, choices=exc.choices, got=exc.got,
+                            provider=exc.provider, fix=exc.fix) from None
+    return Manifest(skeleton, robot, terrains, controller, task, path, text)
+
+
+def load_manifest(path: str | Path, *, registry: Registry | None = None) -> Manifest:
+    """Read and validate a manifest file."""
+    path = Path(path)
+    if not path.is_file():
+        raise ManifestError(
+            f"manifest file '{path}' does not exist", where=str(path),
+            fix="Check the path; example manifests are in integration/manifests/",
+        )
+    text = path.read_text()
+    raw = parse_toml(text, source=str(path))
+    return validate_manifest(raw, source=str(path), registry=registry, text=text, path=path)
+
+
+def loads_manifest(text: str, *, registry: Registry | None = None, source: str = "manifest") -> Manifest:
+    """Validate a manifest given as TOML text."""
+    return validate_manifest(parse_toml(text, source), source=source, registry=registry, text=text)
+
+
+def manifest_json_schema(registry: Registry | None = None) -> dict[str, Any]:
+    """JSON Schema of manifests for the installed plugins: each component section is a union
+    over the registered components, discriminated by ``name``, with that component's params."""
+    registry = registry or get_registry()
+
+    def union(kind: str, label: str) -> Any:
+        members = []
+        for name, spec in sorted(registry.specs(kind).items()):
+            params_model = spec.params
+            required = any(f.is_required() for f in params_model.model_fields.values())
+            member = create_model(
+                f"{label}_{name.replace('-', '_')}",
+                __config__=ConfigDict(extra="forbid", title=f"{label} '{name}' ({spec.provider})"),
+                name=(Literal[name], Field(..., description=spec.summary)),
+                params=(params_model, ... if required else Field(default_factory=params_model)),
+            )
+            members.append(member)
+        if not members:
+            return ComponentRef
+        from typing import Annotated, Union
+
+        return Annotated[Union[tuple(members)], Field(discriminator="name")]  # noqa: UP007
+
+    robot_t, terrain_t = union("robots", "Robot"), union("terrains", "Terrain")
+    controller_t, task_t = union("controllers", "Controller"), union("tasks", "Task")
+    world = create_model(
+        "World", __config__=ConfigDict(extra="forbid"),
+        terrain=(list[terrain_t], Field(default_factory=list)),  # type: ignore[valid-type]
+    )
+    schema_model = create_model(
+        "GaitstackManifest",
+        __config__=ConfigDict(extra="forbid", title="gaitstack manifest"),
+        name=(str, ...),
+        description=(str, ""),
+        seed=(int, 0),
+        robot=(robot_t, ...),
+        world=(world, Field(default_factory=world)),
+        controller=(controller_t, ...),
+        task=(task_t, ...),
+        run=(RunSection, Field(default_factory=RunSection)),
+    )
+    schema = schema_model.model_json_schema()
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    return schema

@@ -1,0 +1,1 @@
+"""Simulation: reading the robot state, applying joint commands, recording, the run loop."""

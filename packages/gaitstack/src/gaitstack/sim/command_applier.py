@@ -1,0 +1,41 @@
+"""Writes a :class:`JointCommand` into the PD servo actuators built by the world builder.
+
+See :mod:`gaitstack.world.builder` for the actuator law: per actuator, ``gain = kp`` (1 where
+kp = 0), ``bias = [0, -kp, -kd]`` and ``ctrl = (kp q + kd qd + tau_ff) / gain``, so that MuJoCo
+evaluates ``tau = kp (q - q_meas) + kd (qd - qd_meas) + tau_ff`` at every physics step.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from gaitstack.errors import GaitstackError
+from gaitstack.types import JointCommand
+from gaitstack.world.builder import World
+
+
+class CommandApplier:
+    def __init__(self, world: World) -> None:
+        self._model = world.model
+        self._act = world.indices.actuators
+        self._n = len(self._act)
+        self._names = world.robot.joint_names
+
+    def apply(self, data: mujoco.MjData, command: JointCommand) -> None:
+        n = self._n
+        for field in ("q", "qd", "kp", "kd", "tau_ff"):
+            value = getattr(command, field)
+            if np.shape(value) != (n,):
+                raise GaitstackError(
+                    f"controller returned JointCommand.{field} of shape {np.shape(value)}, expected ({n},)",
+                    where="controller", fix=f"Give one value per actuated joint: {', '.join(self._names)}",
+                )
+        kp = np.asarray(command.kp, dtype=float)
+        kd = np.asarray(command.kd, dtype=float)
+        gain = np.where(kp > 0, kp, 1.0)
+        model = self._model
+        model.actuator_gainprm[self._act, 0] = gain
+        model.actuator_biasprm[self._act, 1] = -kp
+        model.actuator_biasprm[self._act, 2] = -kd
+        data.ctrl[self._act] = (kp * command.q + kd * command.qd + command.tau_ff) / gain

@@ -1,0 +1,100 @@
+"""Records every signal of a run at control rate into preallocated arrays."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gaitstack.types import JointCommand, RobotState, VelocityCommand, quat_to_rpy
+
+
+@dataclass
+class Recording:
+    """Time series of one run, T ticks at control rate.
+
+    Arrays: ``t`` (T,) [s]; ``base_pos`` (T, 3) [m]; ``base_quat`` (T, 4) (w, x, y, z);
+    ``rpy`` (T, 3) [rad]; ``base_lin_vel`` (T, 3) world [m/s]; ``heading_vel`` (T, 3) yaw frame [m/s];
+    ``base_ang_vel`` (T, 3) body [rad/s]; ``yaw_rate`` (T,) [rad/s]; ``q``, ``qd``, ``tau``,
+    ``q_ref``, ``tau_ff`` (T, n); ``command`` (T, 3) (vx, vy, yaw_rate); ``foot_pos`` (T, n_feet, 3);
+    ``foot_contact`` (T, n_feet) bool; ``extra`` controller signals by name, (T, ...) each.
+    """
+
+    joint_names: tuple[str, ...]
+    foot_names: tuple[str, ...]
+    arrays: dict[str, np.ndarray]
+    n: int = 0
+    extra: dict[str, list[Any]] = field(default_factory=dict)
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        arrays = self.__dict__.get("arrays", {})
+        if name in arrays:
+            return arrays[name][: self.__dict__["n"]]
+        raise AttributeError(name)
+
+    def save(self, path: Path) -> None:
+        """Write ``timeseries.npz``: every array, plus joint and foot names (no pickles)."""
+        payload = {k: v[: self.n] for k, v in self.arrays.items()}
+        for key, values in self.extra.items():
+            try:
+                payload[f"extra/{key}"] = np.asarray(values, dtype=float)
+            except (TypeError, ValueError):
+                continue
+        payload["joint_names"] = np.array(self.joint_names, dtype=str)
+        payload["foot_names"] = np.array(self.foot_names, dtype=str)
+        np.savez_compressed(path, **payload)
+
+
+class Recorder:
+    def __init__(self, capacity: int, joint_names: tuple[str, ...], foot_names: tuple[str, ...]) -> None:
+        n, f = len(joint_names), len(foot_names)
+        shapes = {
+            "t": (), "base_pos": (3,), "base_quat": (4,), "base_lin_vel": (3,), "base_ang_vel": (3,),
+            "q": (n,), "qd": (n,), "tau": (n,), "q_ref": (n,), "tau_ff": (n,), "command": (3,),
+            "foot_pos": (f, 3),
+        }
+        arrays = {k: np.zeros((capacity, *s)) for k, s in shapes.items()}
+        arrays["foot_contact"] = np.zeros((capacity, f), dtype=bool)
+        self.recording = Recording(joint_names, foot_names, arrays)
+
+    def record(self, state: RobotState, command: VelocityCommand, joint: JointCommand, extra: dict[str, Any]) -> None:
+        rec = self.recording
+        k = rec.n
+        a = rec.arrays
+        a["t"][k] = state.t
+        a["base_pos"][k] = state.base_pos
+        a["base_quat"][k] = state.base_quat
+        a["base_lin_vel"][k] = state.base_lin_vel
+        a["base_ang_vel"][k] = state.base_ang_vel
+        a["q"][k] = state.q
+        a["qd"][k] = state.qd
+        a["tau"][k] = state.tau
+        a["q_ref"][k] = joint.q
+        a["tau_ff"][k] = joint.tau_ff
+        a["command"][k] = (command.vx, command.vy, command.yaw_rate)
+        a["foot_pos"][k] = state.foot_pos
+        a["foot_contact"][k] = state.foot_contact
+        for key, value in extra.items():
+            rec.extra.setdefault(key, []).append(value)
+        rec.n = k + 1
+
+    def finish(self) -> Recording:
+        """Derive the frame-dependent series once, after the run (not in the loop)."""
+        rec = self.recording
+        n = rec.n
+        a = rec.arrays
+        quat = a["base_quat"][:n]
+        rpy = quat_to_rpy(quat) if n else np.zeros((0, 3))
+        yaw = rpy[:, 2]
+        c, s = np.cos(yaw), np.sin(yaw)
+        v = a["base_lin_vel"][:n]
+        heading = np.stack([c * v[:, 0] + s * v[:, 1], -s * v[:, 0] + c * v[:, 1], v[:, 2]], axis=-1)
+        # yaw rate = world-z component of R(q) omega_body = (R[2, :] . omega)
+        w, x, y, z = quat.T
+        r20, r21, r22 = 2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)
+        omega = a["base_ang_vel"][:n]
+        yaw_rate = r20 * omega[:, 0] + r21 * omega[:, 1] + r22 * omega[:, 2]
+        a["rpy"], a["heading_vel"], a["yaw_rate"] = rpy, heading, yaw_rate
+        return rec

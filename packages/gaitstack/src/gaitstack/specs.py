@@ -1,0 +1,100 @@
+"""Spec records: what a plugin's registration hook yields.
+
+Each record is frozen and carries a ``name`` (lower-case, digits and dashes), a one-line
+``summary``, a pydantic ``Params`` model (validated with ``extra="forbid"``) and a ``factory`` that
+builds the component from validated params. The host fills in ``provider`` (the distribution that
+registered it) when it collects the records.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, ClassVar
+
+from pydantic import BaseModel, ConfigDict
+
+NAME_PATTERN = re.compile(r"^[a-z][a-z0-9]*(-[a-z0-9]+)*$")
+
+
+class Params(BaseModel):
+    """Base of every component's parameter model: unknown keys are errors."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class NoParams(Params):
+    """A component without parameters."""
+
+
+@dataclass(frozen=True)
+class ComponentSpec:
+    """One registered component.
+
+    Attributes
+    ----------
+    name: registered name, used in manifests (``"pd-hold"``).
+    summary: one line for ``gaitstack components``.
+    params: pydantic model of the component's parameters.
+    factory: ``factory(params) -> component``.
+    provider: distribution that registered it (filled in by the host).
+    """
+
+    kind: ClassVar[str] = "component"
+
+    name: str
+    summary: str
+    factory: Callable[..., Any]
+    params: type[Params] = NoParams
+    provider: str = field(default="", compare=False)
+
+
+@dataclass(frozen=True)
+class ControllerSpec(ComponentSpec):
+    """A controller: ``factory(params)`` returns an object with ``reset(robot, state)`` and
+    ``compute(state, command) -> JointCommand`` (see :class:`gaitstack.controller.Controller`)."""
+
+    kind: ClassVar[str] = "controller"
+
+
+@dataclass(frozen=True)
+class TerrainSpec(ComponentSpec):
+    """A terrain feature: ``factory(params)`` returns a :class:`gaitstack.world.terrain.Terrain`."""
+
+    kind: ClassVar[str] = "terrain"
+
+
+@dataclass(frozen=True)
+class TaskSpec(ComponentSpec):
+    """A task: ``factory(params)`` returns a :class:`gaitstack.task.Task`."""
+
+    kind: ClassVar[str] = "task"
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    """A robot folder: ``<folder>/<name>.xml`` (MJCF), ``robot.toml`` and ``README.md``."""
+
+    kind: ClassVar[str] = "robot"
+
+    name: str
+    summary: str
+    folder: Path
+    provider: str = field(default="", compare=False)
+
+    @property
+    def params(self) -> type[Params]:
+        from gaitstack.robot import RobotParams
+
+        return RobotParams
+
+
+SPEC_TYPES: dict[str, type] = {
+    "robots": RobotSpec,
+    "terrains": TerrainSpec,
+    "controllers": ControllerSpec,
+    "tasks": TaskSpec,
+}
+"""Registration hook suffix (``gaitstack_<kind>``) -> record type it yields."""

@@ -1,0 +1,172 @@
+"""A stack: the components a manifest names, assembled and ready to run."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gaitstack.controller import Controller
+from gaitstack.errors import GaitstackError
+from gaitstack.manifest import Manifest
+from gaitstack.plugin_manager import get_plugin_manager
+from gaitstack.robot import RobotDescription
+from gaitstack.sim.metrics import core_metrics
+from gaitstack.sim.recorder import Recording
+from gaitstack.sim.run_loop import run_loop, steps_per_tick
+from gaitstack.task import Task
+from gaitstack.world.builder import World, build_world
+
+
+@dataclass
+class RunResult:
+    """What a run leaves: metrics (as in metrics.json), the recording and the run folder."""
+
+    metrics: dict[str, Any]
+    recording: Recording
+    run_dir: Path | None
+    files: dict[str, Path] = field(default_factory=dict)
+
+    @property
+    def success(self) -> bool:
+        return bool(self.metrics.get("success", False))
+
+    @property
+    def fell(self) -> bool:
+        return bool(self.metrics.get("fell", False))
+
+
+def _build(resolved: Any) -> Any:
+    try:
+        return resolved.spec.factory(resolved.params)
+    except GaitstackError as exc:
+        if exc.where is None:
+            exc.where = resolved.where
+        raise
+
+
+@dataclass
+class Stack:
+    manifest: Manifest
+    world: World
+    controller: Controller
+    task: Task
+
+    @classmethod
+    def from_manifest(cls, manifest: Manifest) -> Stack:
+        run = manifest.run
+        steps_per_tick(run.physics_dt, run.control_dt)
+        robot = RobotDescription.from_folder(manifest.robot.spec.folder)
+        terrains = [(r.spec.name, _build(r)) for r in manifest.terrains]
+        world = build_world(
+            robot, terrains, physics_dt=run.physics_dt, seed=manifest.model.seed, robot_params=manifest.robot.params
+        )
+        controller = _build(manifest.controller)
+        task = _build(manifest.task)
+        stack = cls(manifest, world, controller, task)
+        get_plugin_manager().hook.gaitstack_stack_assembled(stack=stack)
+        return stack
+
+    def run(
+        self, out: Path | str | None = None, *, write: bool = True, progress: bool = False, runs_root: Path | str = "runs"
+    ) -> RunResult:
+        """Run once. ``write=False`` keeps everything in memory (sweeps); otherwise a run folder is
+        written to ``out`` or ``runs_root/<name>-<time>/``."""
+        from gaitstack.run_folder import new_run_dir, write_metrics
+
+        manifest, run = self.manifest, self.manifest.run
+        run_dir = new_run_dir(manifest.name, runs_root, out) if write else None
+        hook = get_plugin_manager().hook
+        hook.gaitstack_before_run(stack=self, run_dir=run_dir)
+        video = None
+        if write and run.video:
+            from gaitstack.video import VideoRecorder
+
+            video = VideoRecorder(self.world.model, run_dir / "video.mp4", run.video_fps, *run.video_size)
+        bar = _ProgressBar(manifest.name, self.task.duration) if progress else None
+
+        def on_tick(k: int, n: int, data: Any) -> None:
+            if video is not None:
+                video.maybe_capture(data)
+            if bar is not None and k % 50 == 0:
+                bar.update(data.time)
+
+        try:
+            loop = run_loop(
+                self.world, self.controller, self.task, physics_dt=run.physics_dt, control_dt=run.control_dt,
+                detect_falls=run.detect_falls, on_tick=on_tick if (video or bar) else None,
+            )
+        finally:
+            if bar is not None:
+                bar.close()
+        rec = loop.recording
+        metrics = core_metrics(rec, self.task.error_mask(rec), loop.fell, loop.wall_time_s)
+        metrics["fall_reason"] = loop.fall_reason
+        task_metrics = self.task.evaluate(rec, loop.fell, metrics)
+        if "success" not in task_metrics:
+            raise TypeError(f"task {manifest.task.spec.name!r} returned metrics without 'success'")
+        metrics.update(task_metrics)
+        metrics["success"] = bool(metrics["success"]) and not loop.fell
+        controller_metrics = self.controller.metrics()
+        if controller_metrics:
+            metrics["controller"] = controller_metrics
+        metrics["name"] = manifest.name
+        metrics["robot"] = self.world.robot.name
+        metrics["controller_name"] = manifest.controller.spec.name
+        metrics["task_name"] = manifest.task.spec.name
+        result = RunResult(metrics, rec, run_dir)
+        if run_dir is not None:
+            result.files = self._write(run_dir, result, video)
+            write_metrics(run_dir / "metrics.json", metrics)
+            result.files["metrics"] = run_dir / "metrics.json"
+        hook.gaitstack_after_run(stack=self, result=result)
+        return result
+
+    def _write(self, run_dir: Path, result: RunResult, video: Any) -> dict[str, Path]:
+        files: dict[str, Path] = {}
+        manifest_copy = run_dir / "manifest.toml"
+        manifest_copy.write_text(self.manifest.text or "")
+        files["manifest"] = manifest_copy
+        rec = result.recording
+        rec.save(run_dir / "timeseries.npz")
+        files["timeseries"] = run_dir / "timeseries.npz"
+        if self.manifest.run.plots and rec.n > 1:
+            from gaitstack import plots
+
+            ground = np.array([self.world.ground_height(x, y) for x, y in rec.base_pos[:, :2]])
+            for key, fn, extra in (
+                ("velocity", plots.plot_velocity, {}),
+                ("base", plots.plot_base, {"ground": ground}),
+                ("footfalls", plots.plot_footfalls, {}),
+                ("torques", plots.plot_torques, {"limits": self.world.robot.torque_limits}),
+            ):
+                path = run_dir / f"{key}.png"
+                fn(rec, path, **extra)
+                files[key] = path
+        if video is not None:
+            path = video.close()
+            if path is not None:
+                files["video"] = path
+        return files
+
+
+class _ProgressBar:
+    """rich progress over simulated time."""
+
+    def __init__(self, name: str, duration: float) -> None:
+        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+        self._progress = Progress(
+            TextColumn(f"[bold]{name}[/]"), BarColumn(), TextColumn("{task.completed:.1f}/{task.total:.1f} s sim"),
+            TimeElapsedColumn(), transient=True,
+        )
+        self._progress.start()
+        self._task = self._progress.add_task(name, total=duration)
+
+    def update(self, t: float) -> None:
+        self._progress.update(self._task, completed=t)
+
+    def close(self) -> None:
+        self._progress.stop()

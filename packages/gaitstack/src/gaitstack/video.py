@@ -1,0 +1,56 @@
+"""Offscreen MP4 rendering of a run (MuJoCo's renderer; ``MUJOCO_GL=egl`` on headless machines)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from gaitstack.errors import GaitstackError
+
+
+def gl_available() -> tuple[bool, str]:
+    """Whether an offscreen GL context can be made here, and why not."""
+    try:
+        model = mujoco.MjModel.from_xml_string("<mujoco><worldbody><geom size='1 1 .1' type='plane'/></worldbody></mujoco>")
+        with mujoco.Renderer(model, 32, 32) as renderer:
+            renderer.render()
+        return True, ""
+    except Exception as exc:  # any GL failure means: no video here
+        return False, f"{type(exc).__name__}: {exc}"
+
+
+class VideoRecorder:
+    """Grabs a frame every ``1 / fps`` simulated seconds from the tracking camera."""
+
+    def __init__(self, model: mujoco.MjModel, path: Path, fps: int = 30, width: int = 640, height: int = 480) -> None:
+        try:
+            self._renderer = mujoco.Renderer(model, height, width)
+        except Exception as exc:
+            raise GaitstackError(
+                f"cannot render video: no offscreen GL context ({type(exc).__name__}: {exc})",
+                where="run.video",
+                fix="Set MUJOCO_GL=egl (Debian: apt-get install libegl1 libgl1) or set run.video = false",
+            ) from None
+        self.path = path
+        self.fps = fps
+        self._next_t = 0.0
+        self._frames: list[np.ndarray] = []
+        self._camera = "gaitstack_track"
+
+    def maybe_capture(self, data: mujoco.MjData) -> None:
+        if data.time + 1e-9 < self._next_t:
+            return
+        self._next_t += 1.0 / self.fps
+        self._renderer.update_scene(data, camera=self._camera)
+        self._frames.append(self._renderer.render().copy())
+
+    def close(self) -> Path | None:
+        self._renderer.close()
+        if not self._frames:
+            return None
+        import imageio.v2 as imageio
+
+        imageio.mimwrite(self.path, self._frames, fps=self.fps, macro_block_size=1)
+        return self.path

@@ -1,0 +1,77 @@
+"""The terrain interface every terrain component implements."""
+
+from __future__ import annotations
+
+import math
+from abc import ABC, abstractmethod
+
+import mujoco
+import numpy as np
+from pydantic import Field
+
+from gaitstack.specs import Params
+
+TERRAIN_PRIORITY = 1
+"""Terrain geoms outrank robot geoms (priority 0), so the terrain's friction is the contact's."""
+
+TERRAIN_RGBA = (0.55, 0.6, 0.65, 1.0)
+
+
+class SurfaceParams(Params):
+    """Contact properties shared by terrain features."""
+
+    friction: float = Field(1.0, gt=0, description="sliding (Coulomb) friction coefficient mu [-]")
+
+
+class Terrain(ABC):
+    """A terrain feature. ``add_to`` adds static geoms to the world body of a spec.
+
+    ``height_at`` returns the surface height [m] at world (x, y), or ``-inf`` where the feature
+    is absent; the world's height is the maximum over its features.
+    """
+
+    name: str = "terrain"
+
+    @abstractmethod
+    def add_to(self, spec: mujoco.MjSpec, rng: np.random.Generator, prefix: str) -> None:
+        """Add this feature's geoms (and assets) to ``spec``; names start with ``prefix``."""
+
+    def height_at(self, x: float, y: float) -> float:
+        return -math.inf
+
+
+TERRAIN_GEOM_DEFAULTS = dict(contype=1, conaffinity=1, condim=3, margin=0.0, gap=0.0, group=0)
+"""Set on every terrain geom: geoms added to a spec inherit the robot MJCF's main default class,
+which may switch collisions off (robots often use conaffinity=0 to skip self-collision)."""
+
+
+def friction_triple(mu: float) -> list[float]:
+    """MuJoCo geom friction (sliding, torsional, rolling) for a sliding coefficient ``mu``."""
+    return [float(mu), 0.005, 0.0001]
+
+
+def add_static_box(
+    spec: mujoco.MjSpec,
+    name: str,
+    center: tuple[float, float, float],
+    half_size: tuple[float, float, float],
+    mu: float,
+    yaw: float = 0.0,
+    pitch: float = 0.0,
+    rgba: tuple[float, float, float, float] = TERRAIN_RGBA,
+) -> None:
+    """A box geom fixed to the world, rotated by ``pitch`` about y then ``yaw`` about z [rad]."""
+    cy, sy = math.cos(yaw / 2), math.sin(yaw / 2)
+    cp, sp = math.cos(pitch / 2), math.sin(pitch / 2)
+    quat = [cy * cp, -sy * sp, cy * sp, sy * cp]  # q_z(yaw) * q_y(pitch), (w, x, y, z)
+    spec.worldbody.add_geom(
+        name=name,
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        pos=list(center),
+        quat=quat,
+        size=list(half_size),
+        friction=friction_triple(mu),
+        priority=TERRAIN_PRIORITY,
+        rgba=list(rgba),
+        **TERRAIN_GEOM_DEFAULTS,
+    )
