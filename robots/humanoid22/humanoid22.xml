@@ -114,14 +114,14 @@
     <motor name="L_hip_roll" joint="L_hip_roll" ctrlrange="-100 100"/>
     <motor name="L_hip_pitch" joint="L_hip_pitch" ctrlrange="-150 150"/>
     <motor name="L_knee" joint="L_knee" ctrlrange="-150 150"/>
-    <motor name="L_ankle_pitch" joint="L_ankle_pitch" ctrlrange="-60 60"/>
-    <motor name="L_ankle_roll" joint="L_ankle_roll" ctrlrange="-40 40"/>
+    <motor name="L_ankle_pitch" joint="L_ankle_pitch" ctrlrange="-120 120"/>
+    <motor name="L_ankle_roll" joint="L_ankle_roll" ctrlrange="-60 60"/>
     <motor name="R_hip_yaw" joint="R_hip_yaw" ctrlrange="-60 60"/>
     <motor name="R_hip_roll" joint="R_hip_roll" ctrlrange="-100 100"/>
     <motor name="R_hip_pitch" joint="R_hip_pitch" ctrlrange="-150 150"/>
     <motor name="R_knee" joint="R_knee" ctrlrange="-150 150"/>
-    <motor name="R_ankle_pitch" joint="R_ankle_pitch" ctrlrange="-60 60"/>
-    <motor name="R_ankle_roll" joint="R_ankle_roll" ctrlrange="-40 40"/>
+    <motor name="R_ankle_pitch" joint="R_ankle_pitch" ctrlrange="-120 120"/>
+    <motor name="R_ankle_roll" joint="R_ankle_roll" ctrlrange="-60 60"/>
     <motor name="waist_yaw" joint="waist_yaw" ctrlrange="-80 80"/>
     <motor name="waist_pitch" joint="waist_pitch" ctrlrange="-80 80"/>
     <motor name="L_shoulder_pitch" joint="L_shoulder_pitch" ctrlrange="-40 40"/>
