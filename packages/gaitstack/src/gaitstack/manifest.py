@@ -124,11 +124,11 @@ def _raise_validation(exc: ValidationError, prefix: str, model: type[BaseModel],
         parent = _submodel(model, loc[:-1])
         fields = list(parent.model_fields) if parent is not None else None
         raise ManifestError(
-            f"unknown key '{key}'", where=f"{source}: {where}", choices=fields, got=key,
+            f"unknown key {key!r}", where=f"{source}: {where}", choices=fields, got=key,
             fix="Remove it or correct its spelling",
         ) from None
     if kind == "missing":
-        raise ManifestError(f"required key '{loc[-1]}' is missing", where=f"{source}: {where}") from None
+        raise ManifestError(f"required key {str(loc[-1])!r} is missing", where=f"{source}: {where}") from None
     got = err.get("input")
     shown = repr(got) if not isinstance(got, dict) else "a table"
     raise ManifestError(f"{err['msg']} (got {shown})", where=f"{source}: {where}") from None

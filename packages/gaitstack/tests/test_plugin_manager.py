@@ -1,0 +1,102 @@
+"""Entry-point loading, failures and the environment variables, with entry points faked."""
+
+from __future__ import annotations
+
+import importlib.metadata as metadata
+import sys
+import types
+
+import pytest
+
+import gaitstack
+from gaitstack import plugin_manager as pm_module
+from gaitstack.plugin_manager import PluginManager
+from gaitstack.registry import Registry
+
+
+class FakeDist:
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self.version = "1.2.3"
+
+
+def fake_entry_point(name: str, module: str, dist: str) -> metadata.EntryPoint:
+    ep = metadata.EntryPoint(name=name, value=module, group="gaitstack")
+    object.__setattr__(ep, "dist", FakeDist(dist))
+    return ep
+
+
+@pytest.fixture
+def fake_plugins(monkeypatch):
+    good = types.ModuleType("fake_good_plugin")
+
+    @gaitstack.hookimpl
+    def gaitstack_controllers():
+        yield gaitstack.ControllerSpec("fake-ctrl", "fake", factory=lambda p: None)
+
+    good.gaitstack_controllers = gaitstack_controllers
+    monkeypatch.setitem(sys.modules, "fake_good_plugin", good)
+    builtin = fake_entry_point("builtins", "gaitstack.builtins.plugin", "gaitstack")
+    eps = [
+        builtin,
+        fake_entry_point("good", "fake_good_plugin", "gaitstack-good"),
+        fake_entry_point("broken", "fake_module_that_does_not_exist", "gaitstack-broken"),
+    ]
+    monkeypatch.setattr(pm_module.metadata, "entry_points", lambda group: eps if group == "gaitstack" else [])
+    return eps
+
+
+def test_not_loaded_until_first_use(fake_plugins):
+    manager = PluginManager()
+    assert manager.plugins.__self__ is manager
+    assert not manager._loaded
+    manager.hook  # noqa: B018 - first use loads
+    assert manager._loaded
+
+
+def test_broken_plugin_reported_rest_works(fake_plugins):
+    manager = PluginManager()
+    infos = {i.name: i for i in manager.plugins()}
+    assert infos["gaitstack-broken:broken"].status == "failed"
+    assert "ModuleNotFoundError" in infos["gaitstack-broken:broken"].error
+    assert infos["gaitstack-good:good"].status == "loaded"
+    assert infos["gaitstack-good:good"].hooks == ["gaitstack_controllers"]
+    controllers = Registry(manager).specs("controllers")
+    assert controllers["fake-ctrl"].provider == "gaitstack-good"
+    assert "pd-hold" in controllers
+
+
+def test_disable_plugins(fake_plugins, monkeypatch):
+    monkeypatch.setenv("GAITSTACK_DISABLE_PLUGINS", "gaitstack-good, broken")
+    manager = PluginManager()
+    infos = {i.name: i for i in manager.plugins()}
+    assert infos["gaitstack-good:good"].status == "disabled"
+    assert infos["gaitstack-broken:broken"].status == "disabled"
+    assert "fake-ctrl" not in Registry(manager).specs("controllers")
+
+
+def test_load_only_selected_plugins_keeps_builtins(fake_plugins, monkeypatch):
+    monkeypatch.setenv("GAITSTACK_LOAD_PLUGINS", "gaitstack-good")
+    manager = PluginManager()
+    infos = {i.name: i for i in manager.plugins()}
+    assert infos["builtins"].status == "loaded"
+    assert infos["gaitstack-good:good"].status == "loaded"
+    assert infos["gaitstack-broken:broken"].status == "disabled"
+
+
+def test_load_plugins_empty_means_builtins_only(fake_plugins, monkeypatch):
+    monkeypatch.setenv("GAITSTACK_LOAD_PLUGINS", "")
+    manager = PluginManager()
+    statuses = {i.name: i.status for i in manager.plugins()}
+    assert statuses == {"builtins": "loaded", "gaitstack-good:good": "disabled", "gaitstack-broken:broken": "disabled"}
+
+
+def test_import_gaitstack_loads_no_plugin():
+    import subprocess
+
+    code = (
+        "import gaitstack, sys; from gaitstack.plugin_manager import get_plugin_manager; "
+        "m = get_plugin_manager(); print(m._loaded, 'mujoco' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
+    assert out == ["False", "False"]
