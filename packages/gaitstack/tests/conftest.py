@@ -74,7 +74,7 @@ def testbot_toml() -> str:
     [torque_limits]
     {chr(10).join(f"{n} = [20.0, 20.0]" for n in LEGS)}
     [fall]
-    min_base_height = 0.1
+    min_base_height = 0.15
     max_tilt = 1.0
     """)
 

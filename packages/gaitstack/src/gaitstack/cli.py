@@ -160,11 +160,17 @@ def schema(
         console.print(f"schema written to {out}")
 
 
+_PLUGIN_COMMANDS_ADDED: set[str] = set()
+
+
 def _add_plugin_commands() -> None:
     from gaitstack.plugin_manager import get_plugin_manager
 
     manager = get_plugin_manager()
     for impl in manager.hook.gaitstack_cli.get_hookimpls():
+        if impl.plugin_name in _PLUGIN_COMMANDS_ADDED:
+            continue
+        _PLUGIN_COMMANDS_ADDED.add(impl.plugin_name)
         try:
             impl.function(app=app)
         except Exception as exc:  # a plugin's broken CLI hook must not break the CLI

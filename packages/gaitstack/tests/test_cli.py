@@ -1,0 +1,91 @@
+"""The CLI in-process: exit code 2 and one paragraph for user mistakes, never a traceback."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+import typer
+
+import gaitstack
+from gaitstack.cli import main
+
+
+def run_cli(args, capsys):
+    code = main(args)
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+@pytest.fixture
+def manifest_file(tmp_path, testbot, manifest_text):
+    path = tmp_path / "m.toml"
+    path.write_text(manifest_text(duration=0.5))
+    return path
+
+
+def test_run_prints_run_folder(manifest_file, tmp_path, capsys):
+    code, out, _ = run_cli(["run", str(manifest_file), "--out", str(tmp_path / "out"), "-q"], capsys)
+    assert code == 0
+    assert "run folder:" in out and (tmp_path / "out" / "metrics.json").is_file()
+    metrics = json.loads((tmp_path / "out" / "metrics.json").read_text())
+    assert metrics["duration_s"] == pytest.approx(0.5, abs=0.003)
+
+
+def test_run_set_override(manifest_file, tmp_path, capsys):
+    code, _, _ = run_cli(["run", str(manifest_file), "--out", str(tmp_path / "o"), "--set", "task.params.duration=0.2"], capsys)
+    assert code == 0
+    assert json.loads((tmp_path / "o" / "metrics.json").read_text())["duration_s"] == pytest.approx(0.2, abs=0.003)
+
+
+@pytest.mark.parametrize(
+    "edit,expected",
+    [
+        (lambda t: t.replace('name = "pd-hold"', 'name = "pd-hlod"'), "Did you mean 'pd-hold'"),
+        (lambda t: t.replace("duration = 0.5", 'duration = "x"'), "task.params.duration"),
+        (lambda t: t + "\n[run]\nvideoo = true\n", "unknown key 'videoo'"),
+        (lambda t: t + "\n[robot\n", "malformed TOML"),
+        (lambda t: t.replace('name = "testbot"', 'name = "testbto"'), "Did you mean 'testbot'"),
+    ],
+)
+def test_user_errors_exit_2_without_traceback(manifest_file, capsys, edit, expected):
+    manifest_file.write_text(edit(manifest_file.read_text()))
+    for command in ("validate", "run"):
+        code, out, err = run_cli([command, str(manifest_file)], capsys)
+        assert code == 2
+        text = " ".join(err.split())
+        assert expected in text and "Traceback" not in err + out
+
+
+def test_missing_manifest_file(tmp_path, capsys):
+    code, _, err = run_cli(["run", str(tmp_path / "missing.toml")], capsys)
+    assert code == 2 and "does not exist" in err
+
+
+def test_validate_plugins_components_schema(manifest_file, capsys, tmp_path):
+    assert run_cli(["validate", str(manifest_file)], capsys)[0] == 0
+    code, out, _ = run_cli(["plugins", "--json"], capsys)
+    assert code == 0
+    plugins = {p["name"]: p for p in json.loads(out)}
+    assert plugins["builtins"]["status"] == "loaded" and "gaitstack_controllers" in plugins["builtins"]["hooks"]
+    code, out, _ = run_cli(["components", "controllers", "--json"], capsys)
+    listing = json.loads(out)["controllers"]
+    pd = next(c for c in listing if c["name"] == "pd-hold")
+    assert pd["provider"] == "gaitstack" and {p["name"] for p in pd["params"]} >= {"pose", "ramp_time"}
+    code, _, err = run_cli(["components", "controlers"], capsys)
+    assert code == 2 and "Did you mean 'controllers'" in " ".join(err.split())
+    assert run_cli(["schema", "--out", str(tmp_path / "s.json")], capsys)[0] == 0
+    assert json.loads((tmp_path / "s.json").read_text())["title"] == "gaitstack manifest"
+
+
+def test_plugin_adds_a_subcommand(register_plugin, capsys):
+    class CliPlugin:
+        @gaitstack.hookimpl
+        def gaitstack_cli(self, app: typer.Typer):
+            @app.command("hello-test")
+            def hello(name: str = "world") -> None:
+                typer.echo(f"hello {name}")
+
+    register_plugin(CliPlugin(), "cli-plugin")
+    code, out, _ = run_cli(["hello-test", "--name", "gait"], capsys)
+    assert code == 0 and out.strip() == "hello gait"
