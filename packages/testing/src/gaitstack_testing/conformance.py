@@ -1,0 +1,133 @@
+"""Conformance check: build and step every registered component.
+
+Each kind is exercised the way a manifest would use it, on a short run:
+
+* robots: :func:`gaitstack.robot_check.check_robot_folder` (compiles, limits, Pinocchio parity);
+* terrains: the robot on flat ground plus the terrain, held by ``pd-hold``;
+* controllers: the robot on flat ground under the ``stand`` task;
+* tasks: the robot under ``pd-hold``.
+
+Runs last ``duration`` simulated seconds (a task's ``duration`` parameter is overridden). A
+component whose parameters have required fields is checked only with ``params[(kind, name)]``
+given, and otherwise reported as skipped. Every run must end without an exception, with finite
+state and, for controllers, joint commands of the robot's shape (checked by the run loop).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from gaitstack.errors import GaitstackError
+from gaitstack.manifest import validate_manifest
+from gaitstack.registry import get_registry
+from gaitstack.robot_check import check_robot_folder
+from gaitstack.stack import Stack
+
+
+@dataclass(frozen=True)
+class ConformanceResult:
+    kind: str
+    name: str
+    provider: str
+    status: str  # "passed" | "failed" | "skipped"
+    detail: str = ""
+
+
+@dataclass
+class ConformanceReport:
+    results: list[ConformanceResult] = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        return all(r.status != "failed" for r in self.results)
+
+    def failed(self) -> list[ConformanceResult]:
+        return [r for r in self.results if r.status == "failed"]
+
+    def summary(self) -> str:
+        return "\n".join(f"{r.status:7s} {r.kind}/{r.name} ({r.provider}) {r.detail}" for r in self.results)
+
+
+def _needs_params(spec: Any) -> bool:
+    return any(f.is_required() for f in spec.params.model_fields.values())
+
+
+def _raw(robot: str, *, controller=("pd-hold", {}), task=("stand", {}), terrain=(("flat", {}),), duration=0.3) -> dict:
+    task_name, task_params = task
+    task_params = dict(task_params)
+    spec = get_registry().get("tasks", task_name)
+    if "duration" in spec.params.model_fields:
+        task_params["duration"] = duration
+    if "stand_time" in spec.params.model_fields:
+        task_params.setdefault("stand_time", duration / 2)
+    return {
+        "name": f"conformance-{robot}",
+        "robot": {"name": robot},
+        "world": {"terrain": [{"name": n, "params": p} for n, p in terrain]},
+        "controller": {"name": controller[0], "params": controller[1]},
+        "task": {"name": task_name, "params": task_params},
+    }
+
+
+def _run(raw: dict) -> str:
+    stack = Stack.from_manifest(validate_manifest(raw, source="conformance"))
+    result = stack.run(write=False)
+    rec = result.recording
+    if rec.n < 2:
+        return "the run recorded fewer than 2 ticks"
+    for key in ("base_pos", "q", "qd", "tau"):
+        if not np.all(np.isfinite(getattr(rec, key))):
+            return f"non-finite {key} in the recording"
+    return ""
+
+
+def check_component(
+    kind: str, name: str, *, robot: str = "a1", params: dict[str, Any] | None = None, duration: float = 0.3
+) -> ConformanceResult:
+    """Build and step one component; never raises for the component's own failures."""
+    registry = get_registry()
+    spec = registry.get(kind, name)
+    plural = {"robot": "robots", "terrain": "terrains", "controller": "controllers", "task": "tasks"}.get(kind, kind)
+    if plural != "robots" and params is None and _needs_params(spec):
+        return ConformanceResult(plural, name, spec.provider, "skipped", "required parameters and none given")
+    params = params or {}
+    try:
+        if plural == "robots":
+            problems = check_robot_folder(spec.folder)
+            detail = "; ".join(problems)
+        elif plural == "terrains":
+            detail = _run(_raw(robot, terrain=(("flat", {}), (name, params)), duration=duration))
+        elif plural == "controllers":
+            detail = _run(_raw(robot, controller=(name, params), duration=duration))
+        elif plural == "tasks":
+            detail = _run(_raw(robot, task=(name, params), duration=duration))
+        else:
+            return ConformanceResult(plural, name, spec.provider, "skipped", f"no check for kind '{plural}'")
+    except GaitstackError as exc:
+        detail = exc.message
+    except Exception as exc:  # the check reports every failure rather than stopping at the first
+        detail = f"{type(exc).__name__}: {exc}"
+    return ConformanceResult(plural, name, spec.provider, "failed" if detail else "passed", detail)
+
+
+def check_components(
+    *, robot: str = "a1", kinds: Iterable[str] = ("robots", "terrains", "controllers", "tasks"),
+    params: dict[tuple[str, str], dict[str, Any]] | None = None, only_providers: set[str] | None = None,
+    duration: float = 0.3,
+) -> ConformanceReport:
+    """Check every registered component of ``kinds`` (optionally only those of some providers)."""
+    params = params or {}
+    report = ConformanceReport()
+    registry = get_registry()
+    for kind in kinds:
+        for name, spec in sorted(registry.specs(kind).items()):
+            if only_providers is not None and spec.provider not in only_providers:
+                continue
+            report.results.append(
+                check_component(kind, name, robot=robot, params=params.get((kind, name)), duration=duration)
+            )
+    return report
