@@ -22,7 +22,13 @@ class CommandApplier:
         self._n = len(self._act)
         self._names = world.robot.joint_names
 
-    def apply(self, data: mujoco.MjData, command: JointCommand) -> None:
+        # copies of the gains written last: the model's gain/bias arrays are rewritten only when
+        # the commanded gains change (by value, so in-place edits by a controller are seen too)
+        self._kp = np.full(self._n, np.nan)
+        self._kd = np.full(self._n, np.nan)
+        self._gain = np.ones(self._n)
+
+    def _check(self, command: JointCommand) -> None:
         n = self._n
         for field in ("q", "qd", "kp", "kd", "tau_ff"):
             value = getattr(command, field)
@@ -31,11 +37,23 @@ class CommandApplier:
                     f"controller returned JointCommand.{field} of shape {np.shape(value)}, expected ({n},)",
                     where="controller", fix=f"Give one value per actuated joint: {', '.join(self._names)}",
                 )
-        kp = np.asarray(command.kp, dtype=float)
-        kd = np.asarray(command.kd, dtype=float)
-        gain = np.where(kp > 0, kp, 1.0)
-        model = self._model
-        model.actuator_gainprm[self._act, 0] = gain
-        model.actuator_biasprm[self._act, 1] = -kp
-        model.actuator_biasprm[self._act, 2] = -kd
-        data.ctrl[self._act] = (kp * command.q + kd * command.qd + command.tau_ff) / gain
+
+    def apply(self, data: mujoco.MjData, command: JointCommand) -> None:
+        kp, kd = command.kp, command.kd
+        if np.shape(kp) != self._kp.shape or np.shape(kd) != self._kd.shape or not (
+            np.array_equal(kp, self._kp) and np.array_equal(kd, self._kd)
+        ):
+            self._check(command)
+            kp = np.asarray(kp, dtype=float)
+            kd = np.asarray(kd, dtype=float)
+            self._gain = np.where(kp > 0, kp, 1.0)
+            model = self._model
+            model.actuator_gainprm[self._act, 0] = self._gain
+            model.actuator_biasprm[self._act, 1] = -kp
+            model.actuator_biasprm[self._act, 2] = -kd
+            self._kp, self._kd = kp.copy(), kd.copy()
+        if np.shape(command.q) != self._gain.shape or np.shape(command.qd) != self._gain.shape or (
+            np.shape(command.tau_ff) != self._gain.shape
+        ):
+            self._check(command)
+        data.ctrl[self._act] = (kp * command.q + kd * command.qd + command.tau_ff) / self._gain

@@ -17,18 +17,20 @@ class StateReader:
         self._idx = idx
         self._base_q = slice(idx.base_qpos, idx.base_qpos + 7)
         self._base_v = slice(idx.base_dof, idx.base_dof + 6)
-        self._foot_geoms = idx.foot_geoms
+        self._n_feet = len(idx.foot_geoms)
+        # geom id -> foot index (or -1): a table lookup is ~5x faster than np.isin per tick
+        self._foot_of_geom = np.full(world.model.ngeom + 1, -1, dtype=np.intp)
+        self._foot_of_geom[idx.foot_geoms] = np.arange(self._n_feet)
 
     def read(self, data: mujoco.MjData) -> RobotState:
         idx = self._idx
         base_q = data.qpos[self._base_q]
         base_v = data.qvel[self._base_v]
+        contact = np.zeros(self._n_feet, dtype=bool)  # (n_feet,)
         ncon = data.ncon
         if ncon:
-            touching = data.contact.geom[:ncon].ravel()
-            contact = np.isin(self._foot_geoms, touching)  # (n_feet,)
-        else:
-            contact = np.zeros(len(self._foot_geoms), dtype=bool)
+            feet = self._foot_of_geom[data.contact.geom[:ncon]]  # (ncon, 2)
+            contact[feet[feet >= 0]] = True
         return RobotState(
             t=float(data.time),
             base_pos=base_q[:3].copy(),
