@@ -89,3 +89,28 @@ def test_plugin_adds_a_subcommand(register_plugin, capsys):
     register_plugin(CliPlugin(), "cli-plugin")
     code, out, _ = run_cli(["hello-test", "--name", "gait"], capsys)
     assert code == 0 and out.strip() == "hello gait"
+
+
+def test_robot_file_that_does_not_compile_exits_2(register_plugin, testbot_folder, tmp_path, manifest_text, capsys):
+    broken = tmp_path / "brokenbot"
+    broken.mkdir()
+    for name in ("robot.toml", "README.md"):
+        (broken / name).write_text((testbot_folder / name).read_text())
+    (broken / "testbot.xml").write_text("<mujoco><worldbody><body name='base'><joint type='ball'/><geom size='x'/></body></worldbody></mujoco>")
+
+    class BrokenRobot:
+        @gaitstack.hookimpl
+        def gaitstack_robots(self):
+            yield gaitstack.RobotSpec("brokenbot", "does not compile", broken)
+
+    register_plugin(BrokenRobot(), "brokenbot-plugin")
+    path = tmp_path / "m.toml"
+    path.write_text(manifest_text().replace('name = "testbot"', 'name = "brokenbot"'))
+    code, out, err = run_cli(["run", str(path)], capsys)
+    assert code == 2 and "MJCF does not compile" in " ".join(err.split()) and "Traceback" not in err + out
+
+
+def test_error_messages_keep_units_in_brackets(manifest_file, capsys):
+    manifest_file.write_text(manifest_file.read_text().replace("duration = 0.5", "duration = -1.0"))
+    code, _, err = run_cli(["validate", str(manifest_file)], capsys)
+    assert code == 2 and "task.params.duration" in err and "greater than 0" in err

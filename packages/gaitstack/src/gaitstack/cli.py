@@ -14,6 +14,7 @@ from typing import Annotated, Any, Optional
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.table import Table
 
 from gaitstack.errors import GaitstackError
@@ -69,7 +70,7 @@ def _print_metrics(metrics: dict[str, Any]) -> None:
     table.add_column("value", justify="right")
     for key in ("success", "fell", "fall_reason", "duration_s", "distance_m", "realtime_factor"):
         value = metrics.get(key)
-        table.add_row(key, f"{value:.3f}" if isinstance(value, float) else str(value))
+        table.add_row(key, f"{value:.3f}" if isinstance(value, float) else escape(str(value)))
     for comp in ("vx", "vy", "yaw_rate"):
         table.add_row(f"mean|max abs error {comp}",
                       f"{metrics['mean_abs_error'][comp]:.3f} | {metrics['max_abs_error'][comp]:.3f}")
@@ -102,7 +103,7 @@ def plugins(as_json: Annotated[bool, typer.Option("--json", help="machine-readab
         table.add_column(col)
     for info in infos:
         status = {"loaded": "[green]loaded[/]", "failed": "[red]failed[/]"}.get(info.status, info.status)
-        table.add_row(info.name, info.distribution, info.version, status, info.error or ", ".join(info.hooks))
+        table.add_row(info.name, info.distribution, info.version, status, escape(info.error or ", ".join(info.hooks)))
     console.print(table)
 
 
@@ -134,14 +135,19 @@ def components(
         for col in ("name", "provider", "summary / parameters"):
             table.add_column(col)
         for item in items:
-            lines = [item["summary"]] + [
-                f"  [cyan]{p['name']}[/] ({p['type']}, {p['default']}): {p['description']}" for p in item["params"]
+            lines = [escape(item["summary"])] + [
+                f"  [cyan]{p['name']}[/] ({escape(p['type'])}, {escape(p['default'])}): {escape(p['description'])}"
+                for p in item["params"]
             ]
             table.add_row(item["name"], item["provider"], "\n".join(lines))
         console.print(table)
 
 
 def _type_name(annotation: Any) -> str:
+    import typing
+
+    if typing.get_origin(annotation) is not None:
+        return str(annotation).replace("typing.", "")
     return getattr(annotation, "__name__", None) or str(annotation).replace("typing.", "")
 
 
@@ -183,7 +189,7 @@ def main(argv: list[str] | None = None) -> int:
         _add_plugin_commands()
         app(args=argv, standalone_mode=False)
     except GaitstackError as exc:
-        err_console.print(f"[bold red]error:[/] {exc.message}", highlight=False, soft_wrap=True)
+        err_console.print(f"[bold red]error:[/] {escape(exc.message)}", highlight=False, soft_wrap=True)
         return EXIT_USER_ERROR
     except typer.Exit as exc:
         return exc.exit_code
