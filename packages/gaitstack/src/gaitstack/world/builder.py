@@ -102,7 +102,11 @@ def _configure_pd_actuators(spec: mujoco.MjSpec, robot: RobotDescription) -> Non
 
 
 def _add_scene(spec: mujoco.MjSpec, robot: RobotDescription) -> None:
-    spec.worldbody.add_light(name="gaitstack_sun", pos=[0, 0, 6], dir=[0.2, 0.2, -1], castshadow=False)
+    spec.worldbody.add_light(
+        name="gaitstack_sun", pos=[0, 0, 6], dir=[0.2, 0.2, -1], castshadow=False,
+        type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, diffuse=[0.8, 0.8, 0.8],
+    )
+    spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
     base = spec.body(robot.config.base_body)
     if base is None:
         raise RobotModelError(

@@ -25,9 +25,9 @@ class FlatGround(Terrain):
         texture = spec.add_texture(
             name=f"{prefix}grid", type=mujoco.mjtTexture.mjTEXTURE_2D,
             builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER, width=512, height=512,
-            rgb1=[0.2, 0.3, 0.4], rgb2=[0.3, 0.4, 0.5],
+            rgb1=[0.35, 0.45, 0.55], rgb2=[0.5, 0.6, 0.7],
         )
-        material = spec.add_material(name=f"{prefix}grid", texrepeat=[1, 1], reflectance=0.1)
+        material = spec.add_material(name=f"{prefix}grid", texrepeat=[2, 2], texuniform=True, reflectance=0.05)
         material.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = texture.name
         half = self.params.half_extent
         spec.worldbody.add_geom(
