@@ -6,6 +6,7 @@ their robot ("testbot", a 2-DoF-per-leg quadruped) instead of using gaitstack-ro
 
 from __future__ import annotations
 
+import contextlib
 import textwrap
 from pathlib import Path
 
@@ -91,16 +92,10 @@ def testbot_folder(tmp_path_factory) -> Path:
 @pytest.fixture
 def register_plugin():
     """``register_plugin(obj_or_module, name)``: registered for this test, always unregistered."""
-    manager = get_plugin_manager()
-    names: list[str] = []
-
-    def register(plugin, name: str, distribution: str = "test-plugin") -> str:
-        names.append(manager.register(plugin, name, distribution))
-        return name
-
-    yield register
-    for name in names:
-        manager.unregister(name)
+    with contextlib.ExitStack() as stack:
+        yield lambda plugin, name, distribution="test-plugin": stack.enter_context(
+            get_plugin_manager().registered(plugin, name, distribution)
+        )
 
 
 @pytest.fixture

@@ -13,10 +13,12 @@ listed as ``failed`` by ``gaitstack plugins``; everything else keeps working.
 
 from __future__ import annotations
 
+import contextlib
 import importlib.metadata as metadata
 import os
 import traceback
 from dataclasses import dataclass, field
+from collections.abc import Iterator
 from types import ModuleType
 from typing import Any
 
@@ -138,6 +140,15 @@ class PluginManager:
         self._infos.pop(name, None)
         self._providers.pop(name, None)
         self._generation += 1
+
+    @contextlib.contextmanager
+    def registered(self, plugin: ModuleType | object, name: str, distribution: str = "local") -> Iterator[str]:
+        """Register ``plugin`` for the duration of a ``with`` block (tests use it); always unregisters."""
+        self.register(plugin, name, distribution)
+        try:
+            yield name
+        finally:
+            self.unregister(name)
 
     def mark_failed(self, name: str, error: BaseException) -> None:
         """Record that a loaded plugin's hook raised; the registry skips its records."""

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+
 import pytest
 
 from gaitstack.plugin_manager import get_plugin_manager
@@ -11,16 +13,10 @@ from gaitstack.registry import get_registry
 @pytest.fixture
 def gaitstack_register_plugin():
     """Register plugins for one test: ``gaitstack_register_plugin(obj, name, distribution="test")``."""
-    manager = get_plugin_manager()
-    names: list[str] = []
-
-    def register(plugin, name: str, distribution: str = "test") -> str:
-        names.append(manager.register(plugin, name, distribution))
-        return name
-
-    yield register
-    for name in reversed(names):
-        manager.unregister(name)
+    with contextlib.ExitStack() as stack:
+        yield lambda plugin, name, distribution="test": stack.enter_context(
+            get_plugin_manager().registered(plugin, name, distribution)
+        )
 
 
 @pytest.fixture
