@@ -17,12 +17,13 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 from gaitstack.errors import GaitstackError, ManifestError, RegistryError, RobotModelError  # noqa: E402
 from gaitstack.hookspecs import hookimpl  # noqa: E402
-from gaitstack.specs import ControllerSpec, NoParams, Params, RobotSpec, TaskSpec, TerrainSpec  # noqa: E402
+from gaitstack.specs import ControllerSpec, GaitSpec, NoParams, Params, RobotSpec, TaskSpec, TerrainSpec  # noqa: E402
 
 __version__ = "0.1.0"
 
 __all__ = [
     "ControllerSpec",
+    "GaitSpec",
     "GaitstackError",
     "ManifestError",
     "NoParams",

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import pluggy
 
-from gaitstack.specs import ControllerSpec, RobotSpec, TaskSpec, TerrainSpec
+from gaitstack.specs import ControllerSpec, GaitSpec, RobotSpec, TaskSpec, TerrainSpec
 
 if TYPE_CHECKING:
     import typer
@@ -79,6 +79,21 @@ def gaitstack_tasks() -> Iterable[TaskSpec]:
         @gaitstack.hookimpl
         def gaitstack_tasks():
             yield gaitstack.TaskSpec("jump", "Jump once", factory=lambda p: Jump(p), params=JumpParams)
+    """
+
+
+@hookspec
+def gaitstack_gaits() -> Iterable[GaitSpec]:
+    """Register gaits (contact schedules) that gait-driven controllers such as ``convex-mpc`` load by name.
+
+    Example plugin::
+
+        import gaitstack
+        from gaitstack_mpc.gait_table import GaitTable
+
+        @gaitstack.hookimpl
+        def gaitstack_gaits():
+            yield gaitstack.GaitSpec("amble", "4-beat amble", factory=lambda p: GaitTable.from_file(AMBLE))
     """
 
 

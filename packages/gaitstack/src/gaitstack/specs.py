@@ -74,6 +74,14 @@ class TaskSpec(ComponentSpec):
 
 
 @dataclass(frozen=True)
+class GaitSpec(ComponentSpec):
+    """A gait: ``factory(params)`` returns a gait table (for example
+    :class:`gaitstack_mpc.gait_table.GaitTable`) that gait-driven controllers look up by name."""
+
+    kind: ClassVar[str] = "gait"
+
+
+@dataclass(frozen=True)
 class RobotSpec:
     """A robot folder: ``<folder>/<name>.xml`` (MJCF), ``robot.toml`` and ``README.md``."""
 
@@ -96,5 +104,6 @@ SPEC_TYPES: dict[str, type] = {
     "terrains": TerrainSpec,
     "controllers": ControllerSpec,
     "tasks": TaskSpec,
+    "gaits": GaitSpec,
 }
 """Registration hook suffix (``gaitstack_<kind>``) -> record type it yields."""

@@ -1,0 +1,1 @@
+"""gaitstack-mpc: convex MPC for quadrupeds with an open-loop gait generator."""

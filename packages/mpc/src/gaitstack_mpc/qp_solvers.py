@@ -1,0 +1,207 @@
+"""The MPC problem as an OSQP QP, in the sparse and the condensed formulation.
+
+Both build the QP once with a fixed sparsity pattern and then, every tick, only update values
+(``Ax`` / ``Px`` in the order of the matrices' CSC data), vectors and bounds, warm-starting from the
+previous solution.
+
+Sparse: variables ``z = [x_1 .. x_H, u_0 .. u_{H-1}]`` (13 H + 3 n H); the dynamics are equality rows
+``x_1 - B_0 u_0 = A_0 x0`` and ``x_{k+1} - A_k x_k - B_k u_k = 0``; P is constant (block-diagonal Q, R),
+only ``q``, the A values of A_k / B_k and the bounds change.
+
+Condensed: variables ``U`` only; ``X = S_x x0 + S_u U``; ``P = 2 (S_u^T Qbar S_u + R I)`` is dense and
+changes every tick, the constraint matrix (friction pyramid, normal-force bounds) is constant.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import osqp
+import scipy.sparse as sp
+
+from gaitstack_mpc.mpc_problem import MPCInstance, MPCWeights
+from gaitstack_mpc.srb_dynamics import N_STATE
+
+OSQP_SETTINGS = dict(
+    verbose=False, warm_starting=True, polishing=False, eps_abs=1e-5, eps_rel=1e-5, max_iter=4000,
+    adaptive_rho=True,
+)
+OK_STATUS = {"solved", "solved inaccurate"}
+
+
+@dataclass
+class SolveResult:
+    u: np.ndarray  # (H, 3 n_feet) [N]
+    status: str
+    ok: bool
+    iterations: int
+    solve_time_s: float  # OSQP's own
+    total_time_s: float  # including the Python update
+
+
+def _force_rows(n_feet: int, horizon: int, mu: float, col0: int) -> tuple[list, list, list]:
+    """Triplets of the normal-force row and the 4 friction-pyramid rows of each foot at each step,
+    ``+-f_x - mu f_z <= 0``, ``+-f_y - mu f_z <= 0``; forces start at column ``col0``, (k, foot, xyz)."""
+    rows: list[int] = []
+    cols: list[int] = []
+    vals: list[float] = []
+    pyramid = ((0, 1.0), (0, -1.0), (1, 1.0), (1, -1.0))
+    for block in range(horizon * n_feet):
+        row, c = 5 * block, col0 + 3 * block
+        rows.append(row)
+        cols.append(c + 2)
+        vals.append(1.0)
+        for j, (axis, sign) in enumerate(pyramid):
+            rows += [row + 1 + j, row + 1 + j]
+            cols += [c + axis, c + 2]
+            vals += [sign, -mu]
+    return rows, cols, vals
+
+
+def _force_bounds(contact: np.ndarray, w: MPCWeights) -> tuple[np.ndarray, np.ndarray]:
+    c = contact.astype(float).ravel()  # (H n,)
+    lo = np.zeros((len(c), 5))
+    hi = np.zeros((len(c), 5))
+    lo[:, 0], hi[:, 0] = c * w.f_min, c * w.f_max
+    lo[:, 1:] = -np.inf
+    return lo.ravel(), hi.ravel()
+
+
+class SparseMPCSolver:
+    name = "sparse"
+
+    def __init__(self, horizon: int, n_feet: int, weights: MPCWeights) -> None:
+        self.horizon, self.n_feet, self.w = horizon, n_feet, weights
+        H, n = horizon, n_feet
+        self.nx, self.nu = N_STATE * H, 3 * n * H
+        nz = self.nx + self.nu
+        qdiag = np.tile(weights.q, H)
+        self._P = sp.diags(np.concatenate([2 * qdiag, 2 * weights.r * np.ones(self.nu)])).tocsc()
+        self._qdiag = qdiag
+        # dynamics rows: pattern positions of A_d (diag, R block, p-v, vz-g) and of B_d
+        a_mask = np.eye(N_STATE, dtype=bool)
+        a_mask[0:3, 6:9] = True
+        a_mask[3:6, 9:12] |= np.eye(3, dtype=bool)
+        a_mask[11, 12] = True
+        b_mask = np.zeros((N_STATE, 3 * n), dtype=bool)
+        b_mask[6:9, :] = True
+        for i in range(n):
+            b_mask[9:12, 3 * i : 3 * i + 3] |= np.eye(3, dtype=bool)
+        self._a_mask, self._b_mask = a_mask, b_mask
+        ar, ac = np.nonzero(a_mask)
+        br, bc = np.nonzero(b_mask)
+        rows, cols, slots_a, slots_b = [], [], [], []
+        for k in range(H):
+            r0 = N_STATE * k
+            rows += list(r0 + np.arange(N_STATE))  # +I on x_{k+1}
+            cols += list(N_STATE * k + np.arange(N_STATE))
+            if k > 0:
+                slots_a.append(len(rows))
+                rows += list(r0 + ar)
+                cols += list(N_STATE * (k - 1) + ac)
+            slots_b.append(len(rows))
+            rows += list(r0 + br)
+            cols += list(self.nx + 3 * n * k + bc)
+        n_dyn_entries = len(rows)
+        fr, fc, fv = _force_rows(n, H, weights.mu, self.nx)
+        rows += [N_STATE * H + r for r in fr]
+        cols += fc
+        self._n_rows = N_STATE * H + 5 * n * H
+        values = np.zeros(len(rows))
+        values[:n_dyn_entries] = 1.0
+        values[n_dyn_entries:] = fv
+        self._values = values
+        self._slots_a, self._slots_b = slots_a, slots_b
+        self._na, self._nb = len(ar), len(br)
+        # CSC data order: build with slot ids as data, read back the permutation
+        ids = sp.coo_matrix((np.arange(1, len(rows) + 1, dtype=float), (rows, cols)), shape=(self._n_rows, nz)).tocsc()
+        self._perm = ids.data.astype(int) - 1
+        self._A = sp.csc_matrix((values[self._perm], ids.indices, ids.indptr), shape=ids.shape)
+        self._prob: osqp.OSQP | None = None
+
+    def _update_values(self, inst: MPCInstance) -> np.ndarray:
+        vals = self._values
+        for k in range(self.horizon):
+            if k > 0:
+                s = self._slots_a[k - 1]
+                vals[s : s + self._na] = -inst.a(k)[self._a_mask]
+            s = self._slots_b[k]
+            vals[s : s + self._nb] = -inst.b(k)[self._b_mask]
+        return vals[self._perm]
+
+    def solve(self, inst: MPCInstance) -> SolveResult:
+        start = time.perf_counter()
+        ax = self._update_values(inst)
+        q = np.concatenate([-2 * self._qdiag * inst.x_ref.ravel(), np.zeros(self.nu)])
+        lo_f, hi_f = _force_bounds(inst.contact, self.w)
+        dyn = np.zeros(self.nx)
+        dyn[:N_STATE] = inst.a(0) @ inst.x0
+        lo, hi = np.concatenate([dyn, lo_f]), np.concatenate([dyn, hi_f])
+        if self._prob is None:
+            self._A.data[:] = ax
+            self._prob = osqp.OSQP()
+            self._prob.setup(self._P, q, self._A, lo, hi, **OSQP_SETTINGS)
+        else:
+            self._prob.update(q=q, l=lo, u=hi, Ax=ax)
+        res = self._prob.solve()
+        total = time.perf_counter() - start
+        status = str(res.info.status)
+        ok = status in OK_STATUS and res.x is not None and np.all(np.isfinite(res.x))
+        u = res.x[self.nx :].reshape(self.horizon, 3 * self.n_feet) if ok else np.zeros((self.horizon, 3 * self.n_feet))
+        return SolveResult(u, status, ok, int(res.info.iter), float(res.info.solve_time), total)
+
+
+class CondensedMPCSolver:
+    name = "condensed"
+
+    def __init__(self, horizon: int, n_feet: int, weights: MPCWeights) -> None:
+        self.horizon, self.n_feet, self.w = horizon, n_feet, weights
+        self.nu = 3 * n_feet * horizon
+        fr, fc, fv = _force_rows(n_feet, horizon, weights.mu, 0)
+        self._A = sp.csc_matrix((fv, (fr, fc)), shape=(5 * n_feet * horizon, self.nu))
+        iu = np.triu_indices(self.nu)
+        order = np.lexsort((iu[0], iu[1]))  # CSC order of the upper triangle: by column, then row
+        self._tri_rows, self._tri_cols = iu[0][order], iu[1][order]
+        self._P = sp.csc_matrix((np.ones(len(order)), (self._tri_rows, self._tri_cols)), shape=(self.nu, self.nu))
+        self._qbar = np.tile(weights.q, horizon)
+        self._prob: osqp.OSQP | None = None
+
+    def _condense(self, inst: MPCInstance) -> tuple[np.ndarray, np.ndarray]:
+        H, m = self.horizon, 3 * self.n_feet
+        sx = np.zeros((H * N_STATE, N_STATE))
+        su = np.zeros((H * N_STATE, H * m))
+        x_part = np.eye(N_STATE)
+        u_part = np.zeros((N_STATE, H * m))
+        for k in range(H):
+            a = inst.a(k)
+            x_part = a @ x_part
+            u_part = a @ u_part
+            u_part[:, k * m : (k + 1) * m] += inst.b(k)
+            sx[k * N_STATE : (k + 1) * N_STATE] = x_part
+            su[k * N_STATE : (k + 1) * N_STATE] = u_part
+        hess = 2 * (su.T @ (self._qbar[:, None] * su) + self.w.r * np.eye(H * m))
+        grad = 2 * su.T @ (self._qbar * (sx @ inst.x0 - inst.x_ref.ravel()))
+        return hess, grad
+
+    def solve(self, inst: MPCInstance) -> SolveResult:
+        start = time.perf_counter()
+        hess, grad = self._condense(inst)
+        px = hess[self._tri_rows, self._tri_cols]
+        lo, hi = _force_bounds(inst.contact, self.w)
+        if self._prob is None:
+            self._P.data[:] = px
+            self._prob = osqp.OSQP()
+            self._prob.setup(self._P, grad, self._A, lo, hi, **OSQP_SETTINGS)
+        else:
+            self._prob.update(Px=px, q=grad, l=lo, u=hi)
+        res = self._prob.solve()
+        total = time.perf_counter() - start
+        status = str(res.info.status)
+        ok = status in OK_STATUS and res.x is not None and np.all(np.isfinite(res.x))
+        u = res.x.reshape(self.horizon, 3 * self.n_feet) if ok else np.zeros((self.horizon, 3 * self.n_feet))
+        return SolveResult(u, status, ok, int(res.info.iter), float(res.info.solve_time), total)
+
+
+SOLVERS = {"sparse": SparseMPCSolver, "condensed": CondensedMPCSolver}
