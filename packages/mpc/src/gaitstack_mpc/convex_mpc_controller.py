@@ -146,12 +146,12 @@ class ConvexMPC(Controller):
         self.ref_yaw = yaw + float(np.clip(self.ref_yaw - yaw, -self.p.max_yaw_error, self.p.max_yaw_error))
 
     def _unwrapped_yaw(self, state: RobotState) -> float:
-        yaw = float(state.rpy[2])
+        yaw = float(self._rpy[2])
         return self.ref_yaw + float(np.angle(np.exp(1j * (yaw - self.ref_yaw))))
 
     def _instance(self, state: RobotState, cmd: VelocityCommand) -> MPCInstance:
         H, dt = self.p.horizon, self.p.mpc_dt
-        rpy = state.rpy.copy()
+        rpy = self._rpy.copy()
         rpy[2] = self._unwrapped_yaw(state)
         x0 = np.concatenate([rpy, state.base_pos, state.rotation @ state.base_ang_vel, state.base_lin_vel, [GRAVITY]])
         x_ref = np.zeros((H, N_STATE))
@@ -202,6 +202,7 @@ class ConvexMPC(Controller):
     def compute(self, state: RobotState, command: VelocityCommand) -> JointCommand:
         while self._schedule and state.t - self._t0 >= self._schedule[0][0]:
             self.gait.request_gait(self._schedule.pop(0)[1])
+        self._rpy = state.rpy  # once per tick: quaternion -> roll, pitch, yaw
         legs = self.gait.update(state.t, state.foot_contact)
         swing = (legs == LegState.SWING) | (legs == LegState.LOSE_CONTACT) & (self.gait.desired_state == LegState.SWING)
         started = swing & ~((self.prev_state == LegState.SWING))
@@ -213,7 +214,7 @@ class ConvexMPC(Controller):
         self.tick += 1
         self.dyn.update(state, swing)
         tau = np.zeros(len(state.q))
-        yaw = float(state.rpy[2])
+        yaw = float(self._rpy[2])
         v_des = yaw_rotation(yaw) @ np.array([command.vx, command.vy, 0.0])
         kp, kd = np.asarray(self.p.swing_kp), np.asarray(self.p.swing_kd)
         for i in range(self.dyn.n_feet):

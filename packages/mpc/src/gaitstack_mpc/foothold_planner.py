@@ -26,7 +26,8 @@ def plan_foothold(
     yaw_td = yaw + yaw_rate_des * time_to_touchdown
     hip = base_pos + v * time_to_touchdown + yaw_rotation(yaw_td) @ hip_body
     correction = v_des * stance_time / 2 + np.sqrt(height / G) * (v - v_des)
-    correction = correction + height / (2 * G) * np.cross(v, np.array([0.0, 0.0, yaw_rate_des]))
+    # v x [0, 0, w_d] = [v_y w_d, -v_x w_d, 0]
+    correction = correction + height / (2 * G) * np.array([v[1] * yaw_rate_des, -v[0] * yaw_rate_des, 0.0])
     correction[:2] = np.clip(correction[:2], -max_offset, max_offset)
     target = hip + correction
     target[2] = ground_z

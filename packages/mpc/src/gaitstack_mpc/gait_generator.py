@@ -50,23 +50,25 @@ class GaitGenerator:
         duty = np.asarray(table.duty_factor)
         self._ratio = np.where(starts_stance, duty, 1 - duty)
         self._threshold = table.contact_detection_phase_threshold
+        self._initial = self._initial.astype(int)
+        self._other = np.where(starts_stance, int(LegState.SWING), int(LegState.STANCE))
+        self._always_stance = duty >= 1.0
         self.desired_state, self.phase = self._desired(t0)
         self._last_full_phase = self._full_phase(t0)
 
-    def _full_phase(self, t: float) -> np.ndarray:
-        return np.mod(t - self._t0 + self._offset, self._cycle) / self._cycle  # (n,)
+    def _full_phase(self, t: float | np.ndarray) -> np.ndarray:
+        """Full-cycle phase (n,) at time t, or (k, n) for times t (k, 1)."""
+        return np.mod(t - self._t0 + self._offset, self._cycle) / self._cycle
 
-    def _desired(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+    def _desired(self, t: float | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         phi = self._full_phase(t)
         first = phi < self._ratio
-        other = np.where(self._initial == LegState.STANCE, LegState.SWING, LegState.STANCE)
-        state = np.where(first, self._initial, other)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            phase = np.where(first, phi / self._ratio, (phi - self._ratio) / (1 - self._ratio))
-        always_stance = np.asarray(self.table.duty_factor) >= 1.0
-        state = np.where(always_stance, LegState.STANCE, state)
-        phase = np.where(always_stance, phi, phase)
-        return state.astype(int), np.nan_to_num(phase)
+        state = np.where(first, self._initial, self._other)
+        ratio = self._ratio
+        phase = np.where(first, phi / np.maximum(ratio, 1e-12), (phi - ratio) / np.maximum(1 - ratio, 1e-12))
+        state = np.where(self._always_stance, int(LegState.STANCE), state)
+        phase = np.where(self._always_stance, phi, phase)
+        return state, phase
 
     def request_gait(self, table: GaitTable) -> None:
         """Switch to ``table`` at the end of the current cycle."""
@@ -93,10 +95,8 @@ class GaitGenerator:
 
     def contact_schedule(self, t: float, dt: float, horizon: int) -> np.ndarray:
         """Planned stance (horizon, n) bool at ``t + k dt``, k = 0..horizon-1 (the table only)."""
-        out = np.zeros((horizon, self.table.n_legs), dtype=bool)
-        for k in range(horizon):
-            out[k] = self._desired(t + k * dt)[0] == LegState.STANCE
-        return out
+        times = t + dt * np.arange(horizon)[:, None]  # (horizon, 1)
+        return self._desired(times)[0] == LegState.STANCE
 
     @property
     def swing_duration(self) -> np.ndarray:

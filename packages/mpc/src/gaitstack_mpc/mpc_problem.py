@@ -14,7 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gaitstack_mpc.srb_dynamics import discrete_a, discrete_b
+from functools import cached_property
+
+from gaitstack_mpc.srb_dynamics import discrete_blocks
 
 
 @dataclass(frozen=True)
@@ -27,7 +29,7 @@ class MPCWeights:
 
 
 @dataclass(frozen=True)
-class MPCInstance:
+class MPCInstance:  # noqa: PLR0902
     x0: np.ndarray
     x_ref: np.ndarray
     r: np.ndarray
@@ -45,11 +47,16 @@ class MPCInstance:
     def n_feet(self) -> int:
         return self.r.shape[1]
 
+    @cached_property
+    def blocks(self) -> tuple[np.ndarray, np.ndarray]:
+        """(A_d (H, 13, 13), B_d (H, 13, 3 n)) of every step, computed once."""
+        return discrete_blocks(self.yaw, self.r, self.mass, np.linalg.inv(self.inertia), self.dt)
+
     def a(self, k: int) -> np.ndarray:
-        return discrete_a(self.yaw[k], self.dt)
+        return self.blocks[0][k]
 
     def b(self, k: int) -> np.ndarray:
-        return discrete_b(self.yaw[k], self.r[k], self.mass, self.inertia, self.dt)
+        return self.blocks[1][k]
 
     def rollout(self, u: np.ndarray) -> np.ndarray:
         """States x_1..x_H (H, 13) under forces u (H, 3 n_feet)."""

@@ -25,7 +25,7 @@ from gaitstack_mpc.mpc_problem import MPCInstance, MPCWeights
 from gaitstack_mpc.srb_dynamics import N_STATE
 
 OSQP_SETTINGS = dict(
-    verbose=False, warm_starting=True, polishing=False, eps_abs=1e-5, eps_rel=1e-5, max_iter=4000,
+    verbose=False, warm_starting=True, polishing=False, eps_abs=1e-4, eps_rel=1e-4, max_iter=4000,
     adaptive_rho=True,
 )
 OK_STATUS = {"solved", "solved inaccurate"}
@@ -92,29 +92,28 @@ class SparseMPCSolver:
         self._a_mask, self._b_mask = a_mask, b_mask
         ar, ac = np.nonzero(a_mask)
         br, bc = np.nonzero(b_mask)
-        rows, cols, slots_a, slots_b = [], [], [], []
-        for k in range(H):
-            r0 = N_STATE * k
-            rows += list(r0 + np.arange(N_STATE))  # +I on x_{k+1}
+        rows: list = []
+        cols: list = []
+        for k in range(H):  # +I on x_{k+1}
+            rows += list(N_STATE * k + np.arange(N_STATE))
             cols += list(N_STATE * k + np.arange(N_STATE))
-            if k > 0:
-                slots_a.append(len(rows))
-                rows += list(r0 + ar)
-                cols += list(N_STATE * (k - 1) + ac)
-            slots_b.append(len(rows))
-            rows += list(r0 + br)
+        self._a_start = len(rows)  # then -A_k on x_k (k = 1 .. H-1), step-major, mask order
+        for k in range(1, H):
+            rows += list(N_STATE * k + ar)
+            cols += list(N_STATE * (k - 1) + ac)
+        self._b_start = len(rows)  # then -B_k on u_k (k = 0 .. H-1)
+        for k in range(H):
+            rows += list(N_STATE * k + br)
             cols += list(self.nx + 3 * n * k + bc)
-        n_dyn_entries = len(rows)
+        self._b_end = len(rows)
         fr, fc, fv = _force_rows(n, H, weights.mu, self.nx)
         rows += [N_STATE * H + r for r in fr]
         cols += fc
         self._n_rows = N_STATE * H + 5 * n * H
         values = np.zeros(len(rows))
-        values[:n_dyn_entries] = 1.0
-        values[n_dyn_entries:] = fv
+        values[: self._b_end] = 1.0
+        values[self._b_end :] = fv
         self._values = values
-        self._slots_a, self._slots_b = slots_a, slots_b
-        self._na, self._nb = len(ar), len(br)
         # CSC data order: build with slot ids as data, read back the permutation
         ids = sp.coo_matrix((np.arange(1, len(rows) + 1, dtype=float), (rows, cols)), shape=(self._n_rows, nz)).tocsc()
         self._perm = ids.data.astype(int) - 1
@@ -122,13 +121,10 @@ class SparseMPCSolver:
         self._prob: osqp.OSQP | None = None
 
     def _update_values(self, inst: MPCInstance) -> np.ndarray:
+        a, b = inst.blocks
         vals = self._values
-        for k in range(self.horizon):
-            if k > 0:
-                s = self._slots_a[k - 1]
-                vals[s : s + self._na] = -inst.a(k)[self._a_mask]
-            s = self._slots_b[k]
-            vals[s : s + self._nb] = -inst.b(k)[self._b_mask]
+        vals[self._a_start : self._b_start] = -a[1:, self._a_mask].ravel()
+        vals[self._b_start : self._b_end] = -b[:, self._b_mask].ravel()
         return vals[self._perm]
 
     def solve(self, inst: MPCInstance) -> SolveResult:
@@ -174,11 +170,12 @@ class CondensedMPCSolver:
         su = np.zeros((H * N_STATE, H * m))
         x_part = np.eye(N_STATE)
         u_part = np.zeros((N_STATE, H * m))
+        a_all, b_all = inst.blocks
         for k in range(H):
-            a = inst.a(k)
+            a = a_all[k]
             x_part = a @ x_part
-            u_part = a @ u_part
-            u_part[:, k * m : (k + 1) * m] += inst.b(k)
+            u_part[:, : k * m] = a @ u_part[:, : k * m]
+            u_part[:, k * m : (k + 1) * m] = b_all[k]
             sx[k * N_STATE : (k + 1) * N_STATE] = x_part
             su[k * N_STATE : (k + 1) * N_STATE] = u_part
         hess = 2 * (su.T @ (self._qbar[:, None] * su) + self.w.r * np.eye(H * m))

@@ -54,3 +54,35 @@ def discrete_b(yaw: float, r: np.ndarray, mass: float, inertia_body: np.ndarray,
         b[6:9, 3 * i : 3 * i + 3] = inv_iw @ skew(r[i]) * dt
         b[9:12, 3 * i : 3 * i + 3] = np.eye(3) / mass * dt
     return b
+
+
+def yaw_rotations(yaw: np.ndarray) -> np.ndarray:
+    """R_z for every yaw (H,) -> (H, 3, 3)."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    out = np.zeros((len(yaw), 3, 3))
+    out[:, 0, 0], out[:, 0, 1], out[:, 1, 0], out[:, 1, 1], out[:, 2, 2] = c, -s, s, c, 1.0
+    return out
+
+
+def discrete_blocks(
+    yaw: np.ndarray, r: np.ndarray, mass: float, inertia_body_inv: np.ndarray, dt: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """A_d (H, 13, 13) and B_d (H, 13, 3 n) for planned yaws (H,) and foot offsets r (H, n, 3);
+    the vectorised form of :func:`discrete_a` / :func:`discrete_b`."""
+    horizon, n = r.shape[0], r.shape[1]
+    rz = yaw_rotations(yaw)  # (H, 3, 3)
+    a = np.tile(np.eye(N_STATE), (horizon, 1, 1))
+    a[:, 0:3, 6:9] += np.transpose(rz, (0, 2, 1)) * dt
+    a[:, 3:6, 9:12] += np.eye(3) * dt
+    a[:, 11, 12] += dt
+    inv_iw = rz @ inertia_body_inv @ np.transpose(rz, (0, 2, 1))  # (H, 3, 3)
+    sk = np.zeros((horizon, n, 3, 3))
+    sk[..., 0, 1], sk[..., 0, 2] = -r[..., 2], r[..., 1]
+    sk[..., 1, 0], sk[..., 1, 2] = r[..., 2], -r[..., 0]
+    sk[..., 2, 0], sk[..., 2, 1] = -r[..., 1], r[..., 0]
+    ang = np.einsum("kab,knbc->kanc", inv_iw, sk) * dt  # (H, 3, n, 3)
+    b = np.zeros((horizon, N_STATE, 3 * n))
+    b[:, 6:9, :] = ang.reshape(horizon, 3, 3 * n)
+    for i in range(n):
+        b[:, 9:12, 3 * i : 3 * i + 3] = np.eye(3) / mass * dt
+    return a, b
