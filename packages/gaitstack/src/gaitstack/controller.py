@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import mujoco
@@ -55,4 +56,8 @@ class Controller(ABC):
 
     def metrics(self) -> dict[str, Any]:
         """Controller figures for metrics.json (solve counts, fallbacks, ...)."""
+        return {}
+
+    def write_plots(self, recording: Any, run_dir: Path) -> dict[str, Path]:
+        """Controller-specific plots into the run folder; returns {name: path}."""
         return {}

@@ -145,6 +145,8 @@ class Stack:
                 path = run_dir / f"{key}.png"
                 fn(rec, path, **extra)
                 files[key] = path
+        if self.manifest.run.plots and rec.n > 1:
+            files.update(self.controller.write_plots(rec, run_dir))
         if video is not None:
             path = video.close()
             if path is not None:

@@ -35,6 +35,10 @@ class Task(ABC):
         """True ends the run early (goal reached)."""
         return False
 
+    def disturbance(self, state: RobotState) -> np.ndarray | None:
+        """A world-frame wrench (6,) [N, N m] on the robot's base for this tick (pushes), or None."""
+        return None
+
     def error_mask(self, recording: Recording) -> np.ndarray:
         """Ticks (T,) bool that count in the velocity-tracking error metrics; default all."""
         return np.ones(recording.n, dtype=bool)

@@ -68,7 +68,9 @@ class ConvexMPCParams(Params):
     swing_kp: tuple[float, float, float] = Field((500.0, 500.0, 500.0), description="swing Cartesian stiffness [N/m]")
     swing_kd: tuple[float, float, float] = Field((12.0, 12.0, 12.0), description="swing Cartesian damping [N s/m]")
     feedforward: bool = Field(True, description="swing feedforward J^T Lambda (a_ref - Jdot qdot) + C qdot + G")
-    max_position_error: float = Field(0.1, gt=0, description="clamp of the integrated xy reference [m]")
+    stance_gravity_compensation: bool = Field(
+        True, description="add the stance leg's own C qdot + G to -J^T f (the MPC forces carry the whole mass)")
+    max_position_error: float = Field(0.02, gt=0, description="clamp of the integrated xy reference [m]")
     max_yaw_error: float = Field(0.3, gt=0, description="clamp of the integrated yaw reference [rad]")
 
     @field_validator("q_weights")
@@ -122,6 +124,7 @@ class ConvexMPC(Controller):
         self.ref_yaw = float(state.rpy[2])
         self.forces = np.tile([0.0, 0.0, self.dyn.mass * -GRAVITY / n], (n, 1))  # (n, 3) [N]
         self.liftoff = state.foot_pos.copy()
+        self.footholds = state.foot_pos.copy()  # planned touchdown points (n, 3) [m]
         self.prev_state = self.gait.leg_state.copy()
         self.tick = 0
         self.solve_times: list[float] = []
@@ -132,6 +135,9 @@ class ConvexMPC(Controller):
         self._zeros = np.zeros(robot.n_joints)
         self._schedule = list(self.schedule)
         self._t0 = state.t
+        self._agree = np.zeros(n)  # ticks where the planned stance equals the sensed contact, per leg
+        self._ticks = 0
+        self._foot_names = robot.foot_names
 
     # -- reference ------------------------------------------------------------------------------
     def _advance_reference(self, state: RobotState, cmd: VelocityCommand) -> None:
@@ -166,6 +172,8 @@ class ConvexMPC(Controller):
         contact[0] &= self.gait.desired_state == LegState.STANCE
         contact[0] |= self.gait.leg_state == LegState.EARLY_CONTACT
         feet = np.repeat(state.foot_pos[None], H, axis=0)  # (H, n, 3)
+        swinging = self.gait.leg_state == LegState.SWING
+        feet[1:, swinging] = self.footholds[swinging]  # a swinging leg bears load where it will land
         com = np.concatenate([x_ref[:, 3:5], np.full((H, 1), self.height)], axis=1)  # (H, 3)
         com[0] = state.base_pos
         r = feet - com[:, None, :]
@@ -204,6 +212,8 @@ class ConvexMPC(Controller):
             self.gait.request_gait(self._schedule.pop(0)[1])
         self._rpy = state.rpy  # once per tick: quaternion -> roll, pitch, yaw
         legs = self.gait.update(state.t, state.foot_contact)
+        self._agree += (self.gait.desired_state == LegState.STANCE) == state.foot_contact
+        self._ticks += 1
         swing = (legs == LegState.SWING) | (legs == LegState.LOSE_CONTACT) & (self.gait.desired_state == LegState.SWING)
         started = swing & ~((self.prev_state == LegState.SWING))
         self.liftoff[started] = state.foot_pos[started]
@@ -222,6 +232,8 @@ class ConvexMPC(Controller):
             jac = self.dyn.leg_jacobian(i)
             if not swing[i]:
                 tau[joints] = -jac.T @ self.forces[i]
+                if self.p.stance_gravity_compensation:
+                    tau[joints] += self.dyn.bias[self.dyn.leg_v[i]]
                 continue
             t_swing = float(self.gait.swing_duration[i])
             s = float(self.gait.phase[i])
@@ -229,6 +241,7 @@ class ConvexMPC(Controller):
                 self.hip_body[i], state.base_pos, yaw, state.base_lin_vel, v_des, command.yaw_rate,
                 float(self.gait.stance_duration[i]), (1 - s) * t_swing, self.height, self.liftoff[i, 2],
             )
+            self.footholds[i] = target
             p_ref, v_ref, a_ref = swing_point(self.liftoff[i], target, self.p.step_height, s, t_swing)
             force = kp * (p_ref - state.foot_pos[i]) + kd * (v_ref - self.dyn.foot_vel[i])
             tau_leg = jac.T @ force
@@ -260,4 +273,11 @@ class ConvexMPC(Controller):
                 "max": float(times.max()) if len(times) else None,
             },
             "osqp_iterations_median": float(np.median(self.iterations)) if self.iterations else None,
+            "contact_agreement": float(self._agree.mean() / max(self._ticks, 1)),
+            "contact_agreement_per_leg": dict(zip(self._foot_names, (self._agree / max(self._ticks, 1)).tolist())),
         }
+
+    def write_plots(self, recording: Any, run_dir: Any) -> dict[str, Any]:
+        from gaitstack_mpc.mpc_plots import plot_mpc_run
+
+        return {"mpc": plot_mpc_run(recording, run_dir / "mpc.png", self._foot_names)}

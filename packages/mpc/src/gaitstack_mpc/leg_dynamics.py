@@ -5,7 +5,9 @@ For every foot i (a site in the MJCF, an operational frame in Pinocchio), in wor
 * ``jacobian[i]`` (3, nv): linear foot Jacobian; its leg block J_i (3, 3) maps leg joint rates to
   foot velocity.
 * ``jdot_qdot[i]`` (3,): J_i-dot q-dot, the foot's classical acceleration at zero joint acceleration.
-* ``op_inertia[i]`` (3, 3): Lambda_i = (J_i M^-1 J_i^T)^-1, the foot's operational-space inertia.
+* ``op_inertia[i]`` (3, 3): Lambda_i = (J_i M_ii^-1 J_i^T)^-1, the foot's operational-space inertia
+  with M_ii the leg's own block of the joint-space inertia: the swing leg is driven against a body
+  that the stance legs hold, so the base's own motion is not credited to the swing foot.
 * ``bias`` (nv,): C(q, q-dot) q-dot + G(q), Pinocchio's nonlinear effects.
 
 MuJoCo's free joint velocity is (v_world, w_body); Pinocchio's is (v_body, w_body): converted here.
@@ -64,18 +66,21 @@ class LegDynamics:
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
         self.bias = pin.nonLinearEffects(model, data, q, v)
-        minv = None
+        mass_matrix = None
         if swing.any():
-            pin.computeMinverse(model, data, q)
-            minv = np.triu(data.Minv) + np.triu(data.Minv, 1).T
+            pin.crba(model, data, q)
+            mass_matrix = np.triu(data.M) + np.triu(data.M, 1).T
         frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
         for i, fid in enumerate(self.frames):
             jac = pin.getFrameJacobian(model, data, fid, frame)[:3]  # (3, nv)
             self.jacobian[i] = jac
             self.foot_vel[i] = jac @ v
             self.jdot_qdot[i] = pin.getFrameClassicalAcceleration(model, data, fid, frame).linear
-            if swing[i] and minv is not None:
-                self.op_inertia[i] = np.linalg.inv(jac @ minv @ jac.T)
+            if swing[i] and mass_matrix is not None:
+                legv = self.leg_v[i]
+                j_leg = jac[:, legv]  # (3, 3)
+                m_leg = mass_matrix[np.ix_(legv, legv)]  # (3, 3)
+                self.op_inertia[i] = np.linalg.inv(j_leg @ np.linalg.solve(m_leg, j_leg.T))
 
     def leg_jacobian(self, i: int) -> np.ndarray:
         """J_i (3, 3): foot velocity per leg-joint rate, world-aligned."""

@@ -20,6 +20,12 @@ class CommandSegment(Params):
     yaw_rate: float = Field(0.0, description="[rad/s]")
 
 
+class Push(Params):
+    time: float = Field(..., ge=0, description="start of the push after the run starts [s]")
+    impulse: tuple[float, float, float] = Field(..., description="world-frame impulse on the base [N s]")
+    duration: float = Field(0.1, gt=0, description="the impulse is spread over this time [s]")
+
+
 class TrackVelocityParams(Params):
     duration: float = Field(10.0, gt=0, description="run length [s]; the last command holds to the end")
     stand_time: float = Field(1.0, ge=0, description="zero command at the start [s]")
@@ -27,6 +33,7 @@ class TrackVelocityParams(Params):
         (0.3, 0.0, 0.0), description="(vx [m/s], vy [m/s], yaw_rate [rad/s]) after stand_time, unless schedule"
     )
     schedule: list[CommandSegment] = Field(default_factory=list, description="segments after stand_time")
+    pushes: list[Push] = Field(default_factory=list, description="pushes on the base during the run")
     settle_time: float = Field(1.0, ge=0, description="ticks this soon after a command change are not scored [s]")
     tolerance: tuple[float, float, float] = Field(
         (0.1, 0.1, 0.2), description="success: mean abs error per component below these [m/s, m/s, rad/s]"
@@ -66,6 +73,13 @@ class TrackVelocity(Task):
     def command(self, state: RobotState) -> VelocityCommand:
         return self.command_at(state.t - self._t0)
 
+    def disturbance(self, state: RobotState) -> np.ndarray | None:
+        t = state.t - self._t0
+        for push in self.params.pushes:
+            if push.time <= t < push.time + push.duration:
+                return np.concatenate([np.asarray(push.impulse) / push.duration, np.zeros(3)])
+        return None
+
     def error_mask(self, recording: Recording) -> np.ndarray:
         t = recording.t - self._t0
         changes = np.concatenate([[0.0], self._starts])
@@ -77,4 +91,12 @@ class TrackVelocity(Task):
     def evaluate(self, recording: Recording, fell: bool, metrics: dict[str, Any]) -> dict[str, Any]:
         errors = metrics["mean_abs_error"]
         within = {c: errors[c] <= tol for c, tol in zip(VelocityCommand.COMPONENTS, self.params.tolerance, strict=True)}
-        return {"success": bool(all(within.values()) and not fell), "within_tolerance": within}
+        # lateral drift: largest sideways excursion from the start, in the start heading frame [m]
+        yaw0 = recording.rpy[0, 2]
+        offset = recording.base_pos[:, :2] - recording.base_pos[0, :2]
+        lateral = -np.sin(yaw0) * offset[:, 0] + np.cos(yaw0) * offset[:, 1]
+        return {
+            "success": bool(all(within.values()) and not fell),
+            "within_tolerance": within,
+            "lateral_drift_m": float(np.abs(lateral).max()),
+        }

@@ -79,6 +79,8 @@ def run_loop(
     controller.reset(context, state)
     task.reset(context, state)
     fell = False
+    pushed = False
+    base_body = world.indices.base_body
     start = time.perf_counter()
     for k in range(n_ticks + 1):
         state = reader.read(data)
@@ -91,6 +93,12 @@ def run_loop(
             break
         if k == n_ticks or task.done(state):
             break
+        wrench = task.disturbance(state)
+        if wrench is not None:
+            data.xfrc_applied[base_body] = wrench
+        elif pushed:
+            data.xfrc_applied[base_body] = 0.0
+        pushed = wrench is not None
         mujoco.mj_step(model, data, nstep)
         if on_tick is not None:
             on_tick(k, n_ticks, data)
