@@ -19,11 +19,11 @@ def test_quickstart_writes_a_run_folder(tmp_path):
     assert out.returncode == 0, out.stderr
     assert f"run folder: {tmp_path / 'run'}" in " ".join(out.stdout.split()).replace(" /", "/") or "run folder:" in out.stdout
     metrics = json.loads((tmp_path / "run" / "metrics.json").read_text())
-    assert not metrics["fell"]
+    assert not metrics["fell"] and metrics["success"]
     assert metrics["duration_s"] > 5.9
-    # pd-hold cannot walk: the tracking error equals the commanded 0.2 m/s, reported as a failure
-    assert metrics["mean_abs_error"]["vx"] > 0.15 and not metrics["success"]
-    for name in ("velocity.png", "base.png", "footfalls.png", "torques.png", "timeseries.npz", "manifest.toml"):
+    assert metrics["mean_abs_error"]["vx"] < 0.05  # convex MPC trots at the commanded 0.3 m/s
+    assert metrics["distance_m"] > 1.0
+    for name in ("velocity.png", "base.png", "footfalls.png", "torques.png", "mpc.png", "timeseries.npz", "manifest.toml"):
         assert (tmp_path / "run" / name).is_file()
 
 
