@@ -58,6 +58,7 @@ class ConvexMPCParams(Params):
     mpc_dt: float = Field(0.025, gt=0, le=0.1, description="MPC step [s]")
     mpc_period: float = Field(0.01, gt=0, le=0.1, description="time between QP solves [s]")
     formulation: Literal["sparse", "condensed"] = Field("sparse", description="QP formulation")
+    osqp_eps: float = Field(1e-4, gt=0, le=1e-2, description="OSQP absolute and relative tolerance")
     q_weights: tuple[float, ...] = Field(DEFAULT_Q, description="Q diagonal, state order [rpy, p, w, v, g]")
     r_weight: float = Field(4e-6, ge=0, description="R = r I on every force component")
     mu: float = Field(0.6, gt=0, description="friction coefficient of the force pyramid [-]")
@@ -110,7 +111,7 @@ class ConvexMPC(Controller):
                                  where="controller.params.gait")
         self.control_dt = context.control_dt
         self.ticks_per_solve = max(int(round(self.p.mpc_period / context.control_dt)), 1)
-        self.solver = SOLVERS[self.p.formulation](self.p.horizon, n, self.weights)
+        self.solver = SOLVERS[self.p.formulation](self.p.horizon, n, self.weights, eps=self.p.osqp_eps)
         self.gait = GaitGenerator(self.gait_table, state.t)
         self.height = self.p.body_height or robot.nominal_base_height
         self.torque_limits = robot.torque_limits

@@ -24,10 +24,11 @@ import scipy.sparse as sp
 from gaitstack_mpc.mpc_problem import MPCInstance, MPCWeights
 from gaitstack_mpc.srb_dynamics import N_STATE
 
-OSQP_SETTINGS = dict(
-    verbose=False, warm_starting=True, polishing=False, eps_abs=1e-4, eps_rel=1e-4, max_iter=4000,
-    adaptive_rho=True,
-)
+OSQP_SETTINGS = dict(verbose=False, warm_starting=True, polishing=False, max_iter=4000, adaptive_rho=True)
+DEFAULT_EPS = 1e-4
+"""OSQP's absolute and relative tolerance. With R = 4e-6 the force distribution among stance feet is
+only weakly determined by the cost, so at 1e-4 forces may differ from the exact optimum by a few
+newtons while the cost is within 1e-3 of it; 1e-7 pins them down (see tests/test_qp.py)."""
 OK_STATUS = {"solved", "solved inaccurate"}
 
 
@@ -72,8 +73,9 @@ def _force_bounds(contact: np.ndarray, w: MPCWeights) -> tuple[np.ndarray, np.nd
 class SparseMPCSolver:
     name = "sparse"
 
-    def __init__(self, horizon: int, n_feet: int, weights: MPCWeights) -> None:
+    def __init__(self, horizon: int, n_feet: int, weights: MPCWeights, eps: float = DEFAULT_EPS) -> None:
         self.horizon, self.n_feet, self.w = horizon, n_feet, weights
+        self.settings = {**OSQP_SETTINGS, "eps_abs": eps, "eps_rel": eps}
         H, n = horizon, n_feet
         self.nx, self.nu = N_STATE * H, 3 * n * H
         nz = self.nx + self.nu
@@ -138,7 +140,7 @@ class SparseMPCSolver:
         if self._prob is None:
             self._A.data[:] = ax
             self._prob = osqp.OSQP()
-            self._prob.setup(self._P, q, self._A, lo, hi, **OSQP_SETTINGS)
+            self._prob.setup(self._P, q, self._A, lo, hi, **self.settings)
         else:
             self._prob.update(q=q, l=lo, u=hi, Ax=ax)
         res = self._prob.solve()
@@ -152,8 +154,9 @@ class SparseMPCSolver:
 class CondensedMPCSolver:
     name = "condensed"
 
-    def __init__(self, horizon: int, n_feet: int, weights: MPCWeights) -> None:
+    def __init__(self, horizon: int, n_feet: int, weights: MPCWeights, eps: float = DEFAULT_EPS) -> None:
         self.horizon, self.n_feet, self.w = horizon, n_feet, weights
+        self.settings = {**OSQP_SETTINGS, "eps_abs": eps, "eps_rel": eps}
         self.nu = 3 * n_feet * horizon
         fr, fc, fv = _force_rows(n_feet, horizon, weights.mu, 0)
         self._A = sp.csc_matrix((fv, (fr, fc)), shape=(5 * n_feet * horizon, self.nu))
@@ -190,7 +193,7 @@ class CondensedMPCSolver:
         if self._prob is None:
             self._P.data[:] = px
             self._prob = osqp.OSQP()
-            self._prob.setup(self._P, grad, self._A, lo, hi, **OSQP_SETTINGS)
+            self._prob.setup(self._P, grad, self._A, lo, hi, **self.settings)
         else:
             self._prob.update(Px=px, q=grad, l=lo, u=hi)
         res = self._prob.solve()
