@@ -143,7 +143,7 @@ class SparseMPCSolver:
             self._prob.setup(self._P, q, self._A, lo, hi, **self.settings)
         else:
             self._prob.update(q=q, l=lo, u=hi, Ax=ax)
-        res = self._prob.solve()
+        res = self._prob.solve(raise_error=False)
         total = time.perf_counter() - start
         status = str(res.info.status)
         ok = status in OK_STATUS and res.x is not None and np.all(np.isfinite(res.x))
@@ -196,7 +196,7 @@ class CondensedMPCSolver:
             self._prob.setup(self._P, grad, self._A, lo, hi, **self.settings)
         else:
             self._prob.update(Px=px, q=grad, l=lo, u=hi)
-        res = self._prob.solve()
+        res = self._prob.solve(raise_error=False)
         total = time.perf_counter() - start
         status = str(res.info.status)
         ok = status in OK_STATUS and res.x is not None and np.all(np.isfinite(res.x))
