@@ -32,6 +32,7 @@ from gaitstack.types import JointCommand, RobotState, VelocityCommand, quat_to_r
 from gaitstack_mpc.foothold_planner import plan_foothold
 from gaitstack_mpc.gait_generator import GaitGenerator, LegState
 from gaitstack_mpc.gait_table import GaitTable
+from gaitstack_mpc.ground_plane import GroundPlane
 from gaitstack_mpc.leg_dynamics import LegDynamics
 from gaitstack_mpc.mpc_problem import MPCInstance, MPCWeights
 from gaitstack_mpc.qp_solvers import SOLVERS
@@ -121,6 +122,9 @@ class ConvexMPC(Controller):
         rot = state.rotation
         self.hip_body = (rot.T @ (state.foot_pos - state.base_pos).T).T  # (n, 3)
         self.hip_body[:, 2] = 0.0
+        # the robot starts standing at nominal height: that places the ground under its feet
+        ground0 = state.base_pos[2] - robot.nominal_base_height
+        self.ground = GroundPlane(state.foot_pos, float(state.foot_pos[:, 2].mean() - ground0))
         self.ref_xy = state.base_pos[:2].copy()
         self.ref_yaw = float(state.rpy[2])
         self.forces = np.tile([0.0, 0.0, self.dyn.mass * -GRAVITY / n], (n, 1))  # (n, 3) [N]
@@ -167,7 +171,8 @@ class ConvexMPC(Controller):
         for k in range(H):
             v = yaw_rotation(yaw[k]) @ np.array([cmd.vx, cmd.vy, 0.0])
             xy = xy + v[:2] * dt
-            x_ref[k] = [0, 0, yaw[k], xy[0], xy[1], self.height, 0, 0, cmd.yaw_rate, v[0], v[1], 0, GRAVITY]
+            z = self.ground.height(xy[0], xy[1]) + self.height
+            x_ref[k] = [0, 0, yaw[k], xy[0], xy[1], z, 0, 0, cmd.yaw_rate, v[0], v[1], 0, GRAVITY]
         contact = self.gait.contact_schedule(state.t, dt, H)
         contact[0] = np.isin(self.gait.leg_state, (LegState.STANCE, LegState.EARLY_CONTACT, LegState.LOSE_CONTACT))
         contact[0] &= self.gait.desired_state == LegState.STANCE
@@ -175,7 +180,7 @@ class ConvexMPC(Controller):
         feet = np.repeat(state.foot_pos[None], H, axis=0)  # (H, n, 3)
         swinging = self.gait.leg_state == LegState.SWING
         feet[1:, swinging] = self.footholds[swinging]  # a swinging leg bears load where it will land
-        com = np.concatenate([x_ref[:, 3:5], np.full((H, 1), self.height)], axis=1)  # (H, 3)
+        com = x_ref[:, 3:6].copy()  # (H, 3)
         com[0] = state.base_pos
         r = feet - com[:, None, :]
         return MPCInstance(x0, x_ref, r, contact, np.concatenate([[rpy[2]], yaw[:-1]]), dt, self.dyn.mass, self.inertia)
@@ -213,6 +218,7 @@ class ConvexMPC(Controller):
             self.gait.request_gait(self._schedule.pop(0)[1])
         self._rpy = state.rpy  # once per tick: quaternion -> roll, pitch, yaw
         legs = self.gait.update(state.t, state.foot_contact)
+        self.ground.update(state.foot_pos, state.foot_contact)
         self._agree += (self.gait.desired_state == LegState.STANCE) == state.foot_contact
         self._ticks += 1
         swing = (legs == LegState.SWING) | (legs == LegState.LOSE_CONTACT) & (self.gait.desired_state == LegState.SWING)
@@ -240,8 +246,9 @@ class ConvexMPC(Controller):
             s = float(self.gait.phase[i])
             target = plan_foothold(
                 self.hip_body[i], state.base_pos, yaw, state.base_lin_vel, v_des, command.yaw_rate,
-                float(self.gait.stance_duration[i]), (1 - s) * t_swing, self.height, self.liftoff[i, 2],
+                float(self.gait.stance_duration[i]), (1 - s) * t_swing, self.height, 0.0,
             )
+            target[2] = self.ground.height(target[0], target[1]) + self.ground.site_above_ground
             self.footholds[i] = target
             p_ref, v_ref, a_ref = swing_point(self.liftoff[i], target, self.p.step_height, s, t_swing)
             force = kp * (p_ref - state.foot_pos[i]) + kd * (v_ref - self.dyn.foot_vel[i])
