@@ -11,6 +11,7 @@ matrix=(
   "packages/gaitstack|packages/gaitstack|pytest hypothesis"
   "robots|robots packages/gaitstack|pytest hypothesis"
   "packages/testing|packages/testing packages/gaitstack robots|pytest"
+  "packages/mpc|packages/mpc packages/gaitstack robots|pytest"
 )
 
 for row in "${matrix[@]}"; do

@@ -109,7 +109,7 @@ def plugins(as_json: Annotated[bool, typer.Option("--json", help="machine-readab
 
 @app.command()
 def components(
-    kind: Annotated[Optional[str], typer.Argument(help="robots, terrains, controllers or tasks")] = None,
+    kind: Annotated[Optional[str], typer.Argument(help="robots, terrains, controllers, tasks or gaits")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="machine-readable output")] = False,
 ) -> None:
     """List registered components with their providers and parameters."""
