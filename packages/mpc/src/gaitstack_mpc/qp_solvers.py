@@ -42,6 +42,15 @@ class SolveResult:
     total_time_s: float  # including the Python update
 
 
+def _result(res, forces_start: int, horizon: int, n_feet: int, start: float) -> SolveResult:
+    """The forces (H, 3 n) of an OSQP result whose variables hold them from ``forces_start`` on."""
+    status = str(res.info.status)
+    ok = status in OK_STATUS and res.x is not None and bool(np.all(np.isfinite(res.x)))
+    shape = (horizon, 3 * n_feet)
+    u = res.x[forces_start:].reshape(shape) if ok else np.zeros(shape)
+    return SolveResult(u, status, ok, int(res.info.iter), float(res.info.solve_time), time.perf_counter() - start)
+
+
 def _force_rows(n_feet: int, horizon: int, mu: float, col0: int) -> tuple[list, list, list]:
     """Triplets of the normal-force row and the 4 friction-pyramid rows of each foot at each step,
     ``+-f_x - mu f_z <= 0``, ``+-f_y - mu f_z <= 0``; forces start at column ``col0``, (k, foot, xyz)."""
@@ -143,12 +152,7 @@ class SparseMPCSolver:
             self._prob.setup(self._P, q, self._A, lo, hi, **self.settings)
         else:
             self._prob.update(q=q, l=lo, u=hi, Ax=ax)
-        res = self._prob.solve(raise_error=False)
-        total = time.perf_counter() - start
-        status = str(res.info.status)
-        ok = status in OK_STATUS and res.x is not None and np.all(np.isfinite(res.x))
-        u = res.x[self.nx :].reshape(self.horizon, 3 * self.n_feet) if ok else np.zeros((self.horizon, 3 * self.n_feet))
-        return SolveResult(u, status, ok, int(res.info.iter), float(res.info.solve_time), total)
+        return _result(self._prob.solve(raise_error=False), self.nx, self.horizon, self.n_feet, start)
 
 
 class CondensedMPCSolver:
@@ -196,12 +200,7 @@ class CondensedMPCSolver:
             self._prob.setup(self._P, grad, self._A, lo, hi, **self.settings)
         else:
             self._prob.update(Px=px, q=grad, l=lo, u=hi)
-        res = self._prob.solve(raise_error=False)
-        total = time.perf_counter() - start
-        status = str(res.info.status)
-        ok = status in OK_STATUS and res.x is not None and np.all(np.isfinite(res.x))
-        u = res.x.reshape(self.horizon, 3 * self.n_feet) if ok else np.zeros((self.horizon, 3 * self.n_feet))
-        return SolveResult(u, status, ok, int(res.info.iter), float(res.info.solve_time), total)
+        return _result(self._prob.solve(raise_error=False), 0, self.horizon, self.n_feet, start)
 
 
 SOLVERS = {"sparse": SparseMPCSolver, "condensed": CondensedMPCSolver}
