@@ -100,3 +100,13 @@ def test_broken_mjcf_is_a_clear_error(tmp_path, testbot_folder):
     robot = RobotDescription.from_folder(tmp_path)
     with pytest.raises(RobotModelError, match="MJCF does not compile"):
         build_world(robot, [("flat", FlatGround(FlatParams()))])
+
+
+def test_terrain_contacts_are_recorded_per_feature(testbot, manifest_text):
+    """The robot stands on the plane (feature 0) and never touches a box far away (feature 1)."""
+    from gaitstack import api
+
+    text = manifest_text(terrain='[{ name = "flat" }, { name = "box", params = { position = [3.0, 0.0] } }]')
+    rec = api.run(api.loads_manifest(text), write=False).recording
+    assert rec.terrain_contact.shape == (rec.n, 2)
+    assert rec.terrain_contact[-1, 0] and not rec.terrain_contact[:, 1].any()

@@ -17,17 +17,29 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 from gaitstack.errors import GaitstackError, ManifestError, RegistryError, RobotModelError  # noqa: E402
 from gaitstack.hookspecs import hookimpl  # noqa: E402
-from gaitstack.specs import ControllerSpec, GaitSpec, NoParams, Params, RobotSpec, TaskSpec, TerrainSpec  # noqa: E402
+from gaitstack.specs import (  # noqa: E402
+    ControllerSpec,
+    FollowerSpec,
+    GaitSpec,
+    NoParams,
+    Params,
+    PlannerSpec,
+    RobotSpec,
+    TaskSpec,
+    TerrainSpec,
+)
 
 __version__ = "0.1.0"
 
 __all__ = [
     "ControllerSpec",
+    "FollowerSpec",
     "GaitSpec",
     "GaitstackError",
     "ManifestError",
     "NoParams",
     "Params",
+    "PlannerSpec",
     "RegistryError",
     "RobotModelError",
     "RobotSpec",

@@ -12,7 +12,15 @@ from typing import TYPE_CHECKING, Any
 
 import pluggy
 
-from gaitstack.specs import ControllerSpec, GaitSpec, RobotSpec, TaskSpec, TerrainSpec
+from gaitstack.specs import (
+    ControllerSpec,
+    FollowerSpec,
+    GaitSpec,
+    PlannerSpec,
+    RobotSpec,
+    TaskSpec,
+    TerrainSpec,
+)
 
 if TYPE_CHECKING:
     import typer
@@ -94,6 +102,34 @@ def gaitstack_gaits() -> Iterable[GaitSpec]:
         @gaitstack.hookimpl
         def gaitstack_gaits():
             yield gaitstack.GaitSpec("amble", "4-beat amble", factory=lambda p: GaitTable.from_file(AMBLE))
+    """
+
+
+@hookspec
+def gaitstack_planners() -> Iterable[PlannerSpec]:
+    """Register global path planners (looked up by name, e.g. by the ``navigate`` task).
+
+    Example plugin::
+
+        import gaitstack
+
+        @gaitstack.hookimpl
+        def gaitstack_planners():
+            yield gaitstack.PlannerSpec("prm", "Probabilistic roadmap", factory=PRM, params=PRMParams)
+    """
+
+
+@hookspec
+def gaitstack_followers() -> Iterable[FollowerSpec]:
+    """Register local planners that follow a global path with velocity commands.
+
+    Example plugin::
+
+        import gaitstack
+
+        @gaitstack.hookimpl
+        def gaitstack_followers():
+            yield gaitstack.FollowerSpec("pure-pursuit", "Pure pursuit", factory=PurePursuit, params=PPParams)
     """
 
 

@@ -82,6 +82,21 @@ class GaitSpec(ComponentSpec):
 
 
 @dataclass(frozen=True)
+class PlannerSpec(ComponentSpec):
+    """A global path planner: ``factory(params)`` returns an object with
+    ``plan(grid, start_uv, goal_uv, rng)`` (see gaitstack-planner-rrt)."""
+
+    kind: ClassVar[str] = "planner"
+
+
+@dataclass(frozen=True)
+class FollowerSpec(ComponentSpec):
+    """A local planner that turns a global path into velocity commands."""
+
+    kind: ClassVar[str] = "follower"
+
+
+@dataclass(frozen=True)
 class RobotSpec:
     """A robot folder: ``<folder>/<name>.xml`` (MJCF), ``robot.toml`` and ``README.md``."""
 
@@ -105,5 +120,7 @@ SPEC_TYPES: dict[str, type] = {
     "controllers": ControllerSpec,
     "tasks": TaskSpec,
     "gaits": GaitSpec,
+    "planners": PlannerSpec,
+    "followers": FollowerSpec,
 }
 """Registration hook suffix (``gaitstack_<kind>``) -> record type it yields."""

@@ -147,6 +147,7 @@ class Stack:
                 files[key] = path
         if self.manifest.run.plots and rec.n > 1:
             files.update(self.controller.write_plots(rec, run_dir))
+            files.update(self.task.write_plots(rec, run_dir))
         if video is not None:
             path = video.close()
             if path is not None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -42,6 +43,10 @@ class Task(ABC):
     def error_mask(self, recording: Recording) -> np.ndarray:
         """Ticks (T,) bool that count in the velocity-tracking error metrics; default all."""
         return np.ones(recording.n, dtype=bool)
+
+    def write_plots(self, recording: Recording, run_dir: Path) -> dict[str, Path]:
+        """Task-specific plots into the run folder; returns {name: path}."""
+        return {}
 
     @abstractmethod
     def evaluate(self, recording: Recording, fell: bool, metrics: dict[str, Any]) -> dict[str, Any]:

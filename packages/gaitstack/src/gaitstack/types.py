@@ -52,6 +52,7 @@ class RobotState:
     tau: actuator torques applied at the last physics step (n,) [N m]
     foot_pos: foot site positions in world (n_feet, 3) [m]
     foot_contact: foot touching anything (n_feet,) bool
+    terrain_contact: any robot geom touching terrain feature i, in manifest order (n_terrain,) bool
     """
 
     t: float
@@ -64,6 +65,7 @@ class RobotState:
     tau: np.ndarray
     foot_pos: np.ndarray
     foot_contact: np.ndarray
+    terrain_contact: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))
 
     @property
     def rotation(self) -> np.ndarray:

@@ -19,7 +19,8 @@ class Recording:
     ``rpy`` (T, 3) [rad]; ``base_lin_vel`` (T, 3) world [m/s]; ``heading_vel`` (T, 3) yaw frame [m/s];
     ``base_ang_vel`` (T, 3) body [rad/s]; ``yaw_rate`` (T,) [rad/s]; ``q``, ``qd``, ``tau``,
     ``q_ref``, ``tau_ff`` (T, n); ``command`` (T, 3) (vx, vy, yaw_rate); ``foot_pos`` (T, n_feet, 3);
-    ``foot_contact`` (T, n_feet) bool; ``extra`` controller signals by name, (T, ...) each.
+    ``foot_contact`` (T, n_feet) bool; ``terrain_contact`` (T, n_terrain) bool (a robot geom touches
+    terrain feature i, manifest order); ``extra`` controller signals by name, (T, ...) each.
     """
 
     joint_names: tuple[str, ...]
@@ -48,7 +49,9 @@ class Recording:
 
 
 class Recorder:
-    def __init__(self, capacity: int, joint_names: tuple[str, ...], foot_names: tuple[str, ...]) -> None:
+    def __init__(
+        self, capacity: int, joint_names: tuple[str, ...], foot_names: tuple[str, ...], n_terrain: int = 0
+    ) -> None:
         n, f = len(joint_names), len(foot_names)
         shapes = {
             "t": (), "base_pos": (3,), "base_quat": (4,), "base_lin_vel": (3,), "base_ang_vel": (3,),
@@ -57,6 +60,7 @@ class Recorder:
         }
         arrays = {k: np.zeros((capacity, *s)) for k, s in shapes.items()}
         arrays["foot_contact"] = np.zeros((capacity, f), dtype=bool)
+        arrays["terrain_contact"] = np.zeros((capacity, n_terrain), dtype=bool)
         self.recording = Recording(joint_names, foot_names, arrays)
 
     def record(self, state: RobotState, command: VelocityCommand, joint: JointCommand, extra: dict[str, Any]) -> None:
@@ -76,6 +80,8 @@ class Recorder:
         a["command"][k] = (command.vx, command.vy, command.yaw_rate)
         a["foot_pos"][k] = state.foot_pos
         a["foot_contact"][k] = state.foot_contact
+        if len(state.terrain_contact):
+            a["terrain_contact"][k] = state.terrain_contact
         for key, value in extra.items():
             rec.extra.setdefault(key, []).append(value)
         rec.n = k + 1

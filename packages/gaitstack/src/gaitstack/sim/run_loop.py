@@ -74,7 +74,7 @@ def run_loop(
     detector = FallDetector(world)
     context = ControlContext(world.robot, world, physics_dt, control_dt)
     n_ticks = max(int(math.ceil(task.duration / control_dt - 1e-9)), 1)
-    recorder = Recorder(n_ticks + 1, world.robot.joint_names, world.robot.foot_names)
+    recorder = Recorder(n_ticks + 1, world.robot.joint_names, world.robot.foot_names, len(world.terrains))
     state = reader.read(data)
     controller.reset(context, state)
     task.reset(context, state)

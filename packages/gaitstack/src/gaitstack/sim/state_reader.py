@@ -21,16 +21,26 @@ class StateReader:
         # geom id -> foot index (or -1): a table lookup is ~5x faster than np.isin per tick
         self._foot_of_geom = np.full(world.model.ngeom + 1, -1, dtype=np.intp)
         self._foot_of_geom[idx.foot_geoms] = np.arange(self._n_feet)
+        self._n_terrain = len(world.terrains)
+        self._terrain_of_geom = np.append(world.terrain_of_geom, -1)  # (ngeom + 1,)
+        self._is_robot = np.zeros(world.model.ngeom + 1, dtype=bool)
+        self._is_robot[idx.robot_geoms] = True
 
     def read(self, data: mujoco.MjData) -> RobotState:
         idx = self._idx
         base_q = data.qpos[self._base_q]
         base_v = data.qvel[self._base_v]
         contact = np.zeros(self._n_feet, dtype=bool)  # (n_feet,)
+        terrain = np.zeros(self._n_terrain, dtype=bool)  # (n_terrain,)
         ncon = data.ncon
         if ncon:
-            feet = self._foot_of_geom[data.contact.geom[:ncon]]  # (ncon, 2)
+            pairs = data.contact.geom[:ncon]  # (ncon, 2)
+            feet = self._foot_of_geom[pairs]
             contact[feet[feet >= 0]] = True
+            robot = self._is_robot[pairs]
+            features = self._terrain_of_geom[pairs[:, ::-1]]  # the other geom of each pair
+            touched = features[robot & (features >= 0)]
+            terrain[touched] = True
         return RobotState(
             t=float(data.time),
             base_pos=base_q[:3].copy(),
@@ -42,4 +52,5 @@ class StateReader:
             tau=data.actuator_force[idx.actuators],
             foot_pos=data.site_xpos[idx.foot_sites],  # (n_feet, 3)
             foot_contact=contact,
+            terrain_contact=terrain,
         )

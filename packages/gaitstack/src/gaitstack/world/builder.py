@@ -50,6 +50,7 @@ class World:
     terrains: list[tuple[str, Terrain]]
     initial_qpos: np.ndarray
     spec: mujoco.MjSpec = field(repr=False)
+    terrain_of_geom: np.ndarray = field(default=None, repr=False)  # (ngeom,) terrain index or -1
 
     def ground_height(self, x: float, y: float) -> float:
         """Terrain surface height at (x, y) [m]: the highest feature there, 0 where none."""
@@ -194,7 +195,14 @@ def build_world(
             f"{[n for n, _ in terrains]}",
         ) from None
     indices = _indices(model, robot)
-    world = World(model, robot, indices, list(terrains), np.zeros(model.nq), spec)
+    terrain_of_geom = np.full(model.ngeom, -1, dtype=np.intp)
+    for g in range(model.ngeom):
+        name = model.geom(g).name
+        if name.startswith("terrain") and "_" in name:
+            head = name.split("_", 1)[0][len("terrain"):]
+            if head.isdigit():
+                terrain_of_geom[g] = int(head)
+    world = World(model, robot, indices, list(terrains), np.zeros(model.nq), spec, terrain_of_geom)
     world.initial_qpos = initial_qpos(world, robot_params)
     return world
 

@@ -1,0 +1,119 @@
+"""Occupancy grids in the ROS convention, world <-> grid transforms and inflation.
+
+``data`` (rows, cols) int8 holds ROS values: 0 free, 100 occupied, -1 unknown, 1..99 in between;
+row 0 is the *bottom* of the map (smallest y), as in ``nav_msgs/OccupancyGrid``. Continuous grid
+coordinates (u, v) [cells] have cell (col c, row r) covering ``u in [c, c+1), v in [r, r+1)``:
+
+    [x, y] = origin_xy + R(origin_yaw) @ (resolution * [u, v])
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from scipy.ndimage import distance_transform_edt
+
+from gaitstack.errors import GaitstackError
+
+FREE, OCCUPIED, UNKNOWN = 0, 100, -1
+
+
+@dataclass(frozen=True)
+class OccupancyGrid:
+    data: np.ndarray  # (rows, cols) int8
+    resolution: float  # [m / cell]
+    origin: tuple[float, float, float]  # (x [m], y [m], yaw [rad]) of the lower-left corner of cell (0, 0)
+    source: str = ""
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.data.shape
+
+    @property
+    def size_m(self) -> tuple[float, float]:
+        """(width along x, height along y) [m]."""
+        rows, cols = self.data.shape
+        return cols * self.resolution, rows * self.resolution
+
+    def _rot(self) -> np.ndarray:
+        c, s = np.cos(self.origin[2]), np.sin(self.origin[2])
+        return np.array([[c, -s], [s, c]])
+
+    def world_to_grid(self, xy: np.ndarray) -> np.ndarray:
+        """World points (..., 2) [m] -> continuous grid coordinates (..., 2) [cells] (u = col, v = row)."""
+        rel = np.asarray(xy, dtype=float) - np.asarray(self.origin[:2])
+        return rel @ self._rot() / self.resolution
+
+    def grid_to_world(self, uv: np.ndarray) -> np.ndarray:
+        """Continuous grid coordinates (..., 2) [cells] -> world points (..., 2) [m]."""
+        return np.asarray(uv, dtype=float) * self.resolution @ self._rot().T + np.asarray(self.origin[:2])
+
+    def cell_center(self, col: int, row: int) -> np.ndarray:
+        return self.grid_to_world(np.array([col + 0.5, row + 0.5]))
+
+    def contains(self, uv: np.ndarray) -> np.ndarray:
+        rows, cols = self.data.shape
+        uv = np.asarray(uv)
+        return (uv[..., 0] >= 0) & (uv[..., 0] < cols) & (uv[..., 1] >= 0) & (uv[..., 1] < rows)
+
+    def obstacles(self, unknown_is_obstacle: bool = True, occupied_from: int = 50) -> np.ndarray:
+        """(rows, cols) bool: cells a robot may not enter before inflation."""
+        blocked = self.data >= occupied_from
+        if unknown_is_obstacle:
+            blocked |= self.data < 0
+        return blocked
+
+    def inflate(self, radius: float, unknown_is_obstacle: bool = True) -> InflatedGrid:
+        """Block every cell whose centre lies within ``radius`` [m] of an obstacle cell's centre."""
+        if radius < 0:
+            raise GaitstackError(f"inflation radius must be >= 0, got {radius}", where="robot_radius")
+        obstacles = self.obstacles(unknown_is_obstacle)
+        if obstacles.all():
+            distance = np.zeros(obstacles.shape)
+        elif not obstacles.any():
+            distance = np.full(obstacles.shape, np.inf)
+        else:
+            distance = distance_transform_edt(~obstacles) * self.resolution  # [m] to the nearest obstacle centre
+        return InflatedGrid(self, obstacles | (distance <= radius), distance, radius)
+
+
+@dataclass(frozen=True)
+class InflatedGrid:
+    """The grid a point robot of radius ``radius`` plans on: ``blocked`` (rows, cols) bool and
+    ``clearance`` (rows, cols) [m], the distance from each cell centre to the nearest obstacle."""
+
+    grid: OccupancyGrid
+    blocked: np.ndarray
+    clearance: np.ndarray
+    radius: float
+
+    @cached_property
+    def free_fraction(self) -> float:
+        return float((~self.blocked).mean())
+
+    def is_free_uv(self, uv: np.ndarray) -> np.ndarray:
+        """Free test of continuous grid points (..., 2); outside the map is blocked."""
+        uv = np.asarray(uv, dtype=float)
+        inside = self.grid.contains(uv)
+        cols = np.clip(np.floor(uv[..., 0]).astype(int), 0, self.blocked.shape[1] - 1)
+        rows = np.clip(np.floor(uv[..., 1]).astype(int), 0, self.blocked.shape[0] - 1)
+        return inside & ~self.blocked[rows, cols]
+
+    def clearance_uv(self, uv: np.ndarray) -> np.ndarray:
+        uv = np.asarray(uv, dtype=float)
+        cols = np.clip(np.floor(uv[..., 0]).astype(int), 0, self.blocked.shape[1] - 1)
+        rows = np.clip(np.floor(uv[..., 1]).astype(int), 0, self.blocked.shape[0] - 1)
+        return np.where(self.grid.contains(uv), self.clearance[rows, cols], 0.0)
+
+    def segment_free(self, a: np.ndarray, b: np.ndarray, step: float) -> bool:
+        """Whether the segment a -> b (grid coordinates) is free, sampled every ``step`` cells
+        (both ends included)."""
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        n = max(int(np.ceil(np.linalg.norm(b - a) / step)), 1)
+        t = np.linspace(0.0, 1.0, n + 1)[:, None]
+        return bool(self.is_free_uv(a + t * (b - a)).all())
+
+    def path_free(self, uv_path: np.ndarray, step: float) -> bool:
+        return all(self.segment_free(p, q, step) for p, q in zip(uv_path[:-1], uv_path[1:]))

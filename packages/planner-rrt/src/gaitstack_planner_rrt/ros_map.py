@@ -1,0 +1,103 @@
+"""Load ROS map_server maps (YAML + image) cell for cell as ROS 1's ``map_server`` does.
+
+YAML keys: ``image`` (path, relative to the YAML), ``resolution`` [m/cell], ``origin`` [x, y, yaw],
+``negate`` (0/1), ``occupied_thresh``, ``free_thresh``, optional ``mode`` (trinary by default,
+scale, raw). For each pixel with channel average ``p`` (integer division, as map_server; alpha
+channels are not averaged)::
+
+    p   = 255 - p                         if negate
+    raw:      value = p
+    occ = (255 - p) / 255
+    occ > occupied_thresh  -> 100
+    occ < free_thresh      -> 0
+    trinary (or alpha 0)   -> -1
+    scale:    value = int(1 + 98 (occ - free_thresh) / (occupied_thresh - free_thresh))
+
+and the image's row 0 (top) becomes the grid's last row (largest y).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import yaml
+from PIL import Image
+
+from gaitstack.errors import GaitstackError
+from gaitstack_planner_rrt.occupancy_grid import OccupancyGrid
+
+REQUIRED = ("image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh")
+MODES = ("trinary", "scale", "raw")
+
+
+def load_map(yaml_path: str | Path) -> OccupancyGrid:
+    path = Path(yaml_path)
+    if not path.is_file():
+        raise GaitstackError(f"map file '{path}' does not exist", where="map", fix="Give the map's YAML file")
+    try:
+        meta = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as exc:
+        raise GaitstackError(f"malformed YAML: {exc}".replace("\n", " "), where=str(path)) from None
+    if not isinstance(meta, dict):
+        raise GaitstackError("map YAML must be a mapping of keys", where=str(path), choices=REQUIRED)
+    missing = [k for k in REQUIRED if k not in meta]
+    if missing:
+        raise GaitstackError(f"map YAML lacks required keys {missing}", where=str(path), choices=REQUIRED,
+                             fix="map_server maps need image, resolution, origin, negate, occupied_thresh, free_thresh")
+    mode = str(meta.get("mode", "trinary")).lower()
+    if mode not in MODES:
+        raise GaitstackError(f"unknown mode '{mode}'", where=f"{path}: mode", choices=MODES, got=mode)
+    occ_th, free_th = float(meta["occupied_thresh"]), float(meta["free_thresh"])
+    if not (0.0 <= free_th <= 1.0 and 0.0 <= occ_th <= 1.0):
+        raise GaitstackError(f"thresholds must lie in [0, 1], got free_thresh {free_th}, occupied_thresh {occ_th}",
+                             where=str(path))
+    if free_th >= occ_th:
+        raise GaitstackError(f"free_thresh ({free_th}) must be below occupied_thresh ({occ_th})", where=str(path))
+    resolution = float(meta["resolution"])
+    if resolution <= 0:
+        raise GaitstackError(f"resolution must be positive, got {resolution}", where=f"{path}: resolution")
+    origin = meta["origin"]
+    if not (isinstance(origin, (list, tuple)) and len(origin) == 3):
+        raise GaitstackError(f"origin must be [x, y, yaw], got {origin!r}", where=f"{path}: origin")
+    image_path = (path.parent / str(meta["image"])).resolve()
+    if not image_path.is_file():
+        raise GaitstackError(f"map image '{meta['image']}' does not exist (looked for {image_path})",
+                             where=f"{path}: image")
+    try:
+        image = Image.open(image_path)
+        image.load()
+    except Exception as exc:
+        raise GaitstackError(f"cannot read map image: {exc}", where=str(image_path)) from None
+    data = map_server_values(np.asarray(image), image.mode, bool(int(meta["negate"])), mode, occ_th, free_th)
+    return OccupancyGrid(np.flipud(data), resolution, (float(origin[0]), float(origin[1]), float(origin[2])), str(path))
+
+
+def map_server_values(pixels: np.ndarray, image_mode: str, negate: bool, mode: str, occ_th: float,
+                      free_th: float) -> np.ndarray:
+    """ROS values (rows, cols) int8 of image pixels in image row order (row 0 = top)."""
+    px = pixels.astype(np.int64)
+    has_alpha = image_mode in ("LA", "RGBA", "PA")
+    if px.ndim == 2:
+        avg = px
+        alpha = np.full(px.shape, 255)
+    else:
+        channels = px.shape[2] - 1 if has_alpha else px.shape[2]
+        avg = px[..., :channels].sum(axis=2) // channels
+        alpha = px[..., -1] if has_alpha else np.full(avg.shape, 255)
+    if negate:
+        avg = 255 - avg
+    if mode == "raw":
+        return avg.astype(np.uint8).view(np.int8) if avg.max() > 127 else avg.astype(np.int8)
+    occ = (255 - avg) / 255.0
+    out = np.empty(avg.shape, dtype=np.int8)
+    ratio = (occ - free_th) / (occ_th - free_th)
+    out[:] = (1 + 98 * ratio).astype(np.int64).clip(-128, 127)  # C cast: truncation towards zero
+    middle = (occ <= occ_th) & (occ >= free_th)
+    if mode == "trinary":
+        out[middle] = -1
+    else:
+        out[middle & (alpha < 1)] = -1
+    out[occ > occ_th] = 100
+    out[occ < free_th] = 0
+    return out
