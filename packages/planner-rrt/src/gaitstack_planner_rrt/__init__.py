@@ -1,0 +1,1 @@
+"""gaitstack-planner-rrt: RRT-family planning on occupancy maps, DWA following, mapped worlds."""

@@ -1,0 +1,44 @@
+"""Registers planners rrt, rrt-connect, rrt-star, follower dwa, terrain occupancy-map, task navigate
+and the ``gaitstack plan`` command."""
+
+from __future__ import annotations
+
+import gaitstack
+from gaitstack_planner_rrt.dwa import DWA, DWAParams
+from gaitstack_planner_rrt.navigate_task import Navigate, NavigateParams
+from gaitstack_planner_rrt.occupancy_map_terrain import MapParams, OccupancyMapTerrain
+from gaitstack_planner_rrt.rrt import RRT
+from gaitstack_planner_rrt.rrt_connect import RRTConnect
+from gaitstack_planner_rrt.rrt_params import RRTParams
+from gaitstack_planner_rrt.rrt_star import RRTStar, RRTStarParams
+
+
+@gaitstack.hookimpl
+def gaitstack_planners():
+    yield gaitstack.PlannerSpec("rrt", "RRT with goal bias and shortcut smoothing", RRT, RRTParams)
+    yield gaitstack.PlannerSpec("rrt-connect", "Bidirectional RRT-Connect with shortcut smoothing", RRTConnect, RRTParams)
+    yield gaitstack.PlannerSpec("rrt-star", "Anytime RRT* within a time budget", RRTStar, RRTStarParams)
+
+
+@gaitstack.hookimpl
+def gaitstack_followers():
+    yield gaitstack.FollowerSpec("dwa", "Dynamic Window Approach on the inflated grid", DWA, DWAParams)
+
+
+@gaitstack.hookimpl
+def gaitstack_terrains():
+    yield gaitstack.TerrainSpec("occupancy-map", "Walls from a ROS map_server map's occupied cells", OccupancyMapTerrain,
+                                MapParams)
+
+
+@gaitstack.hookimpl
+def gaitstack_tasks():
+    yield gaitstack.TaskSpec("navigate", "Plan on a map, follow with a local planner, reach the goal", Navigate,
+                             NavigateParams)
+
+
+@gaitstack.hookimpl
+def gaitstack_cli(app):
+    from gaitstack_planner_rrt.plan_cli import add_plan_command
+
+    add_plan_command(app)

@@ -88,7 +88,7 @@ def map_server_values(pixels: np.ndarray, image_mode: str, negate: bool, mode: s
     if negate:
         avg = 255 - avg
     if mode == "raw":
-        return avg.astype(np.uint8).view(np.int8) if avg.max() > 127 else avg.astype(np.int8)
+        return avg.astype(np.uint8).view(np.int8)  # map_server stores the byte into int8 data
     occ = (255 - avg) / 255.0
     out = np.empty(avg.shape, dtype=np.int8)
     ratio = (occ - free_th) / (occ_th - free_th)
