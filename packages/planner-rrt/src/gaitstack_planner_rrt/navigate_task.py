@@ -36,7 +36,9 @@ class NavigateParams(Params):
     scale: float = Field(1.0, gt=0, description="map scale, as the terrain's [-]")
     goal: tuple[float, float] = Field(..., description="goal (x, y) in world [m]")
     tolerance: float = Field(0.3, gt=0, description="goal reached within this distance [m]")
-    robot_radius: float = Field(0.35, ge=0, description="inflation radius of the map [m]")
+    robot_radius: float = Field(0.35, ge=0, description="inflation radius of the map for collision checks [m]")
+    path_margin: float = Field(0.2, ge=0, description="extra inflation for the global planner only [m]: the path "
+                               "keeps this clearance, so the follower is not pinned against the inflated edge")
     unknown_is_obstacle: bool = Field(True, description="unknown cells block the planner")
     planner: ComponentChoice = Field(default_factory=lambda: ComponentChoice(name="rrt-connect"),
                                      description="registered planner and its params")
@@ -77,7 +79,9 @@ class Navigate(Task):
         follower_spec = registry.get("followers", params.follower.name)
         self.planner = planner_spec.factory(planner_spec.params.model_validate(params.planner.params))
         self.follower = follower_spec.factory(follower_spec.params.model_validate(params.follower.params))
-        self.grid = scaled_map(params.map, params.scale).inflate(params.robot_radius, params.unknown_is_obstacle)
+        grid = scaled_map(params.map, params.scale)
+        self.grid = grid.inflate(params.robot_radius, params.unknown_is_obstacle)
+        self.plan_grid = grid.inflate(params.robot_radius + params.path_margin, params.unknown_is_obstacle)
         self.goal = np.asarray(params.goal, dtype=float)
 
     def reset(self, context: Any, state: RobotState) -> None:
@@ -96,7 +100,10 @@ class Navigate(Task):
 
     def _plan_from(self, xy: np.ndarray) -> None:
         g = self.grid.grid
-        result = self.planner.plan(self.grid, g.world_to_grid(xy), g.world_to_grid(self.goal), self._rng)
+        start, goal = g.world_to_grid(xy), g.world_to_grid(self.goal)
+        # plan with the extra margin; where start or goal sit inside the margin, fall back to the bare radius
+        grid = self.plan_grid if self.plan_grid.is_free_uv(start) and self.plan_grid.is_free_uv(goal) else self.grid
+        result = self.planner.plan(grid, start, goal, self._rng)
         self.plans.append(result)
         self.path = GaitPath(g.grid_to_world(result.path))
 
@@ -161,6 +168,6 @@ class Navigate(Task):
     def write_plots(self, recording: Any, run_dir: Path) -> dict[str, Path]:
         from gaitstack_planner_rrt.plan_plot import plot_plan
 
-        path = plot_plan(self.grid, self.plans[0], run_dir / "navigation.png", walked=recording.base_pos[:, :2],
+        path = plot_plan(self.plan_grid, self.plans[0], run_dir / "navigation.png", walked=recording.base_pos[:, :2],
                          start=self.start, goal=self.goal, title=f"navigate: {self.plans[0].planner} + follower")
         return {"navigation": path}
