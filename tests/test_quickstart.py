@@ -28,9 +28,19 @@ def test_quickstart_writes_a_run_folder(tmp_path):
 
 
 def test_every_manifest_in_integration_validates():
+    import os
+
     from gaitstack.manifest import load_manifest
 
     manifests = sorted((ROOT / "integration/manifests").glob("*.toml"))
     assert manifests
-    for path in manifests:
-        load_manifest(path)
+    shared = (ROOT / ".." / "shared" / "data").is_dir()
+    cwd = os.getcwd()
+    os.chdir(ROOT)  # manifests name files relative to the repository root
+    try:
+        for path in manifests:
+            if "../shared/data" in path.read_text() and not shared:
+                continue  # needs the real data next to the checkout (see ../shared/data/SOURCES.md)
+            load_manifest(path)
+    finally:
+        os.chdir(cwd)

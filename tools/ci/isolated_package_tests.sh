@@ -12,6 +12,7 @@ matrix=(
   "robots|robots packages/gaitstack|pytest hypothesis"
   "packages/testing|packages/testing packages/gaitstack robots|pytest"
   "packages/mpc|packages/mpc packages/gaitstack robots|pytest"
+  "packages/planner-rrt|packages/planner-rrt packages/gaitstack robots packages/mpc|pytest hypothesis"
 )
 
 for row in "${matrix[@]}"; do

@@ -69,11 +69,14 @@ class RRTConnect:
         if joint is None:
             raise no_path(self.name, p)
         first = time.perf_counter() - t0
-        path_a = trace(np.array(a.parents), a.nn.points, joint[0])
-        path_b = trace(np.array(b.parents), b.nn.points, joint[1])
-        raw = np.vstack([path_a, path_b[::-1][1:]])
-        if not np.allclose(raw[0], start):  # the trees were swapped an odd number of times
-            raw = raw[::-1]
+        if iterations == 0:  # start sees the goal directly
+            raw = np.array([start, goal])
+        else:
+            path_a = trace(np.array(a.parents), a.nn.points, joint[0])
+            path_b = trace(np.array(b.parents), b.nn.points, joint[1])
+            raw = np.vstack([path_a, path_b[::-1][1:]])  # the joint node is in both trees: keep it once
+            if not np.allclose(raw[0], start):  # tree a is the goal tree
+                raw = raw[::-1]
         path = smooth_path(raw, grid, p.check_step, rng, p.smoothing_iterations) if p.smooth else raw
         return PlanResult(path, raw, np.array(edges).reshape(-1, 2, 2), self.name, a.nn.n + b.nn.n, first,
                           time.perf_counter() - t0, iterations)

@@ -1,0 +1,64 @@
+"""a1 trotting under convex-mpc navigates a generated mapped world (always runs: the map is made here)."""
+
+from __future__ import annotations
+
+import textwrap
+
+import numpy as np
+import pytest
+
+from gaitstack import api
+from gaitstack.errors import GaitstackError
+
+from .conftest import write_map  # noqa: TID252
+
+
+def room(tmp_path):
+    """8 m x 5 m at 0.1 m/cell: outer walls and a 1.6 m x 2 m block in the middle."""
+    img = np.full((50, 80), 254, dtype=np.uint8)
+    img[[0, -1], :] = 0
+    img[:, [0, -1]] = 0
+    img[15:35, 32:48] = 0  # image rows 15..35 = y 1.5..3.5 m
+    return write_map(tmp_path, img, name="room", resolution=0.1)
+
+
+def manifest(map_path, start=(1.5, 2.5), goal=(6.5, 2.5), duration=40.0):
+    return textwrap.dedent(f"""\
+        name = "navigate-room"
+        [robot]
+        name = "a1"
+        params = {{ base_position = [{start[0]}, {start[1]}] }}
+        [world]
+        terrain = [{{ name = "flat" }}, {{ name = "occupancy-map", params = {{ map = "{map_path}", wall_height = 0.4 }} }}]
+        [controller]
+        name = "convex-mpc"
+        [task]
+        name = "navigate"
+        params = {{ map = "{map_path}", goal = [{goal[0]}, {goal[1]}], robot_radius = 0.35, duration = {duration} }}
+        """)
+
+
+@pytest.mark.slow
+def test_a1_walks_round_the_block_to_the_goal(tmp_path):
+    result = api.run(api.loads_manifest(manifest(room(tmp_path))), out=tmp_path / "run")
+    m = result.metrics
+    assert m["success"] and m["reached_goal"] and not m["touched_wall"] and not m["fell"], m
+    assert m["final_distance_m"] <= 0.3
+    assert m["min_clearance_walked_m"] > 0.3
+    assert m["follower_step_ms"]["median"] < 5.0
+    assert (tmp_path / "run" / "navigation.png").is_file()
+    walked = result.recording.base_pos[:, :2]
+    middle = (walked[:, 0] > 3.2) & (walked[:, 0] < 4.8)
+    assert (np.abs(walked[middle, 1] - 2.5) > 1.0).all()  # it went round the block, not through it
+
+
+def test_start_inside_an_obstacle_is_a_clear_error(tmp_path):
+    stack = api.build(api.loads_manifest(manifest(room(tmp_path), start=(4.0, 2.5), duration=1.0)))
+    with pytest.raises(GaitstackError, match="start .* inside an obstacle"):
+        stack.run(write=False)
+
+
+def test_unknown_planner_is_a_manifest_error(tmp_path):
+    text = manifest(room(tmp_path)).replace("duration = 40.0 }", 'duration = 40.0, planner = { name = "rrt-conect" } }')
+    with pytest.raises(GaitstackError, match="unknown planner 'rrt-conect'.*did you mean 'rrt-connect'"):
+        api.loads_manifest(text)
