@@ -121,7 +121,7 @@ def test_rrt_star_improves_with_time():
     if not (inflated.is_free_uv(start) and inflated.is_free_uv(goal)):
         pytest.skip("generated map blocks the fixed query")
     params = dict(smooth=False, max_loops=10_000)
-    short = RRTStar(RRTStarParams(time_budget=0.05, **params)).plan(inflated, start, goal, np.random.default_rng(0))
+    short = RRTStar(RRTStarParams(time_budget=0.1, **params)).plan(inflated, start, goal, np.random.default_rng(0))
     long = RRTStar(RRTStarParams(time_budget=1.0, **params)).plan(inflated, start, goal, np.random.default_rng(0))
     assert long.nodes > short.nodes
     assert long.length_cells <= short.length_cells + 1e-9

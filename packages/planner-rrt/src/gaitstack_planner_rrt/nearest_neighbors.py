@@ -34,11 +34,11 @@ class NearestNeighbors:
         if self._tree is not None:
             best_d, best = self._tree.query(point)
         if self.n > self._in_tree:
-            recent = self.points[self._in_tree : self.n]
-            d = np.linalg.norm(recent - point, axis=1)
-            j = int(np.argmin(d))
-            if d[j] < best_d:
-                best, best_d = self._in_tree + j, d[j]
+            diff = self.points[self._in_tree : self.n] - point
+            d2 = (diff * diff).sum(axis=1)
+            j = int(np.argmin(d2))
+            if d2[j] < best_d * best_d:
+                best = self._in_tree + j
         return int(best)
 
     def within(self, point: np.ndarray, radius: float) -> np.ndarray:

@@ -19,6 +19,16 @@ from gaitstack.errors import GaitstackError
 
 FREE, OCCUPIED, UNKNOWN = 0, 100, -1
 
+_STEPS: dict[int, np.ndarray] = {}
+
+
+def _unit_steps(n: int) -> np.ndarray:
+    """``linspace(0, 1, n + 1)``, cached: segment checks ask for the same few lengths again and again."""
+    t = _STEPS.get(n)
+    if t is None:
+        t = _STEPS[n] = np.linspace(0.0, 1.0, n + 1)
+    return t
+
 
 @dataclass(frozen=True)
 class OccupancyGrid:
@@ -93,6 +103,12 @@ class InflatedGrid:
     def free_fraction(self) -> float:
         return float((~self.blocked).mean())
 
+    @cached_property
+    def free_cells(self) -> np.ndarray:
+        """(m, 2) float (col, row) of every free cell."""
+        rows, cols = np.nonzero(~self.blocked)
+        return np.column_stack([cols, rows]).astype(float)
+
     def is_free_uv(self, uv: np.ndarray) -> np.ndarray:
         """Free test of continuous grid points (..., 2); outside the map is blocked."""
         uv = np.asarray(uv, dtype=float)
@@ -109,11 +125,16 @@ class InflatedGrid:
 
     def segment_free(self, a: np.ndarray, b: np.ndarray, step: float) -> bool:
         """Whether the segment a -> b (grid coordinates) is free, sampled every ``step`` cells
-        (both ends included)."""
-        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-        n = max(int(np.ceil(np.linalg.norm(b - a) / step)), 1)
-        t = np.linspace(0.0, 1.0, n + 1)[:, None]
-        return bool(self.is_free_uv(a + t * (b - a)).all())
+        (both ends included). The planners' innermost call: kept to a few numpy operations."""
+        d0, d1 = b[0] - a[0], b[1] - a[1]
+        n = max(int(np.ceil(np.hypot(d0, d1) / step)), 1)
+        t = _unit_steps(n)
+        u = a[0] + t * d0
+        v = a[1] + t * d1
+        rows, cols = self.blocked.shape
+        if min(u[0], u[-1]) < 0 or min(v[0], v[-1]) < 0 or max(u[0], u[-1]) >= cols or max(v[0], v[-1]) >= rows:
+            return False  # a straight segment stays inside the map iff both ends do
+        return not self.blocked[v.astype(np.intp), u.astype(np.intp)].any()
 
     def path_free(self, uv_path: np.ndarray, step: float) -> bool:
         return all(self.segment_free(p, q, step) for p, q in zip(uv_path[:-1], uv_path[1:]))

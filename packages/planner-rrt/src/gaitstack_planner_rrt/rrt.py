@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
@@ -14,14 +15,18 @@ from gaitstack_planner_rrt.smoothing import smooth_path
 
 
 def sample_free(grid: InflatedGrid, rng: np.random.Generator) -> np.ndarray:
-    """A uniform sample of the map's area [cells] (free or not: RRT steers toward it)."""
-    rows, cols = grid.blocked.shape
-    return rng.uniform([0.0, 0.0], [cols, rows])
+    """A uniform sample of the free space [cells]: a random free cell, a uniform point inside it.
+
+    Maps are often mostly unknown or blocked (the TurtleBot3 world is 95 % unknown), so sampling the
+    free cells instead of the whole rectangle wastes no samples outside the reachable area.
+    """
+    cells = grid.free_cells  # (m, 2) (col, row)
+    return cells[rng.integers(len(cells))] + rng.random(2)
 
 
 def steer(a: np.ndarray, b: np.ndarray, step: float) -> np.ndarray:
     d = b - a
-    n = float(np.linalg.norm(d))
+    n = math.hypot(d[0], d[1])
     return b.copy() if n <= step else a + d * (step / n)
 
 

@@ -40,7 +40,7 @@ class RRTConnect:
             return "trapped", -1
         idx = tree.add(new, near)
         edges.append((a, new))
-        return ("reached" if np.allclose(new, target) else "advanced"), idx
+        return ("reached" if new[0] == target[0] and new[1] == target[1] else "advanced"), idx
 
     def plan(self, grid: InflatedGrid, start: np.ndarray, goal: np.ndarray, rng: np.random.Generator) -> PlanResult:
         p = self.params

@@ -14,7 +14,9 @@ class RRTParams(Params):
     samples_per_loop: int = Field(50, ge=1, description="samples drawn per loop")
     step_length: float = Field(10.0, gt=0, description="extension step [cells]")
     check_step: float = Field(0.5, gt=0, le=1.0, description="collision-check spacing along a segment [cells]")
-    max_loops: int = Field(100, ge=1, description="loops before giving up (budget = samples_per_loop x max_loops)")
+    max_loops: int = Field(
+        1000, ge=1, description="loops before giving up (budget = samples_per_loop x max_loops); the classic 100 "
+        "gives up in maze-like maps (2 of the 80 benchmark queries)")
     goal_bias: float = Field(0.05, ge=0, le=1, description="probability that a sample is the goal")
     smooth: bool = Field(True, description="shortcut-smooth the path (every new segment re-validated)")
     smoothing_iterations: int = Field(200, ge=0, description="random shortcut attempts")

@@ -45,7 +45,9 @@ class RRTStar:
         if grid.segment_free(start, goal, p.check_step):
             goal_parent, goal_cost, first = 0, float(np.linalg.norm(goal - start)), 0.0
         budget = p.samples_per_loop * p.max_loops
-        while goal_parent != 0 and iterations < budget and time.perf_counter() - t0 < p.time_budget:
+        # anytime: improve until the time budget ends, but never stop before a first path (up to the budget
+        # of samples), so a hard query is not failed for want of time
+        while goal_parent != 0 and iterations < budget and (goal_parent < 0 or time.perf_counter() - t0 < p.time_budget):
             iterations += 1
             target = goal if rng.random() < p.goal_bias else sample_free(grid, rng)
             near = nn.nearest(target)
