@@ -40,7 +40,7 @@ class DWAParams(Params):
     weight_speed: float = Field(0.3, ge=0, description="weight of forward speed")
     clearance_cap: float = Field(0.5, gt=0, description="clearance above this counts as full [m]")
     lookahead: float = Field(0.8, gt=0, description="target distance ahead along the path [m]")
-    goal_tolerance: float = Field(0.25, gt=0, description="goal reached within this distance [m]")
+    goal_tolerance: float = Field(0.15, gt=0, description="stop when the path's end is this close [m]")
 
 
 @dataclass
@@ -90,6 +90,8 @@ class DWA:
         uv = grid.grid.world_to_grid(np.stack([x, y], axis=-1))  # (S, T, 2)
         free = grid.is_free_uv(uv).all(axis=1)
         target = self.target_on_path(path, pose[:2])
+        if np.hypot(*(path[-1] - pose[:2])) <= p.goal_tolerance:
+            return DWAStep(0.0, 0.0, False, target, None)  # arrived: stand still
         if not free.any():
             return DWAStep(0.0, 0.0, True, target, None)
         clearance = np.minimum(grid.clearance_uv(uv).min(axis=1) - grid.radius, p.clearance_cap)
