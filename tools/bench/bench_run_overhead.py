@@ -67,11 +67,12 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args()
     stack = api.build(api.loads_manifest(MANIFEST.format(control_dt=0.002, plots="false")))
-    times: dict[str, list[float]] = {k: [] for k in ("bare", "loop-2ms", "loop-1ms", "folder-2ms")}
+    times: dict[str, list[float]] = {k: [] for k in ("bare", "loop-2ms", "loop-1ms", "loop-10ms", "folder-2ms")}
     for _ in range(args.repeats):
         times["bare"].append(bare_loop(stack))
         times["loop-2ms"].append(gaitstack_run(0.002, write=False)[0])
         times["loop-1ms"].append(gaitstack_run(0.001, write=False)[0])
+        times["loop-10ms"].append(gaitstack_run(0.010, write=False)[0])
         times["folder-2ms"].append(gaitstack_run(0.002, write=True)[0])
     med = {k: statistics.median(v) for k, v in times.items()}
     print(f"machine: {platform.processor() or platform.machine()}, {platform.python_version()}, mujoco {mujoco.__version__}")
@@ -82,6 +83,7 @@ def main() -> None:
         "bare": "bare `mj_step` loop, same model",
         "loop-2ms": "`Stack.run(write=False)`, control_dt 2 ms",
         "loop-1ms": "`Stack.run(write=False)`, control_dt 1 ms",
+        "loop-10ms": "`Stack.run(write=False)`, control_dt 10 ms (PD still at 1 kHz in MuJoCo)",
         "folder-2ms": "`Stack.run` + run folder and plots, control_dt 2 ms",
     }
     for key, label in labels.items():

@@ -26,6 +26,7 @@ class CommandApplier:
         # the commanded gains change (by value, so in-place edits by a controller are seen too)
         self._kp = np.full(self._n, np.nan)
         self._kd = np.full(self._n, np.nan)
+        self._gain_key = b""  # bytes of the last (kp, kd): a cheap exact comparison every tick
         self._gain = np.ones(self._n)
 
     def _check(self, command: JointCommand) -> None:
@@ -40,9 +41,8 @@ class CommandApplier:
 
     def apply(self, data: mujoco.MjData, command: JointCommand) -> None:
         kp, kd = command.kp, command.kd
-        if np.shape(kp) != self._kp.shape or np.shape(kd) != self._kd.shape or not (
-            np.array_equal(kp, self._kp) and np.array_equal(kd, self._kd)
-        ):
+        key = np.asarray(kp, dtype=float).tobytes() + np.asarray(kd, dtype=float).tobytes()
+        if key != self._gain_key:
             self._check(command)
             kp = np.asarray(kp, dtype=float)
             kd = np.asarray(kd, dtype=float)
@@ -52,6 +52,7 @@ class CommandApplier:
             model.actuator_biasprm[self._act, 1] = -kp
             model.actuator_biasprm[self._act, 2] = -kd
             self._kp, self._kd = kp.copy(), kd.copy()
+            self._gain_key = key
         if np.shape(command.q) != self._gain.shape or np.shape(command.qd) != self._gain.shape or (
             np.shape(command.tau_ff) != self._gain.shape
         ):

@@ -19,8 +19,8 @@ class FallDetector:
         self.reason: str | None = None
 
     def fallen(self, state: RobotState) -> bool:
-        x, y, z = state.base_pos
-        w, qx, qy, _ = state.base_quat
+        x, y, z = state.base_pos.tolist()
+        w, qx, qy, _ = state.base_quat.tolist()
         up_z = 1.0 - 2.0 * (qx * qx + qy * qy)  # world z component of the body z axis
         if up_z < self.cos_max_tilt:
             self.reason = f"tilt {np.degrees(np.arccos(np.clip(up_z, -1, 1))):.0f} deg at t={state.t:.2f} s"

@@ -25,30 +25,40 @@ class StateReader:
         self._terrain_of_geom = np.append(world.terrain_of_geom, -1)  # (ngeom + 1,)
         self._is_robot = np.zeros(world.model.ngeom + 1, dtype=bool)
         self._is_robot[idx.robot_geoms] = True
+        self._foot_list = self._foot_of_geom.tolist()
+        self._terrain_list = self._terrain_of_geom.tolist()
+        self._robot_list = self._is_robot.tolist()
 
     def read(self, data: mujoco.MjData) -> RobotState:
         idx = self._idx
-        base_q = data.qpos[self._base_q]
-        base_v = data.qvel[self._base_v]
+        qpos, qvel = data.qpos.copy(), data.qvel.copy()  # one copy each; the fields below are views of them
+        base_q = qpos[self._base_q]
+        base_v = qvel[self._base_v]
         contact = np.zeros(self._n_feet, dtype=bool)  # (n_feet,)
         terrain = np.zeros(self._n_terrain, dtype=bool)  # (n_terrain,)
         ncon = data.ncon
         if ncon:
-            pairs = data.contact.geom[:ncon]  # (ncon, 2)
-            feet = self._foot_of_geom[pairs]
-            contact[feet[feet >= 0]] = True
-            robot = self._is_robot[pairs]
-            features = self._terrain_of_geom[pairs[:, ::-1]]  # the other geom of each pair
-            touched = features[robot & (features >= 0)]
-            terrain[touched] = True
+            # a plain loop: a legged robot has a handful of contacts, where numpy's per-call cost dominates
+            foot_of, terrain_of, is_robot = self._foot_list, self._terrain_list, self._robot_list
+            for g1, g2 in data.contact.geom[:ncon].tolist():
+                f = foot_of[g1]
+                if f >= 0:
+                    contact[f] = True
+                f = foot_of[g2]
+                if f >= 0:
+                    contact[f] = True
+                if is_robot[g1] and terrain_of[g2] >= 0:
+                    terrain[terrain_of[g2]] = True
+                elif is_robot[g2] and terrain_of[g1] >= 0:
+                    terrain[terrain_of[g1]] = True
         return RobotState(
             t=float(data.time),
-            base_pos=base_q[:3].copy(),
-            base_quat=base_q[3:7].copy(),
-            base_lin_vel=base_v[:3].copy(),  # free joint: linear velocity in world
-            base_ang_vel=base_v[3:6].copy(),  # free joint: angular velocity in body frame
-            q=data.qpos[idx.joint_qpos],
-            qd=data.qvel[idx.joint_dof],
+            base_pos=base_q[:3],
+            base_quat=base_q[3:7],
+            base_lin_vel=base_v[:3],  # free joint: linear velocity in world
+            base_ang_vel=base_v[3:6],  # free joint: angular velocity in body frame
+            q=qpos[idx.joint_qpos],
+            qd=qvel[idx.joint_dof],
             tau=data.actuator_force[idx.actuators],
             foot_pos=data.site_xpos[idx.foot_sites],  # (n_feet, 3)
             foot_contact=contact,
