@@ -1,0 +1,1 @@
+"""gaitstack-retarget: human gait clips onto gaitstack humanoids."""

@@ -1,0 +1,101 @@
+"""Joint-space retargeting: ``q_t = k_s * angle_t + k_0`` per robot joint, then the joint limits.
+
+``angle_t`` is one Euler component (intrinsic order from the mapping file) of the source joint's
+local rotation. The mapping file lives in the robot's folder (``retarget/<source>.toml``).
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from gaitstack.errors import GaitstackError
+from gaitstack.robot import RobotDescription
+from gaitstack_retarget.motion_clip import MotionClip, wxyz_to_rotation
+
+
+class JointEntry(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    source: str
+    order: str = Field(..., pattern=r"^[XYZ]{3}$")
+    axis: str = Field(..., pattern=r"^[XYZ]$")
+    scale: float = 1.0
+    offset: float = 0.0
+
+
+class ScaleEntry(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    source_leg: list[str]
+    robot_leg: float
+    ankle_height: float
+    soles: list[str]
+    feet: list[str]
+    head: str
+
+
+class MappingFile(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    source_skeleton: str
+    joints: dict[str, JointEntry]
+    keypoints: dict[str, str]
+    groups: dict[str, list[str]]
+    scale: ScaleEntry
+
+
+@dataclass(frozen=True)
+class JointMapping:
+    path: Path
+    spec: MappingFile
+
+    @classmethod
+    def from_file(cls, path: Path | str, robot: RobotDescription) -> JointMapping:
+        path = Path(path)
+        if not path.is_file():
+            raise GaitstackError(f"mapping file '{path}' does not exist", where="mapping")
+        try:
+            spec = MappingFile.model_validate(tomllib.loads(path.read_text()))
+        except (tomllib.TOMLDecodeError, ValidationError) as exc:
+            raise GaitstackError(f"invalid mapping file: {str(exc).splitlines()[0]}", where=str(path)) from None
+        unknown = [j for j in spec.joints if j not in robot.joint_names]
+        if unknown:
+            raise GaitstackError(f"the mapping names joints robot '{robot.name}' lacks: {unknown}",
+                                 where=f"{path}: joints", choices=robot.joint_names, got=unknown[0])
+        for name, entry in spec.joints.items():
+            if entry.axis not in entry.order:
+                raise GaitstackError(f"axis '{entry.axis}' is not in order '{entry.order}'", where=f"{path}: joints.{name}")
+        return cls(path, spec)
+
+    def check_source(self, clip: MotionClip) -> None:
+        for name, entry in self.spec.joints.items():
+            clip.skeleton.index(entry.source, where=f"{self.path}: joints.{name}.source")
+        for frame, joint in self.spec.keypoints.items():
+            clip.skeleton.index(joint, where=f"{self.path}: keypoints.{frame}")
+
+    def source_scale(self, clip: MotionClip) -> float:
+        """Robot leg length / source leg length (sum of the chain's offsets)."""
+        idx = [clip.skeleton.index(n) for n in self.spec.scale.source_leg]
+        length = sum(np.linalg.norm(clip.skeleton.offsets[i]) for i in idx[1:])
+        return self.spec.scale.robot_leg / length
+
+
+def map_joints(clip: MotionClip, mapping: JointMapping, robot: RobotDescription,
+               limits: np.ndarray) -> tuple[np.ndarray, float]:
+    """Robot joint trajectories (T, n) [rad] in robot.toml order, truncated to ``limits`` (n, 2);
+    returns them and the share of samples that were clipped."""
+    mapping.check_source(clip)
+    t = clip.n_frames
+    q = np.zeros((t, robot.n_joints))
+    cache: dict[tuple[str, str], np.ndarray] = {}
+    for name, entry in mapping.spec.joints.items():
+        key = (entry.source, entry.order)
+        if key not in cache:
+            k = clip.skeleton.index(entry.source)
+            cache[key] = wxyz_to_rotation(clip.local_rot[:, k]).as_euler(entry.order)  # (T, 3) intrinsic
+        angle = cache[key][:, entry.order.index(entry.axis)]
+        q[:, robot.joint_names.index(name)] = entry.scale * angle + entry.offset
+    clipped = (q < limits[:, 0]) | (q > limits[:, 1])
+    return np.clip(q, limits[:, 0], limits[:, 1]), float(clipped.mean())

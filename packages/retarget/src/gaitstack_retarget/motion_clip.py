@@ -1,0 +1,96 @@
+"""The motion-clip type every loader produces: a skeleton and its motion, in metres, Z up.
+
+World frame: x forward, y left, z up. ``local_rot`` holds each joint's rotation relative to its
+parent as quaternions (w, x, y, z); the root's world pose is ``root_pos`` / ``root_rot``. Forward
+kinematics::
+
+    R_j = R_parent(j) r_j,        p_j = p_parent(j) + R_parent(j) offset_j
+
+with ``R_root = root_rot`` and ``p_root = root_pos``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from functools import cached_property
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from gaitstack.errors import GaitstackError
+
+
+def wxyz_to_rotation(q: np.ndarray) -> Rotation:
+    q = np.asarray(q, dtype=float)
+    return Rotation.from_quat(np.concatenate([q[..., 1:], q[..., :1]], axis=-1).reshape(-1, 4))
+
+
+def rotation_to_wxyz(r: Rotation, shape: tuple[int, ...]) -> np.ndarray:
+    xyzw = r.as_quat().reshape(*shape, 4)
+    return np.concatenate([xyzw[..., 3:], xyzw[..., :3]], axis=-1)
+
+
+@dataclass(frozen=True)
+class Skeleton:
+    names: tuple[str, ...]
+    parents: tuple[int, ...]  # -1 for the root; parents come before children
+    offsets: np.ndarray  # (J, 3) [m] from the parent joint, in the parent's frame at zero pose
+
+    def index(self, name: str, where: str = "skeleton") -> int:
+        if name not in self.names:
+            raise GaitstackError(f"unknown source joint '{name}'", where=where, choices=self.names, got=name)
+        return self.names.index(name)
+
+
+@dataclass(frozen=True)
+class MotionClip:
+    fps: float
+    skeleton: Skeleton
+    root_pos: np.ndarray  # (T, 3) [m]
+    root_rot: np.ndarray  # (T, 4) (w, x, y, z)
+    local_rot: np.ndarray  # (T, J, 4) (w, x, y, z); the root's entry is identity
+    source: str = ""
+    notes: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        for name in ("root_pos", "root_rot", "local_rot"):
+            value = getattr(self, name)
+            if not np.all(np.isfinite(value)):
+                bad = np.argwhere(~np.isfinite(value))[0]
+                raise GaitstackError(f"{name} holds NaN or inf (first at frame {bad[0]})", where=self.source or "clip",
+                                     fix="Clean the file or crop the bad frames")
+        t = len(self.root_pos)
+        if self.root_rot.shape != (t, 4) or self.local_rot.shape != (t, len(self.skeleton.names), 4):
+            raise GaitstackError(f"inconsistent clip arrays: root_pos {self.root_pos.shape}, root_rot "
+                                 f"{self.root_rot.shape}, local_rot {self.local_rot.shape}", where=self.source or "clip")
+
+    @property
+    def n_frames(self) -> int:
+        return len(self.root_pos)
+
+    @property
+    def duration(self) -> float:
+        return self.n_frames / self.fps
+
+    @cached_property
+    def keypoints(self) -> np.ndarray:
+        """World joint positions (T, J, 3) [m] by forward kinematics."""
+        t, j = self.n_frames, len(self.skeleton.names)
+        out = np.zeros((t, j, 3))
+        world = [None] * j
+        for k, parent in enumerate(self.skeleton.parents):
+            local = wxyz_to_rotation(self.local_rot[:, k])
+            if parent < 0:
+                world[k] = wxyz_to_rotation(self.root_rot) * local
+                out[:, k] = self.root_pos
+            else:
+                out[:, k] = out[:, parent] + world[parent].apply(self.skeleton.offsets[k])
+                world[k] = world[parent] * local
+        return out
+
+    def crop(self, start: int, end: int) -> MotionClip:
+        """Frames [start, end)."""
+        if not 0 <= start < end <= self.n_frames:
+            raise GaitstackError(f"crop [{start}, {end}) outside the clip's {self.n_frames} frames", where="crop")
+        return replace(self, root_pos=self.root_pos[start:end], root_rot=self.root_rot[start:end],
+                       local_rot=self.local_rot[start:end], notes=self.notes + (f"cropped to [{start}, {end})",))

@@ -1,0 +1,138 @@
+"""Clip -> robot reference: joint mapping or keypoint IK, ground alignment, optional foot lock.
+
+1. Source keypoints are scaled by robot / source leg length and shifted so that the lowest ankle
+   sits at the robot's ankle height above its sole.
+2. ``joint-map``: joints from :func:`~gaitstack_retarget.joint_mapping.map_joints`, the root from the
+   scaled source root. ``ik``: :class:`~gaitstack_retarget.keypoint_ik.KeypointIK` on pelvis, ankles
+   and hands, seeded each frame by the joint-map result.
+3. Foot lock (``ik`` only): stance phases are detected on the source ankles (low and slow); during
+   each, the ankle target is pinned to the phase's mean position at ankle height, the foot is held
+   flat, and every ankle target keeps at least ankle height (the foot-floor limit).
+4. Ground alignment: the root is lowered or raised so the lowest sole point of the clip is at z = 0.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from gaitstack.robot import RobotDescription
+from gaitstack_retarget.joint_mapping import JointMapping, map_joints
+from gaitstack_retarget.keypoint_ik import KeypointIK
+from gaitstack_retarget.motion_clip import MotionClip, wxyz_to_rotation
+from gaitstack_retarget.robot_kinematics import RobotKinematics
+
+Method = Literal["joint-map", "ik"]
+
+
+@dataclass
+class RetargetResult:
+    method: str
+    fps: float
+    joint_names: tuple[str, ...]
+    root_pos: np.ndarray  # (T, 3) [m]
+    root_quat: np.ndarray  # (T, 4) (w, x, y, z)
+    q: np.ndarray  # (T, n) [rad]
+    foot_contact: np.ndarray  # (T, 2) bool, from the source's stance detection
+    keypoint_names: tuple[str, ...]
+    source_keypoints: np.ndarray  # (T, k, 3) scaled, aligned targets [m]
+    robot_keypoints: np.ndarray  # (T, k, 3) [m]
+    metrics: dict = field(default_factory=dict)
+
+
+def stance_mask(ankles: np.ndarray, fps: float, height: float, height_margin: float = 0.03,
+                speed: float = 0.3) -> np.ndarray:
+    """(T, n_feet) bool: ankle within ``height_margin`` of its lowest and slower than ``speed`` [m/s]."""
+    vel = np.gradient(ankles[..., :2], 1.0 / fps, axis=0)
+    return (ankles[..., 2] < height + height_margin) & (np.linalg.norm(vel, axis=-1) < speed)
+
+
+def _intervals(mask: np.ndarray) -> list[tuple[int, int]]:
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(np.int8), [0]])))
+    return list(zip(edges[::2], edges[1::2]))
+
+
+def retarget(clip: MotionClip, robot: RobotDescription, method: Method = "ik", *, mapping_path: Path | None = None,
+             foot_lock: bool = False) -> RetargetResult:
+    mapping = JointMapping.from_file(mapping_path or robot.folder / "retarget" / "deepmimic.toml", robot)
+    mapping.check_source(clip)
+    kin = RobotKinematics(robot)
+    spec = mapping.spec
+    start = time.perf_counter()
+    scale = mapping.source_scale(clip)
+    q_map, clipped_share = map_joints(clip, mapping, robot, kin.limits)
+    names = tuple(spec.keypoints)
+    src_idx = [clip.skeleton.index(spec.keypoints[n]) for n in names]
+    targets = clip.keypoints[:, src_idx] * scale  # (T, k, 3)
+    feet_k = [names.index(f) for f in spec.scale.feet]
+    shift = targets[:, feet_k, 2].min() - spec.scale.ankle_height
+    targets[..., 2] -= shift
+    root_pos = clip.root_pos * scale - np.array([0.0, 0.0, shift])
+    contact = stance_mask(targets[:, feet_k], clip.fps, spec.scale.ankle_height)
+    seeds = np.array([kin.configuration(root_pos[t], clip.root_rot[t], q_map[t]) for t in range(clip.n_frames)])
+    iterations = 0
+    if method == "joint-map":
+        qs = seeds
+    else:
+        ik_targets = targets.copy()
+        foot_rot: list[dict[int, np.ndarray]] = [{} for _ in range(clip.n_frames)]
+        if foot_lock:
+            foot_ids = [kin.frame_id(f) for f in spec.scale.feet]
+            for i, k in enumerate(feet_k):
+                for a, b in _intervals(contact[:, i]):
+                    pinned = ik_targets[a:b, k].mean(axis=0)
+                    pinned[2] = spec.scale.ankle_height
+                    ik_targets[a:b, k] = pinned
+                    for t in range(a, b):  # flat foot, yaw of the pelvis
+                        yaw = wxyz_to_rotation(clip.root_rot[t]).as_euler("ZYX")[0][0]
+                        foot_rot[t][foot_ids[i]] = Rotation.from_euler("Z", yaw).as_matrix()
+            ik_targets[:, feet_k, 2] = np.maximum(ik_targets[:, feet_k, 2], spec.scale.ankle_height)
+        ik = KeypointIK(kin, list(names), spec.scale.feet, root_frame=names[0])
+        qs = np.empty_like(seeds)
+        for t in range(clip.n_frames):
+            root_rot = wxyz_to_rotation(clip.root_rot[t]).as_matrix()[0]
+            qs[t], used = ik.solve(seeds[t], ik_targets[t], root_rot, foot_rot[t])
+            iterations += used
+    elapsed = time.perf_counter() - start
+    sole_ids = [kin.frame_id(f) for f in spec.scale.soles]
+    soles = kin.trajectory_positions(qs, sole_ids)
+    ground = soles[..., 2].min()
+    qs[:, 2] -= ground
+    soles[..., 2] -= ground
+    frame_ids = [kin.frame_id(n) for n in names]
+    robot_kp = kin.trajectory_positions(qs, frame_ids)
+    head = kin.trajectory_positions(qs, [kin.frame_id(spec.scale.head)])[:, 0]
+    parts = [kin.split(q) for q in qs]
+    root_out = np.array([p[0] for p in parts])
+    quat_out = np.array([p[1] for p in parts])
+    joints_out = np.array([p[2] for p in parts])
+    violations = int(((joints_out < kin.limits[:, 0] - 1e-9) | (joints_out > kin.limits[:, 1] + 1e-9)).sum())
+    rms = {g: float(np.sqrt(np.mean(np.sum((robot_kp[:, [names.index(f) for f in frames]]
+                                            - targets[:, [names.index(f) for f in frames]]) ** 2, axis=-1))))
+           for g, frames in spec.groups.items()}
+    # sliding: sole speed between consecutive frames that are both in stance (no boundary smearing)
+    step = np.linalg.norm(np.diff(soles[..., :2], axis=0), axis=-1) * clip.fps  # (T-1, 2) [m/s]
+    both = contact[1:] & contact[:-1]
+    metrics = {
+        "method": method,
+        "foot_lock": bool(foot_lock),
+        "frames": clip.n_frames,
+        "fps": clip.fps,
+        "scale": scale,
+        "joint_limit_violations": violations,
+        "clipped_share_joint_map": clipped_share,
+        "rms_keypoint_error_m": rms,
+        "stance_sliding_m_per_s": float(step[both].mean()) if both.any() else None,
+        "stance_hovering_m": float(np.abs(soles[..., 2][contact]).mean()) if contact.any() else None,
+        "time_per_frame_s": elapsed / clip.n_frames,
+        "ik_iterations_mean": iterations / clip.n_frames if method == "ik" else 0,
+        "max_head_height_m": float(head[:, 2].max()),
+        "notes": list(clip.notes),
+    }
+    return RetargetResult(method, clip.fps, robot.joint_names, root_out, quat_out, joints_out, contact, names,
+                          targets - np.array([0, 0, 0.0]), robot_kp, metrics)
