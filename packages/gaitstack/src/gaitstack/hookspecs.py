@@ -17,6 +17,7 @@ from gaitstack.specs import (
     FollowerSpec,
     GaitSpec,
     PlannerSpec,
+    RetargeterSpec,
     RobotSpec,
     TaskSpec,
     TerrainSpec,
@@ -130,6 +131,20 @@ def gaitstack_followers() -> Iterable[FollowerSpec]:
         @gaitstack.hookimpl
         def gaitstack_followers():
             yield gaitstack.FollowerSpec("pure-pursuit", "Pure pursuit", factory=PurePursuit, params=PPParams)
+    """
+
+
+@hookspec
+def gaitstack_retargeters() -> Iterable[RetargeterSpec]:
+    """Register motion retargeting methods (clip -> robot reference).
+
+    Example plugin::
+
+        import gaitstack
+
+        @gaitstack.hookimpl
+        def gaitstack_retargeters():
+            yield gaitstack.RetargeterSpec("copy", "Copy joint angles", factory=Copy, params=CopyParams)
     """
 
 

@@ -97,6 +97,14 @@ class FollowerSpec(ComponentSpec):
 
 
 @dataclass(frozen=True)
+class RetargeterSpec(ComponentSpec):
+    """A motion retargeting method: ``factory(params)`` returns an object with
+    ``retarget(clip, robot) -> result`` (see gaitstack-retarget)."""
+
+    kind: ClassVar[str] = "retargeter"
+
+
+@dataclass(frozen=True)
 class RobotSpec:
     """A robot folder: ``<folder>/<name>.xml`` (MJCF), ``robot.toml`` and ``README.md``."""
 
@@ -122,5 +130,6 @@ SPEC_TYPES: dict[str, type] = {
     "gaits": GaitSpec,
     "planners": PlannerSpec,
     "followers": FollowerSpec,
+    "retargeters": RetargeterSpec,
 }
 """Registration hook suffix (``gaitstack_<kind>``) -> record type it yields."""

@@ -1,0 +1,21 @@
+"""Registers the retargeters ``joint-map`` and ``ik`` and the ``gaitstack retarget`` command."""
+
+from __future__ import annotations
+
+import gaitstack
+from gaitstack_retarget.retargeters import IKParams, IKRetargeter, JointMapParams, JointMapRetargeter
+
+
+@gaitstack.hookimpl
+def gaitstack_retargeters():
+    yield gaitstack.RetargeterSpec("joint-map", "Per-joint map q = k_s q_s + k_0 through the robot's mapping file, "
+                                   "truncated to limits", JointMapRetargeter, JointMapParams)
+    yield gaitstack.RetargeterSpec("ik", "Keypoint IK (Pinocchio, hard joint limits) seeded by the joint map",
+                                   IKRetargeter, IKParams)
+
+
+@gaitstack.hookimpl
+def gaitstack_cli(app):
+    from gaitstack_retarget.retarget_cli import add_retarget_command
+
+    add_retarget_command(app)

@@ -1,0 +1,163 @@
+"""Acclaim ASF (skeleton) and AMC (motion) files.
+
+ASF: ``:units`` (length factor: metres = value / length * 0.0254, angles deg or rad), ``:root``
+(order of the root's TX..RZ channels, its ``axis``), ``:bonedata`` (per bone: ``direction`` — a unit
+vector in the global frame at rest —, ``length``, ``axis ax ay az ORDER`` and ``dof``), and
+``:hierarchy``. AMC: a frame number line, then ``bone v1 v2 ...`` lines.
+
+A bone's motion M (its dof angles, composed in dof order about the fixed axes) acts in the bone's
+axis frame C: its local rotation is ``C M C^-1``. Joints of the clip are the bones' start points
+(the root, then each bone where its parent ends) plus one ``<bone>_end`` per leaf bone. Acclaim data
+is Y up: turned Z up like every clip.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from gaitstack.errors import GaitstackError
+from gaitstack_retarget.deepmimic_loader import Y_UP_TO_Z_UP, _conjugate
+from gaitstack_retarget.motion_clip import MotionClip, Skeleton, rotation_to_wxyz
+
+
+def _sections(text: str) -> dict[str, list[list[str]]]:
+    out: dict[str, list[list[str]]] = {}
+    current = None
+    for raw in text.splitlines():
+        line = raw.split("#")[0].strip()
+        if not line:
+            continue
+        if line.startswith(":"):
+            parts = line.split()
+            current = parts[0][1:].lower()
+            out.setdefault(current, [])
+            if len(parts) > 1:
+                out[current].append(parts[1:])
+        elif current is not None:
+            out[current].append(line.split())
+    return out
+
+
+def load_asf_amc(asf_path: str | Path, amc_path: str | Path, fps: float = 120.0) -> MotionClip:
+    asf_path, amc_path = Path(asf_path), Path(amc_path)
+    for p in (asf_path, amc_path):
+        if not p.is_file():
+            raise GaitstackError(f"file '{p}' does not exist", where="clip")
+    sec = _sections(asf_path.read_text())
+    units = {r[0].lower(): r[1] for r in sec.get("units", []) if len(r) >= 2}
+    length_unit = float(units.get("length", 1.0))
+    meters = 0.0254 / length_unit
+    degrees = units.get("angle", "deg").lower().startswith("deg")
+    root_order = ["TX", "TY", "TZ", "RX", "RY", "RZ"]
+    root_axis = "XYZ"
+    for r in sec.get("root", []):
+        if r[0].lower() == "order":
+            root_order = [v.upper() for v in r[1:]]
+        elif r[0].lower() == "axis":
+            root_axis = r[1].upper()
+    bones: dict[str, dict] = {}
+    current: dict | None = None
+    for r in sec.get("bonedata", []):
+        key = r[0].lower()
+        if key == "begin":
+            current = {"dof": [], "axis": np.zeros(3), "order": "XYZ", "direction": np.zeros(3), "length": 0.0}
+        elif key == "end" and current is not None:
+            bones[current["name"]] = current
+            current = None
+        elif current is not None:
+            if key == "name":
+                current["name"] = r[1]
+            elif key == "direction":
+                current["direction"] = np.array([float(v) for v in r[1:4]])
+            elif key == "length":
+                current["length"] = float(r[1]) * meters
+            elif key == "axis":
+                current["axis"] = np.array([float(v) for v in r[1:4]])
+                current["order"] = r[4].upper() if len(r) > 4 else "XYZ"
+            elif key == "dof":
+                current["dof"] = [v.lower() for v in r[1:]]
+    parent_of: dict[str, str] = {}
+    for r in sec.get("hierarchy", []):
+        if r[0].lower() in ("begin", "end"):
+            continue
+        for child in r[1:]:
+            parent_of[child] = r[0]
+    missing = [b for b in parent_of if b not in bones]
+    if missing:
+        raise GaitstackError(f"the hierarchy names bones without bonedata: {missing}", where=str(asf_path))
+    # joints: root, bones in hierarchy (breadth-first) order, end sites of leaves
+    order: list[str] = []
+    frontier = ["root"]
+    while frontier:
+        name = frontier.pop(0)
+        order.append(name)
+        frontier += [c for c, p in parent_of.items() if p == name]
+    children = {p for p in parent_of.values()}
+    names = list(order) + [f"{b}_end" for b in order[1:] if b not in children]
+    index = {n: i for i, n in enumerate(names)}
+    parents, offsets = [], []
+    for n in names:
+        if n == "root":
+            parents.append(-1)
+            offsets.append(np.zeros(3))
+        elif n.endswith("_end") and n[:-4] in bones:
+            b = bones[n[:-4]]
+            parents.append(index[n[:-4]])
+            offsets.append(b["direction"] * b["length"])
+        else:
+            p = parent_of[n]
+            parents.append(index[p])
+            offsets.append(bones[p]["direction"] * bones[p]["length"] if p != "root" else np.zeros(3))
+    # motion
+    frames: list[dict[str, list[float]]] = []
+    for k, raw in enumerate(amc_path.read_text().splitlines()):
+        line = raw.strip()
+        if not line or line.startswith("#") or line.startswith(":"):
+            continue
+        parts = line.split()
+        if len(parts) == 1 and parts[0].isdigit():
+            frames.append({})
+            continue
+        if not frames:
+            raise GaitstackError("motion data before the first frame number", where=f"{amc_path}:{k + 1}")
+        name = parts[0]
+        if name != "root" and name not in bones:
+            raise GaitstackError(f"AMC names bone '{name}' that the ASF lacks", where=f"{amc_path}:{k + 1}",
+                                 choices=list(bones), got=name)
+        expected = len(root_order) if name == "root" else len(bones[name]["dof"])
+        if len(parts) - 1 != expected:
+            raise GaitstackError(f"bone '{name}' has {len(parts) - 1} values, its dof needs {expected}",
+                                 where=f"{amc_path}:{k + 1}")
+        frames[-1][name] = [float(v) for v in parts[1:]]
+    t, j = len(frames), len(names)
+    if t == 0:
+        raise GaitstackError("no frames in the AMC file", where=str(amc_path))
+    local = np.zeros((t, j, 4))
+    local[..., 0] = 1.0
+    root_pos = np.zeros((t, 3))
+    root_rot = np.tile([1.0, 0, 0, 0], (t, 1))
+    c_root = Rotation.identity() if root_axis == "XYZ" else Rotation.identity()
+    for f, frame in enumerate(frames):
+        values = dict(zip(root_order, frame.get("root", [0.0] * len(root_order))))
+        root_pos[f] = [values.get("TX", 0.0) * meters, values.get("TY", 0.0) * meters, values.get("TZ", 0.0) * meters]
+        axes = "".join(k[1].lower() for k in root_order if k.startswith("R"))
+        angles = [values[k] for k in root_order if k.startswith("R")]
+        if axes:
+            m = Rotation.from_euler(axes, angles, degrees=degrees)
+            root_rot[f] = rotation_to_wxyz(c_root * m * c_root.inv(), (1,))[0]
+        for name, vals in frame.items():
+            if name == "root":
+                continue
+            b = bones[name]
+            rot_dofs = [(d[1], v) for d, v in zip(b["dof"], vals) if d.startswith("r")]
+            if not rot_dofs:
+                continue
+            m = Rotation.from_euler("".join(a for a, _ in rot_dofs), [v for _, v in rot_dofs], degrees=degrees)
+            c = Rotation.from_euler(b["order"].lower(), b["axis"], degrees=degrees)
+            local[f, index[name]] = rotation_to_wxyz(c * m * c.inv(), (1,))[0]
+    offsets_z = np.array(offsets) @ Y_UP_TO_Z_UP.T
+    return MotionClip(fps, Skeleton(tuple(names), tuple(parents), offsets_z), root_pos @ Y_UP_TO_Z_UP.T,
+                      _conjugate(root_rot, Y_UP_TO_Z_UP), _conjugate(local, Y_UP_TO_Z_UP), source=str(amc_path))

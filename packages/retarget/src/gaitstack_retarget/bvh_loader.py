@@ -1,0 +1,118 @@
+"""BVH (Biovision hierarchy) files.
+
+HIERARCHY: ``ROOT``/``JOINT`` blocks with ``OFFSET`` and ``CHANNELS``, ``End Site`` leaves (kept as
+``<parent>_end`` joints). MOTION: ``Frames``, ``Frame Time`` [s], then one line of channel values
+per frame. Rotation channels (degrees) compose in the order listed: ``Zrotation Xrotation
+Yrotation`` is ``R = Rz Rx Ry`` (intrinsic). Units: ``units`` "m", "cm" or "inch" (default "cm", as
+most capture exports); up axis "y" (default) or "z" — a Y-up file is turned Z-up like every clip.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from gaitstack.errors import GaitstackError
+from gaitstack_retarget.deepmimic_loader import Y_UP_TO_Z_UP, _conjugate
+from gaitstack_retarget.motion_clip import MotionClip, Skeleton, rotation_to_wxyz
+
+UNITS = {"m": 1.0, "cm": 0.01, "inch": 0.0254}
+
+
+def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionClip:
+    path = Path(path)
+    if units not in UNITS:
+        raise GaitstackError(f"unknown units '{units}'", where="bvh units", choices=UNITS, got=units)
+    if not path.is_file():
+        raise GaitstackError(f"BVH file '{path}' does not exist", where="clip")
+    tokens_by_line = [line.split() for line in path.read_text().splitlines()]
+    names, parents, offsets, channels = [], [], [], []
+    stack: list[int] = []
+    i = 0
+    pending_end = False
+    while i < len(tokens_by_line):
+        tok = tokens_by_line[i]
+        if not tok:
+            i += 1
+            continue
+        head = tok[0].upper()
+        if head in ("ROOT", "JOINT"):
+            names.append(tok[1] if len(tok) > 1 else f"joint{len(names)}")
+            parents.append(stack[-1] if stack else -1)
+            offsets.append(np.zeros(3))
+            channels.append([])
+        elif head == "END":
+            names.append(f"{names[stack[-1]]}_end")
+            parents.append(stack[-1])
+            offsets.append(np.zeros(3))
+            channels.append([])
+            pending_end = True
+        elif head == "{":
+            stack.append(len(names) - 1)
+        elif head == "}":
+            stack.pop()
+            pending_end = False
+        elif head == "OFFSET":
+            offsets[-1] = np.array([float(v) for v in tok[1:4]])
+        elif head == "CHANNELS":
+            count = int(tok[1])
+            if count != len(tok) - 2:
+                raise GaitstackError(f"CHANNELS says {count} but lists {len(tok) - 2}", where=f"{path}:{i + 1}")
+            channels[-1] = tok[2:]
+        elif head == "MOTION":
+            break
+        i += 1
+    del pending_end
+    if not names:
+        raise GaitstackError("no HIERARCHY found", where=str(path))
+    try:
+        n_frames = int(tokens_by_line[i + 1][-1])
+        frame_time = float(tokens_by_line[i + 2][-1])
+    except (IndexError, ValueError):
+        raise GaitstackError("MOTION needs 'Frames: N' and 'Frame Time: dt'", where=f"{path}:{i + 1}") from None
+    rows = [r for r in tokens_by_line[i + 3 :] if r]
+    n_channels = sum(len(c) for c in channels)
+    for k, row in enumerate(rows):
+        if len(row) != n_channels:
+            raise GaitstackError(
+                f"frame {k} has {len(row)} values but the hierarchy declares {n_channels} channels",
+                where=f"{path}:{i + 4 + k}", fix="The CHANNELS lines and the motion data must agree")
+    if len(rows) != n_frames:
+        raise GaitstackError(f"Frames says {n_frames} but {len(rows)} frame lines follow", where=str(path))
+    data = np.array(rows, dtype=float)  # (T, n_channels)
+    scale = UNITS[units]
+    t, j = len(data), len(names)
+    local = np.zeros((t, j, 4))
+    local[..., 0] = 1.0
+    root_pos = np.tile(offsets[0] * scale, (t, 1))
+    root_rot = np.tile([1.0, 0, 0, 0], (t, 1))
+    col = 0
+    for k, chans in enumerate(channels):
+        rot_axes, rot_cols = "", []
+        for c, name in enumerate(chans):
+            lname = name.lower()
+            if lname.endswith("position") and k == 0:
+                root_pos[:, "xyz".index(lname[0])] = data[:, col + c] * scale
+            elif lname.endswith("rotation"):
+                rot_axes += lname[0].upper()
+                rot_cols.append(col + c)
+        if rot_axes:
+            quat = rotation_to_wxyz(Rotation.from_euler(rot_axes, data[:, rot_cols], degrees=True), (t,))
+            if k == 0:
+                root_rot = quat
+            else:
+                local[:, k] = quat
+        col += len(chans)
+    offsets_m = np.array(offsets) * scale
+    offsets_m[0] = 0.0
+    if up_axis == "y":
+        offsets_m = offsets_m @ Y_UP_TO_Z_UP.T
+        root_pos = root_pos @ Y_UP_TO_Z_UP.T
+        root_rot = _conjugate(root_rot, Y_UP_TO_Z_UP)
+        local = _conjugate(local, Y_UP_TO_Z_UP)
+    elif up_axis != "z":
+        raise GaitstackError(f"unknown up axis '{up_axis}'", where="bvh up_axis", choices=("y", "z"), got=up_axis)
+    return MotionClip(1.0 / frame_time, Skeleton(tuple(names), tuple(parents), offsets_m), root_pos, root_rot, local,
+                      source=str(path))

@@ -1,0 +1,66 @@
+"""``gaitstack retarget CLIP --robot humanoid22 --method ik|joint-map --out FILE``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from gaitstack.errors import GaitstackError
+
+
+def add_retarget_command(app: typer.Typer) -> None:
+    @app.command("retarget")
+    def retarget_cmd(
+        clip: Annotated[Path, typer.Argument(help="DeepMimic .txt, .bvh or .amc clip")],
+        robot: Annotated[str, typer.Option(help="registered robot")] = "humanoid22",
+        method: Annotated[str, typer.Option(help="ik or joint-map")] = "ik",
+        out: Annotated[Path, typer.Option(help="output reference (.npz)")] = Path("reference.npz"),
+        skeleton: Annotated[Optional[Path], typer.Option(help="DeepMimic character or ASF file")] = None,
+        foot_lock: Annotated[bool, typer.Option("--foot-lock/--no-foot-lock", help="pin stance feet (ik)")] = False,
+        clean: Annotated[str, typer.Option(help="outlier rule: deviation, values or none")] = "deviation",
+        crop: Annotated[str, typer.Option(help="'auto' (stationary ends), 'none' or START:END frames")] = "auto",
+        video: Annotated[bool, typer.Option("--video/--no-video", help="kinematic playback MP4")] = False,
+    ) -> None:
+        """Retarget a human clip onto a robot; writes the .npz reference, a plot and optionally a video."""
+        import json
+
+        from gaitstack.registry import get_registry
+        from gaitstack.robot import RobotDescription
+        from gaitstack_retarget.clip_loading import load_clip
+        from gaitstack_retarget.preprocessing import clean_clip, stationary_crop
+        from gaitstack_retarget.reference_file import save_reference
+        from gaitstack_retarget.retarget_plots import plot_retarget, render_playback
+
+        registry = get_registry()
+        robot_desc = RobotDescription.from_folder(registry.get("robots", robot, where="--robot").folder)
+        spec = registry.get("retargeters", method, where="--method")
+        source = load_clip(clip, skeleton=skeleton)
+        if crop == "auto":
+            source = source.crop(*stationary_crop(source))
+        elif crop != "none":
+            try:
+                a, b = (int(v) for v in crop.split(":"))
+            except ValueError:
+                raise GaitstackError(f"--crop expects auto, none or START:END, got '{crop}'", where="--crop") from None
+            source = source.crop(a, b)
+        if clean != "none":
+            source, _ = clean_clip(source, clean)  # type: ignore[arg-type]
+        params = {"foot_lock": foot_lock} if method == "ik" else {}
+        result = spec.factory(spec.params.model_validate(params)).retarget(source, robot_desc)
+        result.metrics["outlier_mode"] = clean
+        path = save_reference(result, robot, out)
+        plot = plot_retarget(result, out.with_suffix(".png"), title=f"{clip.name} -> {robot} ({method})")
+        if video:
+            from gaitstack_retarget.robot_kinematics import RobotKinematics  # noqa: F401 - same joint order
+
+            import mujoco
+
+            model = mujoco.MjModel.from_xml_path(str(robot_desc.mjcf_path))
+            qpos_adr = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, j)]
+                        for j in robot_desc.joint_names]
+            render_playback(result, robot_desc.mjcf_path, out.with_suffix(".mp4"), qpos_adr, result.fps)
+        typer.echo(json.dumps({k: result.metrics[k] for k in ("joint_limit_violations", "rms_keypoint_error_m",
+                                                                "time_per_frame_s")}, default=float))
+        typer.echo(f"reference: {path}; plot: {plot}")
