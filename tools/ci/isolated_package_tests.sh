@@ -13,6 +13,7 @@ matrix=(
   "packages/testing|packages/testing packages/gaitstack robots|pytest"
   "packages/mpc|packages/mpc packages/gaitstack robots|pytest"
   "packages/planner-rrt|packages/planner-rrt packages/gaitstack robots packages/mpc|pytest hypothesis"
+  "packages/retarget|packages/retarget packages/gaitstack robots|pytest"
 )
 
 for row in "${matrix[@]}"; do

@@ -1,0 +1,149 @@
+"""Each loader against a small file with known content; bad input is a clear error."""
+
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from gaitstack.errors import GaitstackError
+from gaitstack_retarget.asf_amc_loader import load_asf_amc
+from gaitstack_retarget.bvh_loader import load_bvh
+from gaitstack_retarget.deepmimic_loader import load_deepmimic
+from gaitstack_retarget.motion_clip import MotionClip, Skeleton
+
+SHARED = Path(__file__).resolve().parents[3] / ".." / "shared" / "data" / "mocap" / "deepmimic"
+
+BVH = textwrap.dedent("""\
+    HIERARCHY
+    ROOT hips
+    {
+      OFFSET 0 0 0
+      CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+      JOINT knee
+      {
+        OFFSET 0 -40 0
+        CHANNELS 3 Zrotation Xrotation Yrotation
+        End Site
+        {
+          OFFSET 0 -40 0
+        }
+      }
+    }
+    MOTION
+    Frames: 2
+    Frame Time: 0.05
+    0 90 0 0 0 0 0 0 0
+    10 90 0 0 0 0 90 0 0
+    """)
+
+
+def test_bvh_known_content(tmp_path):
+    path = tmp_path / "leg.bvh"
+    path.write_text(BVH)
+    clip = load_bvh(path, units="cm")
+    assert clip.fps == pytest.approx(20.0) and clip.n_frames == 2
+    assert clip.skeleton.names == ("hips", "knee", "knee_end")
+    k = clip.keypoints  # Z up: BVH y (up) -> z, BVH z -> -y
+    assert np.allclose(k[0], [[0, 0, 0.9], [0, 0, 0.5], [0, 0, 0.1]], atol=1e-9)
+    # frame 1: root moved 0.1 m along x; the knee bent 90 deg about BVH z (= -y in Z up): shank points +x
+    assert np.allclose(k[1, 1], [0.1, 0, 0.5], atol=1e-9)
+    assert np.allclose(k[1, 2], [0.1 + 0.4, 0, 0.5], atol=1e-9)
+
+
+def test_bvh_channel_mismatch_names_the_line(tmp_path):
+    path = tmp_path / "bad.bvh"
+    path.write_text(BVH.replace("10 90 0 0 0 0 90 0 0", "10 90 0 0 0 0 90 0"))
+    with pytest.raises(GaitstackError, match=r"bad.bvh:\d+: frame 1 has 8 values but the hierarchy declares 9"):
+        load_bvh(path)
+
+
+ASF = textwrap.dedent("""\
+    :version 1.10
+    :name test
+    :units
+      mass 1.0
+      length 1.0
+      angle deg
+    :root
+      order TX TY TZ RX RY RZ
+      axis XYZ
+      position 0 0 0
+      orientation 0 0 0
+    :bonedata
+      begin
+        id 1
+        name femur
+        direction 0 -1 0
+        length 15.748031
+        axis 0 0 0 XYZ
+        dof rx ry rz
+      end
+      begin
+        id 2
+        name tibia
+        direction 0 -1 0
+        length 15.748031
+        axis 0 0 0 XYZ
+        dof rx
+      end
+    :hierarchy
+      begin
+        root femur
+        femur tibia
+      end
+    """)
+AMC = textwrap.dedent("""\
+    :FULLY-SPECIFIED
+    :DEGREES
+    1
+    root 0 31.496062 0 0 0 0
+    femur 0 0 0
+    tibia 0
+    2
+    root 0 31.496062 0 0 0 0
+    femur 0 0 90
+    tibia 0
+    """)
+
+
+def test_asf_amc_known_content(tmp_path):
+    (tmp_path / "t.asf").write_text(ASF)
+    (tmp_path / "t.amc").write_text(AMC)
+    clip = load_asf_amc(tmp_path / "t.asf", tmp_path / "t.amc", fps=60)
+    assert clip.skeleton.names == ("root", "femur", "tibia", "tibia_end")
+    k = clip.keypoints  # 15.748 in = 0.4 m; root at 31.496 in = 0.8 m
+    assert np.allclose(k[0, :, 2], [0.8, 0.8, 0.4, 0.0], atol=1e-6)
+    # frame 2: femur rz = 90 deg (Acclaim z -> -y in Z up): the leg swings to point along +x
+    assert np.allclose(k[1, 3], [0.8, 0.0, 0.8], atol=1e-6)
+
+
+def test_amc_naming_an_unknown_bone(tmp_path):
+    (tmp_path / "t.asf").write_text(ASF)
+    (tmp_path / "t.amc").write_text(AMC.replace("tibia 0\n2", "fibula 0\n2"))
+    with pytest.raises(GaitstackError, match=r"t.amc:\d+: AMC names bone 'fibula' that the ASF lacks.*Did you mean 'tibia'"):
+        load_asf_amc(tmp_path / "t.asf", tmp_path / "t.amc")
+
+
+def test_nan_in_a_clip_is_named():
+    skel = Skeleton(("root",), (-1,), np.zeros((1, 3)))
+    pos = np.zeros((3, 3))
+    pos[1, 2] = np.nan
+    with pytest.raises(GaitstackError, match="root_pos holds NaN or inf .first at frame 1"):
+        MotionClip(30.0, skel, pos, np.tile([1.0, 0, 0, 0], (3, 1)), np.tile([1.0, 0, 0, 0], (3, 1, 1)))
+
+
+def test_deepmimic_walk(tmp_path):
+    path = SHARED / "humanoid3d_walk.txt"
+    if not path.is_file():
+        pytest.skip(f"DeepMimic clips absent at {SHARED}")
+    clip = load_deepmimic(path)
+    assert clip.n_frames == 39 and clip.fps == pytest.approx(30.0, rel=1e-3)
+    speed = (clip.root_pos[-1, 0] - clip.root_pos[0, 0]) / (clip.n_frames / clip.fps)
+    assert 0.8 < speed < 1.1  # "about 1.0 m/s", forward along +x
+    k = clip.keypoints
+    right = clip.skeleton.names.index("right_ankle")
+    assert (k[:, right, 1] < 0).mean() > 0.9  # the right foot is on the right (-y) in the Z-up frame
+    assert k[:, :, 2].min() > 0.0 and clip.root_pos[:, 2].mean() > 0.8  # z up

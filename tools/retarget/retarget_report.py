@@ -1,0 +1,62 @@
+"""The issue's tables: the four DeepMimic clips onto humanoid22, and outlier correction on spiked clips.
+
+    uv run python tools/retarget/retarget_report.py
+
+Needs ../shared/data/mocap/deepmimic. Keypoint errors are RMS over frames and keypoints of each group
+against the scaled, ground-aligned source; sliding and hovering are measured on the robot's soles
+over stance frames detected on the source (both frames of a pair in stance).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from gaitstack.robot import RobotDescription
+from gaitstack_retarget.deepmimic_loader import load_deepmimic
+from gaitstack_retarget.preprocessing import clip_channels, detect_outliers, inject_spikes
+from gaitstack_retarget.retarget_pipeline import retarget
+from gaitstack_robots import robot_folder
+
+CLIPS = {"walk": "humanoid3d_walk.txt", "jog": "humanoid3d_jog.txt", "run": "humanoid3d_run.txt",
+         "crouched walk": "humanoid3d_stealthy_walk.txt"}
+SHARED = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "mocap" / "deepmimic"
+
+
+def fmt(v, scale, digits=1):
+    return "n/a (no stance)" if v is None else f"{v * scale:.{digits}f}"
+
+
+def main() -> None:
+    robot = RobotDescription.from_folder(robot_folder("humanoid22"))
+    print("| clip | method | foot lock | limit violations | clipped (joint map) | RMS feet / hands / pelvis [cm] | "
+          "stance sliding [cm/s] | stance hovering [mm] | time per frame [ms] | max head height [m] |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for label, file in CLIPS.items():
+        clip = load_deepmimic(SHARED / file)
+        for method, lock in (("joint-map", False), ("ik", False), ("ik", True)):
+            m = retarget(clip, robot, method, foot_lock=lock).metrics
+            e = m["rms_keypoint_error_m"]
+            print(f"| {label} | {method} | {'yes' if lock else 'no'} | {m['joint_limit_violations']} | "
+                  f"{m['clipped_share_joint_map'] * 100:.1f} % | {e['feet'] * 100:.2f} / {e['hands'] * 100:.2f} / "
+                  f"{e['pelvis'] * 100:.2f} | {fmt(m['stance_sliding_m_per_s'], 100)} | "
+                  f"{fmt(m['stance_hovering_m'], 1000)} | {m['time_per_frame_s'] * 1e3:.2f} | "
+                  f"{m['max_head_height_m']:.2f} |", flush=True)
+    print("\nOutlier correction: 10 spikes of +-0.6 rad in random joint-rotation channels per clip, 5 seeds")
+    print("\n| clip | rule | recall (mean, min) | clean samples flagged (mean, max) |")
+    print("|---|---|---|---|")
+    for label, file in CLIPS.items():
+        clip = load_deepmimic(SHARED / file)
+        for mode in ("values", "deviation"):
+            rec, false = [], []
+            for seed in range(5):
+                spiked, mask = inject_spikes(clip, np.random.default_rng(seed), 10, 0.6)
+                flags = detect_outliers(clip_channels(spiked), mode)
+                rec.append((flags & mask).sum() / mask.sum())
+                false.append(int((flags & ~mask).sum()))
+            print(f"| {label} | {mode} | {np.mean(rec):.2f}, {np.min(rec):.2f} | {np.mean(false):.1f}, {max(false)} |")
+
+
+if __name__ == "__main__":
+    main()
