@@ -14,6 +14,7 @@ matrix=(
   "packages/mpc|packages/mpc packages/gaitstack robots|pytest"
   "packages/planner-rrt|packages/planner-rrt packages/gaitstack robots packages/mpc|pytest hypothesis"
   "packages/retarget|packages/retarget packages/gaitstack robots|pytest"
+  "packages/rewards|packages/rewards packages/gaitstack|pytest"
 )
 
 for row in "${matrix[@]}"; do

@@ -18,6 +18,7 @@ from gaitstack.specs import (
     GaitSpec,
     PlannerSpec,
     RetargeterSpec,
+    RewardTermSpec,
     RobotSpec,
     TaskSpec,
     TerrainSpec,
@@ -145,6 +146,20 @@ def gaitstack_retargeters() -> Iterable[RetargeterSpec]:
         @gaitstack.hookimpl
         def gaitstack_retargeters():
             yield gaitstack.RetargeterSpec("copy", "Copy joint angles", factory=Copy, params=CopyParams)
+    """
+
+
+@hookspec
+def gaitstack_reward_terms() -> Iterable[RewardTermSpec]:
+    """Register reward terms: small named functions over a batch of environments.
+
+    Example plugin::
+
+        import gaitstack
+
+        @gaitstack.hookimpl
+        def gaitstack_reward_terms():
+            yield gaitstack.RewardTermSpec("alive", "1 per step", factory=lambda p: lambda b: b.ones(), default_weight=1.0)
     """
 
 

@@ -66,7 +66,7 @@ class Registry:
                         f"invalid {spec_type.kind} name {record.name!r}",
                         where=f"gaitstack_{plural}",
                         provider=dist,
-                        fix="Names are lower-case letters and digits joined by single dashes, like 'pd-hold'",
+                        fix="Names are lower-case letters and digits joined by single dashes or underscores, like 'pd-hold'",
                     )
                 if record.name in found:
                     raise RegistryError(

@@ -16,7 +16,7 @@ from typing import Any, ClassVar
 
 from pydantic import BaseModel, ConfigDict
 
-NAME_PATTERN = re.compile(r"^[a-z][a-z0-9]*(-[a-z0-9]+)*$")
+NAME_PATTERN = re.compile(r"^[a-z][a-z0-9]*([-_][a-z0-9]+)*$")
 
 
 class Params(BaseModel):
@@ -105,6 +105,15 @@ class RetargeterSpec(ComponentSpec):
 
 
 @dataclass(frozen=True)
+class RewardTermSpec(ComponentSpec):
+    """A reward term: ``factory(params)`` returns ``term(batch) -> (B,)`` over a batch of environments
+    (see gaitstack-rewards); ``default_weight`` is its weight when a table does not set one."""
+
+    kind: ClassVar[str] = "reward_term"
+    default_weight: float = 0.0
+
+
+@dataclass(frozen=True)
 class RobotSpec:
     """A robot folder: ``<folder>/<name>.xml`` (MJCF), ``robot.toml`` and ``README.md``."""
 
@@ -131,5 +140,6 @@ SPEC_TYPES: dict[str, type] = {
     "planners": PlannerSpec,
     "followers": FollowerSpec,
     "retargeters": RetargeterSpec,
+    "reward_terms": RewardTermSpec,
 }
 """Registration hook suffix (``gaitstack_<kind>``) -> record type it yields."""

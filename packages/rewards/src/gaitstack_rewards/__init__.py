@@ -1,0 +1,1 @@
+"""gaitstack-rewards: reward terms, shaping, fitness functions and reward-health checks."""

@@ -1,0 +1,106 @@
+"""The quadruped velocity-tracking reward set. Each term is unweighted; the table weighs it.
+
+=========================  ================================================  ==============
+term                       value (B,)                                        default weight
+=========================  ================================================  ==============
+``lin_vel_xy_tracking``    exp(-0.8 |v_d,xy - v_xy|^2)                       10
+``yaw``                    yaw_error^2                                       -10
+``ang_vel_z``              omega_z^2                                         -0.1
+``ang_vel_xy``             |omega_xy|^2                                      -0.001
+``torques``                |tau|^2                                           -1e-4
+``joint_pos_deviation``    |q - q_init|^2                                    -0.005
+``joint_vel``              |qdot|^2                                          -5e-4
+``hip_deviation``          sum over hips |q_hip - q_init,hip|^2              -1
+``foot_slip``              sum_i P_i |pdot_xy,i|^2 (P_i: foot i in contact)  -0.1
+``foot_height``            sum_i (p_z,i - 0.1)^2 |pdot_xy,i|^0.5             -1
+``action_rate``            |a_t - a_t-1|^2                                   -0.5
+``action_smoothness``      |a_t - 2 a_t-1 + a_t-2|^2                         -0.5
+``terminal``               1 where a calf or the body touches anything        -200
+=========================  ================================================  ==============
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from gaitstack_rewards.reward_batch import RewardBatch
+
+
+def _sq(x: np.ndarray) -> np.ndarray:
+    return np.sum(x * x, axis=-1)
+
+
+def lin_vel_xy_tracking(b: RewardBatch) -> np.ndarray:
+    err = b.need("command", "lin_vel_xy_tracking")[:, :2] - b.need("base_lin_vel", "lin_vel_xy_tracking")[:, :2]
+    return np.exp(-0.8 * _sq(err))
+
+
+def yaw(b: RewardBatch) -> np.ndarray:
+    return b.need("yaw_error", "yaw") ** 2
+
+
+def ang_vel_z(b: RewardBatch) -> np.ndarray:
+    return b.need("base_ang_vel", "ang_vel_z")[:, 2] ** 2
+
+
+def ang_vel_xy(b: RewardBatch) -> np.ndarray:
+    return _sq(b.need("base_ang_vel", "ang_vel_xy")[:, :2])
+
+
+def torques(b: RewardBatch) -> np.ndarray:
+    return _sq(b.need("tau", "torques"))
+
+
+def joint_pos_deviation(b: RewardBatch) -> np.ndarray:
+    return _sq(b.need("q", "joint_pos_deviation") - b.need("q_init", "joint_pos_deviation"))
+
+
+def joint_vel(b: RewardBatch) -> np.ndarray:
+    return _sq(b.need("qd", "joint_vel"))
+
+
+def hip_deviation(b: RewardBatch) -> np.ndarray:
+    hips = b.need("hip_index", "hip_deviation")
+    return _sq(b.need("q", "hip_deviation")[:, hips] - b.need("q_init", "hip_deviation")[:, hips])
+
+
+def foot_slip(b: RewardBatch) -> np.ndarray:
+    vel = _sq(b.need("foot_vel", "foot_slip")[..., :2])  # (B, f)
+    return np.sum(b.need("foot_contact", "foot_slip") * vel, axis=-1)
+
+
+def foot_height(b: RewardBatch) -> np.ndarray:
+    speed = np.sqrt(_sq(b.need("foot_vel", "foot_height")[..., :2]))  # (B, f)
+    height = b.need("foot_pos", "foot_height")[..., 2]
+    return np.sum((height - 0.1) ** 2 * np.sqrt(speed), axis=-1)
+
+
+def action_rate(b: RewardBatch) -> np.ndarray:
+    return _sq(b.need("action", "action_rate") - b.need("action_prev", "action_rate"))
+
+
+def action_smoothness(b: RewardBatch) -> np.ndarray:
+    a, a1, a2 = (b.need(k, "action_smoothness") for k in ("action", "action_prev", "action_prev2"))
+    return _sq(a - 2 * a1 + a2)
+
+
+def terminal(b: RewardBatch) -> np.ndarray:
+    return b.need("forbidden_contact", "terminal").astype(float)
+
+
+LOCOMOTION_TERMS = {
+    "lin_vel_xy_tracking": (lin_vel_xy_tracking, 10.0, "exp(-0.8 |v_d,xy - v_xy|^2)"),
+    "yaw": (yaw, -10.0, "yaw_error^2 [rad^2]"),
+    "ang_vel_z": (ang_vel_z, -0.1, "omega_z^2 [rad^2/s^2]"),
+    "ang_vel_xy": (ang_vel_xy, -0.001, "|omega_xy|^2 [rad^2/s^2]"),
+    "torques": (torques, -1e-4, "|tau|^2 [N^2 m^2]"),
+    "joint_pos_deviation": (joint_pos_deviation, -0.005, "|q - q_init|^2 [rad^2]"),
+    "joint_vel": (joint_vel, -5e-4, "|qdot|^2 [rad^2/s^2]"),
+    "hip_deviation": (hip_deviation, -1.0, "sum over hips (q - q_init)^2 [rad^2]"),
+    "foot_slip": (foot_slip, -0.1, "sum_i P_i |pdot_xy,i|^2, P_i foot i in contact [m^2/s^2]"),
+    "foot_height": (foot_height, -1.0, "sum_i (p_z,i - 0.1)^2 |pdot_xy,i|^0.5"),
+    "action_rate": (action_rate, -0.5, "|a_t - a_t-1|^2"),
+    "action_smoothness": (action_smoothness, -0.5, "|a_t - 2 a_t-1 + a_t-2|^2"),
+    "terminal": (terminal, -200.0, "1 where a calf or the body touches anything"),
+}
+"""name -> (function, default weight, summary)"""
