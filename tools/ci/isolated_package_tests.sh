@@ -15,6 +15,7 @@ matrix=(
   "packages/planner-rrt|packages/planner-rrt packages/gaitstack robots packages/mpc|pytest hypothesis"
   "packages/retarget|packages/retarget packages/gaitstack robots|pytest"
   "packages/rewards|packages/rewards packages/gaitstack|pytest"
+  "packages/reward-machines|packages/reward-machines packages/gaitstack|pytest"
 )
 
 for row in "${matrix[@]}"; do

@@ -18,6 +18,7 @@ from gaitstack.specs import (
     GaitSpec,
     PlannerSpec,
     RetargeterSpec,
+    RewardMachineSpec,
     RewardTermSpec,
     RobotSpec,
     TaskSpec,
@@ -160,6 +161,21 @@ def gaitstack_reward_terms() -> Iterable[RewardTermSpec]:
         @gaitstack.hookimpl
         def gaitstack_reward_terms():
             yield gaitstack.RewardTermSpec("alive", "1 per step", factory=lambda p: lambda b: b.ones(), default_weight=1.0)
+    """
+
+
+@hookspec
+def gaitstack_reward_machines() -> Iterable[RewardMachineSpec]:
+    """Register reward machines (automata over foot-contact propositions that teach a contact pattern).
+
+    Example plugin::
+
+        import gaitstack
+        from gaitstack_reward_machines.reward_machine import RewardMachine
+
+        @gaitstack.hookimpl
+        def gaitstack_reward_machines():
+            yield gaitstack.RewardMachineSpec("amble", "4-beat", factory=lambda p: RewardMachine.from_file(AMBLE))
     """
 
 

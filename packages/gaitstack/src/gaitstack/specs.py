@@ -114,6 +114,14 @@ class RewardTermSpec(ComponentSpec):
 
 
 @dataclass(frozen=True)
+class RewardMachineSpec(ComponentSpec):
+    """A reward machine over contact propositions: ``factory(params)`` returns a
+    :class:`gaitstack_reward_machines.reward_machine.RewardMachine`."""
+
+    kind: ClassVar[str] = "reward_machine"
+
+
+@dataclass(frozen=True)
 class RobotSpec:
     """A robot folder: ``<folder>/<name>.xml`` (MJCF), ``robot.toml`` and ``README.md``."""
 
@@ -141,5 +149,6 @@ SPEC_TYPES: dict[str, type] = {
     "followers": FollowerSpec,
     "retargeters": RetargeterSpec,
     "reward_terms": RewardTermSpec,
+    "reward_machines": RewardMachineSpec,
 }
 """Registration hook suffix (``gaitstack_<kind>``) -> record type it yields."""

@@ -1,0 +1,1 @@
+"""gaitstack-reward-machines: automata over contact propositions that teach a gait's contact pattern."""
