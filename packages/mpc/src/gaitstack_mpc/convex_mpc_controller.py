@@ -116,8 +116,7 @@ class ConvexMPC(Controller):
         self.gait = GaitGenerator(self.gait_table, state.t)
         self.height = self.p.body_height or robot.nominal_base_height
         self.torque_limits = robot.torque_limits
-        self.inertia = self.dyn.centroidal_inertia_at_pose(state, robot.pose("stand")) if hasattr(
-            self.dyn, "centroidal_inertia_at_pose") else self.dyn.centroidal_inertia(state)
+        self.inertia = self.dyn.centroidal_inertia(state)  # at the starting (stand) pose
         # nominal foot positions in the base frame at the stand pose: the "hips" of the foothold heuristic
         rot = state.rotation
         self.hip_body = (rot.T @ (state.foot_pos - state.base_pos).T).T  # (n, 3)
@@ -174,9 +173,8 @@ class ConvexMPC(Controller):
             z = self.ground.height(xy[0], xy[1]) + self.height
             x_ref[k] = [0, 0, yaw[k], xy[0], xy[1], z, 0, 0, cmd.yaw_rate, v[0], v[1], 0, GRAVITY]
         contact = self.gait.contact_schedule(state.t, dt, H)
-        contact[0] = np.isin(self.gait.leg_state, (LegState.STANCE, LegState.EARLY_CONTACT, LegState.LOSE_CONTACT))
-        contact[0] &= self.gait.desired_state == LegState.STANCE
-        contact[0] |= self.gait.leg_state == LegState.EARLY_CONTACT
+        # now: planned stance (a leg that lost contact keeps pushing to find the ground) or early touchdown
+        contact[0] = (self.gait.desired_state == LegState.STANCE) | (self.gait.leg_state == LegState.EARLY_CONTACT)
         feet = np.repeat(state.foot_pos[None], H, axis=0)  # (H, n, 3)
         swinging = self.gait.leg_state == LegState.SWING
         feet[1:, swinging] = self.footholds[swinging]  # a swinging leg bears load where it will land
@@ -221,7 +219,7 @@ class ConvexMPC(Controller):
         self.ground.update(state.foot_pos, state.foot_contact)
         self._agree += (self.gait.desired_state == LegState.STANCE) == state.foot_contact
         self._ticks += 1
-        swing = (legs == LegState.SWING) | (legs == LegState.LOSE_CONTACT) & (self.gait.desired_state == LegState.SWING)
+        swing = legs == LegState.SWING
         started = swing & ~((self.prev_state == LegState.SWING))
         self.liftoff[started] = state.foot_pos[started]
         self.prev_state = legs.copy()
@@ -257,7 +255,6 @@ class ConvexMPC(Controller):
                 lam = self.dyn.op_inertia[i]
                 tau_leg += jac.T @ (lam @ (a_ref - self.dyn.jdot_qdot[i])) + self.dyn.bias[self.dyn.leg_v[i]]
             tau[joints] = tau_leg
-        self._last_swing = swing
         return JointCommand(self._zeros, self._zeros, self._zeros, self._zeros,
                             np.clip(tau, -self.torque_limits, self.torque_limits))
 
