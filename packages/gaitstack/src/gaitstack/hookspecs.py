@@ -16,6 +16,7 @@ from gaitstack.specs import (
     ControllerSpec,
     FollowerSpec,
     GaitSpec,
+    OptimizerSpec,
     PlannerSpec,
     RetargeterSpec,
     RewardMachineSpec,
@@ -176,6 +177,20 @@ def gaitstack_reward_machines() -> Iterable[RewardMachineSpec]:
         @gaitstack.hookimpl
         def gaitstack_reward_machines():
             yield gaitstack.RewardMachineSpec("amble", "4-beat", factory=lambda p: RewardMachine.from_file(AMBLE))
+    """
+
+
+@hookspec
+def gaitstack_optimizers() -> Iterable[OptimizerSpec]:
+    """Register derivative-free optimisers with the ask/tell interface of gaitstack-evo.
+
+    Example plugin::
+
+        import gaitstack
+
+        @gaitstack.hookimpl
+        def gaitstack_optimizers():
+            yield gaitstack.OptimizerSpec("pso", "Particle swarm", factory=PSO, params=PSOParams)
     """
 
 

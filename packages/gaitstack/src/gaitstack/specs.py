@@ -122,6 +122,14 @@ class RewardMachineSpec(ComponentSpec):
 
 
 @dataclass(frozen=True)
+class OptimizerSpec(ComponentSpec):
+    """A derivative-free optimiser: ``factory(params, bounds, rng)`` returns an ask/tell optimiser
+    (see gaitstack-evo)."""
+
+    kind: ClassVar[str] = "optimizer"
+
+
+@dataclass(frozen=True)
 class RobotSpec:
     """A robot folder: ``<folder>/<name>.xml`` (MJCF), ``robot.toml`` and ``README.md``."""
 
@@ -150,5 +158,6 @@ SPEC_TYPES: dict[str, type] = {
     "retargeters": RetargeterSpec,
     "reward_terms": RewardTermSpec,
     "reward_machines": RewardMachineSpec,
+    "optimizers": OptimizerSpec,
 }
 """Registration hook suffix (``gaitstack_<kind>``) -> record type it yields."""

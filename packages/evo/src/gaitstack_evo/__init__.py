@@ -1,0 +1,1 @@
+"""gaitstack-evo: derivative-free gait optimisation behind one ask/tell interface."""
