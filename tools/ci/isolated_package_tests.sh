@@ -16,7 +16,7 @@ matrix=(
   "packages/retarget|packages/retarget packages/gaitstack robots|pytest"
   "packages/rewards|packages/rewards packages/gaitstack|pytest"
   "packages/reward-machines|packages/reward-machines packages/gaitstack|pytest"
-  "packages/evo|packages/evo packages/gaitstack|pytest"
+  "packages/evo|packages/evo packages/gaitstack packages/rewards robots|pytest"
 )
 
 for row in "${matrix[@]}"; do

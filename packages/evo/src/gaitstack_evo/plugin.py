@@ -17,3 +17,11 @@ SUMMARIES = {
 def gaitstack_optimizers():
     for name, (cls, params) in OPTIMIZERS.items():
         yield gaitstack.OptimizerSpec(name, SUMMARIES[name], factory=cls, params=params)
+
+
+@gaitstack.hookimpl
+def gaitstack_controllers():
+    from gaitstack_evo.clock_gait import ClockGait, ClockGaitParams
+
+    yield gaitstack.ControllerSpec("rhex-clock", "RHex alternating-tripod clock gait (8 parameters), hip PD",
+                                   ClockGait, ClockGaitParams)
