@@ -5,7 +5,6 @@ from __future__ import annotations
 import textwrap
 
 import pytest
-
 from gaitstack import api
 from gaitstack.registry import get_registry
 from gaitstack.robot_check import check_robot_folder

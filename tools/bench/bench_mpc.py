@@ -16,9 +16,8 @@ import textwrap
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import numpy as np  # noqa: E402
-
-from gaitstack import api  # noqa: E402
+import numpy as np
+from gaitstack import api
 
 MANIFEST = """
 name = "bench-mpc"

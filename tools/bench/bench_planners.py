@@ -20,7 +20,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-
 from gaitstack_planner_rrt.dwa import DWA
 from gaitstack_planner_rrt.generated_maps import random_rooms_map
 from gaitstack_planner_rrt.grid_shortest_path import grid_graph, shortest_length_cells

@@ -13,7 +13,6 @@ import time
 
 import mujoco
 import numpy as np
-
 from gaitstack.robot import RobotDescription
 from gaitstack.world.builder import build_world
 from gaitstack.world.flat import FlatGround, FlatParams

@@ -8,7 +8,6 @@ from __future__ import annotations
 import time
 
 import mujoco
-
 from gaitstack.controller import ControlContext
 from gaitstack.robot import RobotDescription
 from gaitstack.sim.command_applier import CommandApplier

@@ -18,7 +18,6 @@ import tempfile
 import time
 
 import mujoco
-
 from gaitstack import api
 from gaitstack.sim.command_applier import CommandApplier
 from gaitstack.types import JointCommand

@@ -16,12 +16,18 @@ import platform
 import time
 
 import numpy as np
-
 from gaitstack.robot import RobotDescription
 from gaitstack_evo.bounds import Bounds
 from gaitstack_evo.clock_gait import ClockGaitParams
 from gaitstack_evo.optimize_loop import optimize
-from gaitstack_evo.optimizers import CMAES, CMAESParams, NelderMead, NelderMeadParams, RandomSearch, RandomSearchParams
+from gaitstack_evo.optimizers import (
+    CMAES,
+    CMAESParams,
+    NelderMead,
+    NelderMeadParams,
+    RandomSearch,
+    RandomSearchParams,
+)
 from gaitstack_evo.rhex_trials import RhexTrialRunner, TrialParams
 from gaitstack_robots import robot_folder
 

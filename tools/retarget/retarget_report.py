@@ -12,7 +12,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-
 from gaitstack.robot import RobotDescription
 from gaitstack_retarget.deepmimic_loader import load_deepmimic
 from gaitstack_retarget.preprocessing import clip_channels, detect_outliers, inject_spikes

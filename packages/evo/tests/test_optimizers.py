@@ -2,7 +2,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from gaitstack.errors import GaitstackError
 from gaitstack.registry import get_registry
 from gaitstack_evo.bounds import Bounds

@@ -4,7 +4,6 @@ import math
 
 import numpy as np
 import pytest
-
 from gaitstack.errors import GaitstackError
 from gaitstack_evo.clock_gait import GENES, ClockGaitParams, clock_angle
 from gaitstack_evo.rhex_trials import Situation, TrialParams, TrialState, next_state

@@ -10,9 +10,8 @@ import contextlib
 import textwrap
 from pathlib import Path
 
-import pytest
-
 import gaitstack
+import pytest
 from gaitstack.plugin_manager import get_plugin_manager
 
 LEGS = {"FR": (0.15, -0.1), "FL": (0.15, 0.1), "RR": (-0.15, -0.1), "RL": (-0.15, 0.1)}

@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import json
 
+import gaitstack
 import pytest
 import typer
-
-import gaitstack
 from gaitstack.cli import main
 
 

@@ -4,11 +4,15 @@ import copy
 import tomllib
 
 import pytest
+from gaitstack.errors import GaitstackError, ManifestError
+from gaitstack.manifest import (
+    load_manifest,
+    loads_manifest,
+    manifest_json_schema,
+    validate_manifest,
+)
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-
-from gaitstack.errors import GaitstackError, ManifestError
-from gaitstack.manifest import load_manifest, loads_manifest, manifest_json_schema, validate_manifest
 
 
 def test_valid_manifest_resolves_components(testbot, manifest_text):

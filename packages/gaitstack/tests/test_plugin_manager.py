@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import importlib.metadata as metadata
 import sys
 import types
-
-import pytest
+from importlib import metadata
 
 import gaitstack
+import pytest
 from gaitstack import plugin_manager as pm_module
 from gaitstack.plugin_manager import PluginManager
 from gaitstack.registry import Registry
@@ -48,9 +47,8 @@ def fake_plugins(monkeypatch):
 
 def test_not_loaded_until_first_use(fake_plugins):
     manager = PluginManager()
-    assert manager.plugins.__self__ is manager
     assert not manager._loaded
-    manager.hook  # noqa: B018 - first use loads
+    manager.hook
     assert manager._loaded
 
 

@@ -1,8 +1,7 @@
 from __future__ import annotations
 
-import pytest
-
 import gaitstack
+import pytest
 from gaitstack.errors import RegistryError
 from gaitstack.registry import get_registry
 from gaitstack.specs import ControllerSpec

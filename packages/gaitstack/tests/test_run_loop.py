@@ -2,11 +2,10 @@ from __future__ import annotations
 
 import json
 
+import gaitstack
 import mujoco
 import numpy as np
 import pytest
-
-import gaitstack
 from gaitstack import api
 from gaitstack.controller import Controller
 from gaitstack.robot import RobotDescription

@@ -1,7 +1,6 @@
 import numpy as np
-from scipy.spatial.transform import Rotation
-
 from gaitstack.types import Path, VelocityCommand, quat_to_matrix, quat_to_rpy
+from scipy.spatial.transform import Rotation
 
 
 def test_quaternion_conversions_match_scipy():

@@ -1,7 +1,6 @@
 from __future__ import annotations
 
 import pytest
-
 from gaitstack import api
 from gaitstack.video import gl_available
 

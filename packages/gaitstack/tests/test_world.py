@@ -7,7 +7,6 @@ import math
 import mujoco
 import numpy as np
 import pytest
-
 from gaitstack.robot import RobotDescription, RobotParams
 from gaitstack.world.box_obstacle import BoxObstacle, BoxParams
 from gaitstack.world.builder import build_world

@@ -2,7 +2,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from gaitstack.errors import GaitstackError
 from gaitstack_mpc.gait_generator import GaitGenerator, LegState
 from gaitstack_mpc.gait_table import GaitTable, builtin_gait_files

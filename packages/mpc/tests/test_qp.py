@@ -4,11 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.optimize import minimize
-
 from gaitstack_mpc.mpc_problem import MPCInstance, MPCWeights
 from gaitstack_mpc.qp_solvers import CondensedMPCSolver, SparseMPCSolver
 from gaitstack_mpc.srb_dynamics import GRAVITY, discrete_a, discrete_b
+from scipy.optimize import minimize
 
 MASS = 12.45
 INERTIA = np.diag([0.15, 0.40, 0.42])

@@ -6,7 +6,6 @@ import textwrap
 
 import numpy as np
 import pytest
-
 from gaitstack import api
 from gaitstack_mpc.qp_solvers import SolveResult
 

@@ -2,7 +2,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from gaitstack_planner_rrt.dwa import DWA, DWAParams
 from gaitstack_planner_rrt.occupancy_grid import OccupancyGrid
 from gaitstack_planner_rrt.occupancy_map_terrain import merge_rectangles

@@ -6,11 +6,10 @@ import textwrap
 
 import numpy as np
 import pytest
-
 from gaitstack import api
 from gaitstack.errors import GaitstackError
 
-from .conftest import write_map  # noqa: TID252
+from .conftest import write_map
 
 
 def room(tmp_path):

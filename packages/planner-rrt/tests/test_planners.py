@@ -4,9 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
-
 from gaitstack_planner_rrt.grid_shortest_path import grid_graph, shortest_length_cells
 from gaitstack_planner_rrt.occupancy_grid import OccupancyGrid
 from gaitstack_planner_rrt.planning_result import PlanningError
@@ -15,8 +12,10 @@ from gaitstack_planner_rrt.rrt import RRT
 from gaitstack_planner_rrt.rrt_connect import RRTConnect
 from gaitstack_planner_rrt.rrt_params import RRTParams
 from gaitstack_planner_rrt.rrt_star import RRTStar, RRTStarParams
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
-from .conftest import random_map  # noqa: TID252
+from .conftest import random_map
 
 PLANNERS = [RRT(), RRTConnect(), RRTStar(RRTStarParams(time_budget=0.1))]
 

@@ -4,13 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from gaitstack.errors import GaitstackError
 from gaitstack_planner_rrt.occupancy_grid import OccupancyGrid
 from gaitstack_planner_rrt.ros_map import load_map
 
-from .conftest import write_map  # noqa: TID252 - test helpers
-
+from .conftest import write_map
 
 PIXELS = np.array([[0, 50, 100, 150, 200, 205, 230, 254, 255]], dtype=np.uint8)
 # occ = (255 - p) / 255 with thresholds 0.65 / 0.196:

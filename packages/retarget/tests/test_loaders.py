@@ -7,7 +7,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from gaitstack.errors import GaitstackError
 from gaitstack_retarget.asf_amc_loader import load_asf_amc
 from gaitstack_retarget.bvh_loader import load_bvh

@@ -7,8 +7,6 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
-from scipy.spatial.transform import Rotation
-
 from gaitstack.errors import GaitstackError
 from gaitstack.robot import RobotDescription
 from gaitstack_retarget.joint_mapping import JointMapping, map_joints
@@ -19,6 +17,7 @@ from gaitstack_retarget.reference_file import load_reference, save_reference
 from gaitstack_retarget.retarget_pipeline import retarget
 from gaitstack_retarget.robot_kinematics import RobotKinematics
 from gaitstack_robots import robot_folder
+from scipy.spatial.transform import Rotation
 
 SHARED = Path(__file__).resolve().parents[3] / ".." / "shared" / "data" / "mocap" / "deepmimic"
 ROBOT = RobotDescription.from_folder(robot_folder("humanoid22"))

@@ -3,12 +3,11 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env
-
 from gaitstack.errors import GaitstackError
 from gaitstack.registry import get_registry
 from gaitstack_reward_machines.gym_wrapper import RewardMachineWrapper
 from gaitstack_reward_machines.reward_machine import RewardMachine, VectorRewardMachine
+from gymnasium.utils.env_checker import check_env
 
 A = [True, False, False, True]  # FR + RL down: diagonal a
 B = [False, True, True, False]  # FL + RR down: diagonal b

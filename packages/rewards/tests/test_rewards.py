@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from gaitstack.errors import GaitstackError
 from gaitstack_rewards import fitness
 from gaitstack_rewards.imitation_terms import ShapingParams, joint_error_potential

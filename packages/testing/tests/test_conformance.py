@@ -1,8 +1,7 @@
 from __future__ import annotations
 
-import numpy as np
-
 import gaitstack
+import numpy as np
 from gaitstack.controller import Controller
 from gaitstack.types import JointCommand
 from gaitstack_testing import check_component, check_components

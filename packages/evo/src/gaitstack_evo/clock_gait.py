@@ -22,12 +22,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from pydantic import Field
-
 from gaitstack.controller import ControlContext, Controller
 from gaitstack.errors import GaitstackError
 from gaitstack.specs import Params
 from gaitstack.types import JointCommand, RobotState, VelocityCommand
+from pydantic import Field
 
 GENES = ("period", "duty", "sweep", "offset", "kp", "kd", "smoothing", "trim")
 TRIPOD_B = ("R1", "L2", "R3")

@@ -20,10 +20,10 @@ import queue
 import threading
 
 import numpy as np
+from gaitstack.specs import Params
 from pydantic import Field
 from scipy.optimize import minimize
 
-from gaitstack.specs import Params
 from gaitstack_evo.bounds import Bounds
 
 

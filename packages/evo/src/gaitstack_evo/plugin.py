@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import gaitstack
+
 from gaitstack_evo.optimizers import OPTIMIZERS
 
 SUMMARIES = {

@@ -22,8 +22,6 @@ from enum import Enum
 
 import mujoco
 import numpy as np
-from pydantic import Field
-
 from gaitstack.controller import ControlContext
 from gaitstack.robot import RobotDescription
 from gaitstack.sim.command_applier import CommandApplier
@@ -32,8 +30,10 @@ from gaitstack.specs import Params
 from gaitstack.types import VelocityCommand
 from gaitstack.world.builder import build_world
 from gaitstack.world.flat import FlatGround, FlatParams
-from gaitstack_evo.clock_gait import ClockGait, ClockGaitParams
 from gaitstack_rewards.fitness import specific_resistance, speed_weighted_resistance
+from pydantic import Field
+
+from gaitstack_evo.clock_gait import ClockGait, ClockGaitParams
 
 
 class TrialState(Enum):

@@ -15,9 +15,9 @@ import os
 # Offscreen rendering on machines without a display; a user's own choice wins.
 os.environ.setdefault("MUJOCO_GL", "egl")
 
-from gaitstack.errors import GaitstackError, ManifestError, RegistryError, RobotModelError  # noqa: E402
-from gaitstack.hookspecs import hookimpl  # noqa: E402
-from gaitstack.specs import (  # noqa: E402
+from gaitstack.errors import GaitstackError, ManifestError, RegistryError, RobotModelError
+from gaitstack.hookspecs import hookimpl
+from gaitstack.specs import (
     ControllerSpec,
     FollowerSpec,
     GaitSpec,

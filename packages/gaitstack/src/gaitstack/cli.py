@@ -46,9 +46,9 @@ def _parse_set(values: list[str] | None) -> dict[str, Any]:
 @app.command()
 def run(
     manifest: Annotated[Path, typer.Argument(help="manifest TOML file")],
-    out: Annotated[Optional[Path], typer.Option("--out", help="run folder (default runs/<name>-<time>/)")] = None,
-    video: Annotated[Optional[bool], typer.Option("--video/--no-video", help="override run.video")] = None,
-    set_: Annotated[Optional[list[str]], typer.Option("--set", help="override a key: --set task.params.duration=5")] = None,
+    out: Annotated[Path | None, typer.Option("--out", help="run folder (default runs/<name>-<time>/)")] = None,
+    video: Annotated[bool | None, typer.Option("--video/--no-video", help="override run.video")] = None,
+    set_: Annotated[list[str] | None, typer.Option("--set", help="override a key: --set task.params.duration=5")] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar")] = False,
 ) -> None:
     """Run a manifest and write its run folder."""
@@ -109,7 +109,7 @@ def plugins(as_json: Annotated[bool, typer.Option("--json", help="machine-readab
 
 @app.command()
 def components(
-    kind: Annotated[Optional[str], typer.Argument(help="robots, terrains, controllers, tasks or gaits")] = None,
+    kind: Annotated[str | None, typer.Argument(help="robots, terrains, controllers, tasks or gaits")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="machine-readable output")] = False,
 ) -> None:
     """List registered components with their providers and parameters."""
@@ -153,7 +153,7 @@ def _type_name(annotation: Any) -> str:
 
 @app.command()
 def schema(
-    out: Annotated[Optional[Path], typer.Option("--out", help="write to this file instead of stdout")] = None,
+    out: Annotated[Path | None, typer.Option("--out", help="write to this file instead of stdout")] = None,
 ) -> None:
     """Print the JSON Schema of manifests for the installed plugins."""
     from gaitstack.manifest import manifest_json_schema

@@ -43,7 +43,7 @@ class ControlContext:
 class Controller(ABC):
     """Turns the sensed state and a velocity command into a joint command, once per control tick."""
 
-    def reset(self, context: ControlContext, state: RobotState) -> None:  # noqa: B027 - optional
+    def reset(self, context: ControlContext, state: RobotState) -> None:
         """Called once before the first tick."""
 
     @abstractmethod

@@ -232,7 +232,7 @@ def manifest_json_schema(registry: Registry | None = None) -> dict[str, Any]:
             return ComponentRef
         from typing import Annotated, Union
 
-        return Annotated[Union[tuple(members)], Field(discriminator="name")]  # noqa: UP007
+        return Annotated[Union[tuple(members)], Field(discriminator="name")]
 
     robot_t, terrain_t = union("robots", "Robot"), union("terrains", "Terrain")
     controller_t, task_t = union("controllers", "Controller"), union("tasks", "Task")

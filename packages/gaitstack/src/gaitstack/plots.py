@@ -7,10 +7,10 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from gaitstack.sim.recorder import Recording  # noqa: E402
+from gaitstack.sim.recorder import Recording
 
 
 def plot_velocity(rec: Recording, path: Path) -> None:

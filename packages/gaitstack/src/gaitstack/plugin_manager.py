@@ -14,11 +14,11 @@ listed as ``failed`` by ``gaitstack plugins``; everything else keeps working.
 from __future__ import annotations
 
 import contextlib
-import importlib.metadata as metadata
 import os
 import traceback
-from dataclasses import dataclass, field
 from collections.abc import Iterator
+from dataclasses import dataclass, field
+from importlib import metadata
 from types import ModuleType
 from typing import Any
 

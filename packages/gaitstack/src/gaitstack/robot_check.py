@@ -111,7 +111,12 @@ def _pinocchio_parity(
 ) -> list[str]:
     import pinocchio as pin
 
-    from gaitstack.pinocchio_model import build_pinocchio_model, frame_positions, joint_names, mujoco_to_pinocchio_q
+    from gaitstack.pinocchio_model import (
+        build_pinocchio_model,
+        frame_positions,
+        joint_names,
+        mujoco_to_pinocchio_q,
+    )
 
     problems = []
     try:

@@ -25,7 +25,7 @@ class Task(ABC):
 
     duration: float = 10.0
 
-    def reset(self, context: ControlContext, state: RobotState) -> None:  # noqa: B027 - optional
+    def reset(self, context: ControlContext, state: RobotState) -> None:
         """Called once before the first tick."""
 
     @abstractmethod

@@ -22,13 +22,13 @@ import time
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import Field, field_validator
-
 from gaitstack.controller import ControlContext, Controller
 from gaitstack.errors import GaitstackError
 from gaitstack.registry import get_registry
 from gaitstack.specs import Params
-from gaitstack.types import JointCommand, RobotState, VelocityCommand, quat_to_rpy
+from gaitstack.types import JointCommand, RobotState, VelocityCommand
+from pydantic import Field, field_validator
+
 from gaitstack_mpc.foothold_planner import plan_foothold
 from gaitstack_mpc.gait_generator import GaitGenerator, LegState
 from gaitstack_mpc.gait_table import GaitTable

@@ -23,9 +23,8 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
-
 from gaitstack.errors import GaitstackError
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 GAIT_DIR = Path(__file__).parent / "gaits"
 

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
-
 from gaitstack.pinocchio_model import build_pinocchio_model, mujoco_to_pinocchio_q
 from gaitstack.robot import RobotDescription
 from gaitstack.types import RobotState, quat_to_matrix

@@ -11,10 +11,9 @@ Shapes: x0 (13,), x_ref (H, 13), r (H, n_feet, 3) [m], contact (H, n_feet) bool,
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
-
-from functools import cached_property
 
 from gaitstack_mpc.srb_dynamics import discrete_blocks
 

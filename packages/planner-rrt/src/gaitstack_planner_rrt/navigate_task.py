@@ -14,14 +14,14 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
-
 from gaitstack.registry import get_registry
 from gaitstack.specs import Params
 from gaitstack.task import Task
 from gaitstack.types import Path as GaitPath
 from gaitstack.types import RobotState, VelocityCommand
-from gaitstack_planner_rrt.occupancy_map_terrain import scaled_map
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from gaitstack_planner_rrt.occupancy_map_terrain import MapFile, scaled_map
 from gaitstack_planner_rrt.planning_result import PlanningError
 
 
@@ -32,7 +32,7 @@ class ComponentChoice(BaseModel):
 
 
 class NavigateParams(Params):
-    map: str = Field(..., description="map_server YAML (the same as the occupancy-map terrain's)")
+    map: MapFile = Field(..., description="map_server YAML (the same as the occupancy-map terrain's)")
     scale: float = Field(1.0, gt=0, description="map scale, as the terrain's [-]")
     goal: tuple[float, float] = Field(..., description="goal (x, y) in world [m]")
     tolerance: float = Field(0.3, gt=0, description="goal reached within this distance [m]")
@@ -48,13 +48,6 @@ class NavigateParams(Params):
     stand_time: float = Field(1.0, ge=0, description="zero command before moving [s]")
     replan_after: int = Field(5, ge=1, description="blocked follower steps in a row before re-planning")
     seed: int = Field(0, ge=0, description="planner RNG seed")
-
-    @field_validator("map")
-    @classmethod
-    def _exists(cls, v: str) -> str:
-        if not Path(v).is_file():
-            raise ValueError(f"map file '{v}' does not exist (from {Path.cwd()})")
-        return v
 
     @model_validator(mode="after")
     def _components(self) -> NavigateParams:

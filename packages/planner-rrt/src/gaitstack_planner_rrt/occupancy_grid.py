@@ -13,9 +13,8 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-from scipy.ndimage import distance_transform_edt
-
 from gaitstack.errors import GaitstackError
+from scipy.ndimage import distance_transform_edt
 
 FREE, OCCUPIED, UNKNOWN = 0, 100, -1
 

@@ -10,30 +10,34 @@ from __future__ import annotations
 
 from functools import cached_property
 from pathlib import Path
+from typing import Annotated
 
 import mujoco
 import numpy as np
-from pydantic import Field, field_validator
-
 from gaitstack.specs import Params
 from gaitstack.world.terrain import Terrain, add_static_box
+from pydantic import AfterValidator, Field
+
 from gaitstack_planner_rrt.occupancy_grid import OccupancyGrid
 from gaitstack_planner_rrt.ros_map import load_map
 
 
+def _map_exists(value: str) -> str:
+    if not Path(value).is_file():
+        raise ValueError(f"map file '{value}' does not exist (from {Path.cwd()})")
+    return value
+
+
+MapFile = Annotated[str, AfterValidator(_map_exists)]
+"""A map_server YAML path that must exist when the manifest is validated."""
+
+
 class MapParams(Params):
-    map: str = Field(..., description="map_server YAML file, relative to the working directory")
+    map: MapFile = Field(..., description="map_server YAML file, relative to the working directory")
     scale: float = Field(1.0, gt=0, description="multiplies resolution and origin [-]")
     wall_height: float = Field(0.5, gt=0, description="height of the wall boxes [m]")
     unknown_as_walls: bool = Field(False, description="also build walls from unknown cells")
     friction: float = Field(0.8, gt=0, description="wall friction [-]")
-
-    @field_validator("map")
-    @classmethod
-    def _exists(cls, v: str) -> str:
-        if not Path(v).is_file():
-            raise ValueError(f"map file '{v}' does not exist (from {Path.cwd()})")
-        return v
 
 
 def scaled_map(path: str, scale: float) -> OccupancyGrid:

@@ -8,7 +8,6 @@ from typing import Annotated, Optional
 
 import numpy as np
 import typer
-
 from gaitstack.errors import GaitstackError
 
 
@@ -30,10 +29,11 @@ def add_plan_command(app: typer.Typer) -> None:
         radius: Annotated[float, typer.Option(help="robot radius for inflation [m]")] = 0.2,
         scale: Annotated[float, typer.Option(help="map scale")] = 1.0,
         seed: Annotated[int, typer.Option(help="RNG seed")] = 0,
-        out: Annotated[Optional[Path], typer.Option(help="output folder (default plan-<planner>/)")] = None,
+        out: Annotated[Path | None, typer.Option(help="output folder (default plan-<planner>/)")] = None,
     ) -> None:
         """Plan a path on an occupancy map; writes path.json and plan.png."""
         from gaitstack.registry import get_registry
+
         from gaitstack_planner_rrt.occupancy_map_terrain import scaled_map
         from gaitstack_planner_rrt.plan_plot import plot_plan
 

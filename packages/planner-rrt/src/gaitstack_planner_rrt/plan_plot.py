@@ -8,11 +8,11 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from gaitstack_planner_rrt.occupancy_grid import InflatedGrid  # noqa: E402
-from gaitstack_planner_rrt.planning_result import PlanResult  # noqa: E402
+from gaitstack_planner_rrt.occupancy_grid import InflatedGrid
+from gaitstack_planner_rrt.planning_result import PlanResult
 
 
 def plot_plan(grid: InflatedGrid, result: PlanResult | None, path: Path, *, walked: np.ndarray | None = None,

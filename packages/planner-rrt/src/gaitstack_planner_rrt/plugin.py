@@ -4,6 +4,7 @@ and the ``gaitstack plan`` command."""
 from __future__ import annotations
 
 import gaitstack
+
 from gaitstack_planner_rrt.dwa import DWA, DWAParams
 from gaitstack_planner_rrt.navigate_task import Navigate, NavigateParams
 from gaitstack_planner_rrt.occupancy_map_terrain import MapParams, OccupancyMapTerrain

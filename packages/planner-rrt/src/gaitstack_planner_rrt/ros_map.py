@@ -22,9 +22,9 @@ from pathlib import Path
 
 import numpy as np
 import yaml
+from gaitstack.errors import GaitstackError
 from PIL import Image
 
-from gaitstack.errors import GaitstackError
 from gaitstack_planner_rrt.occupancy_grid import OccupancyGrid
 
 REQUIRED = ("image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh")

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
+from gaitstack.specs import Params
 from pydantic import Field
 
-from gaitstack.specs import Params
 from gaitstack_planner_rrt.occupancy_grid import InflatedGrid
 from gaitstack_planner_rrt.planning_result import PlanningError
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from gaitstack.errors import GaitstackError
+
 from gaitstack_retarget.asf_amc_loader import load_asf_amc
 from gaitstack_retarget.bvh_loader import load_bvh
 from gaitstack_retarget.deepmimic_loader import load_deepmimic

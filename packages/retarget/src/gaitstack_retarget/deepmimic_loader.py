@@ -14,9 +14,9 @@ import json
 from pathlib import Path
 
 import numpy as np
+from gaitstack.errors import GaitstackError
 from scipy.spatial.transform import Rotation
 
-from gaitstack.errors import GaitstackError
 from gaitstack_retarget.motion_clip import MotionClip, Skeleton, rotation_to_wxyz, wxyz_to_rotation
 
 Y_UP_TO_Z_UP = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])

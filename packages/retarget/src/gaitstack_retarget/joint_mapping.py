@@ -11,10 +11,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
-
 from gaitstack.errors import GaitstackError
 from gaitstack.robot import RobotDescription
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
 from gaitstack_retarget.motion_clip import MotionClip, wxyz_to_rotation
 
 

@@ -15,9 +15,8 @@ from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
-from scipy.spatial.transform import Rotation
-
 from gaitstack.errors import GaitstackError
+from scipy.spatial.transform import Rotation
 
 
 def wxyz_to_rotation(q: np.ndarray) -> Rotation:

@@ -3,7 +3,13 @@
 from __future__ import annotations
 
 import gaitstack
-from gaitstack_retarget.retargeters import IKParams, IKRetargeter, JointMapParams, JointMapRetargeter
+
+from gaitstack_retarget.retargeters import (
+    IKParams,
+    IKRetargeter,
+    JointMapParams,
+    JointMapRetargeter,
+)
 
 
 @gaitstack.hookimpl

@@ -6,7 +6,6 @@ from pathlib import Path
 from typing import Annotated, Optional
 
 import typer
-
 from gaitstack.errors import GaitstackError
 
 
@@ -17,7 +16,7 @@ def add_retarget_command(app: typer.Typer) -> None:
         robot: Annotated[str, typer.Option(help="registered robot")] = "humanoid22",
         method: Annotated[str, typer.Option(help="ik or joint-map")] = "ik",
         out: Annotated[Path, typer.Option(help="output reference (.npz)")] = Path("reference.npz"),
-        skeleton: Annotated[Optional[Path], typer.Option(help="DeepMimic character or ASF file")] = None,
+        skeleton: Annotated[Path | None, typer.Option(help="DeepMimic character or ASF file")] = None,
         foot_lock: Annotated[bool, typer.Option("--foot-lock/--no-foot-lock", help="pin stance feet (ik)")] = False,
         clean: Annotated[str, typer.Option(help="outlier rule: deviation, values or none")] = "deviation",
         crop: Annotated[str, typer.Option(help="'auto' (stationary ends), 'none' or START:END frames")] = "auto",
@@ -28,6 +27,7 @@ def add_retarget_command(app: typer.Typer) -> None:
 
         from gaitstack.registry import get_registry
         from gaitstack.robot import RobotDescription
+
         from gaitstack_retarget.clip_loading import load_clip
         from gaitstack_retarget.preprocessing import clean_clip, stationary_crop
         from gaitstack_retarget.reference_file import save_reference
@@ -53,9 +53,9 @@ def add_retarget_command(app: typer.Typer) -> None:
         path = save_reference(result, robot, out)
         plot = plot_retarget(result, out.with_suffix(".png"), title=f"{clip.name} -> {robot} ({method})")
         if video:
-            from gaitstack_retarget.robot_kinematics import RobotKinematics  # noqa: F401 - same joint order
-
             import mujoco
+
+            from gaitstack_retarget.robot_kinematics import RobotKinematics
 
             model = mujoco.MjModel.from_xml_path(str(robot_desc.mjcf_path))
             qpos_adr = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, j)]

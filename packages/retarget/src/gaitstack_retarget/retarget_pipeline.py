@@ -19,9 +19,9 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
+from gaitstack.robot import RobotDescription
 from scipy.spatial.transform import Rotation
 
-from gaitstack.robot import RobotDescription
 from gaitstack_retarget.joint_mapping import JointMapping, map_joints
 from gaitstack_retarget.keypoint_ik import KeypointIK
 from gaitstack_retarget.motion_clip import MotionClip, wxyz_to_rotation

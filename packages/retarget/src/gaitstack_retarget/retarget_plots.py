@@ -7,10 +7,10 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from gaitstack_retarget.retarget_pipeline import RetargetResult  # noqa: E402
+from gaitstack_retarget.retarget_pipeline import RetargetResult
 
 
 def plot_retarget(result: RetargetResult, path: Path, title: str = "") -> Path:

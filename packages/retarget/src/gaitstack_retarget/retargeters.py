@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from pydantic import Field
-
 from gaitstack.robot import RobotDescription
 from gaitstack.specs import Params
+from pydantic import Field
+
 from gaitstack_retarget.motion_clip import MotionClip
 from gaitstack_retarget.retarget_pipeline import RetargetResult, retarget
 

@@ -12,8 +12,8 @@ from typing import Any, Literal
 
 import gymnasium as gym
 import numpy as np
-
 from gaitstack.errors import GaitstackError
+
 from gaitstack_reward_machines.reward_machine import RewardMachine, VectorRewardMachine
 
 

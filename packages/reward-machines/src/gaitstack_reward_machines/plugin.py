@@ -6,6 +6,7 @@ from pathlib import Path
 
 import gaitstack
 from gaitstack.specs import NoParams
+
 from gaitstack_reward_machines.reward_machine import RewardMachine
 
 MACHINE_DIR = Path(__file__).parent / "machines"

@@ -34,9 +34,8 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
-
 from gaitstack.errors import GaitstackError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 
 class TransitionEntry(BaseModel):

@@ -17,9 +17,9 @@ Joint-error potential over joint groups (columns given in ``batch.groups``)::
 from __future__ import annotations
 
 import numpy as np
+from gaitstack.specs import Params
 from pydantic import Field
 
-from gaitstack.specs import Params
 from gaitstack_rewards.reward_batch import RewardBatch
 
 

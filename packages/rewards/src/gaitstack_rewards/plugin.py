@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import gaitstack
 from gaitstack.specs import NoParams
+
 from gaitstack_rewards import imitation_terms as im
 from gaitstack_rewards.locomotion_terms import LOCOMOTION_TERMS
 

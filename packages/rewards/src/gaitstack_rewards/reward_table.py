@@ -6,10 +6,10 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
-
 from gaitstack.errors import GaitstackError
 from gaitstack.registry import get_registry
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
 from gaitstack_rewards.reward_batch import RewardBatch
 
 

@@ -17,6 +17,11 @@ and :func:`check_components`, which builds and steps every registered component:
         assert report.ok, report.summary()
 """
 
-from gaitstack_testing.conformance import ConformanceReport, ConformanceResult, check_component, check_components
+from gaitstack_testing.conformance import (
+    ConformanceReport,
+    ConformanceResult,
+    check_component,
+    check_components,
+)
 
 __all__ = ["ConformanceReport", "ConformanceResult", "check_component", "check_components"]

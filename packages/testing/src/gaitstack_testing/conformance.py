@@ -20,7 +20,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-
 from gaitstack.errors import GaitstackError
 from gaitstack.manifest import validate_manifest
 from gaitstack.registry import get_registry

@@ -5,7 +5,6 @@ from __future__ import annotations
 import contextlib
 
 import pytest
-
 from gaitstack.plugin_manager import get_plugin_manager
 from gaitstack.registry import get_registry
 

@@ -6,7 +6,13 @@ import mujoco
 import numpy as np
 from pydantic import Field
 
-from gaitstack.world.terrain import TERRAIN_GEOM_DEFAULTS, TERRAIN_PRIORITY, SurfaceParams, Terrain, friction_triple
+from gaitstack.world.terrain import (
+    TERRAIN_GEOM_DEFAULTS,
+    TERRAIN_PRIORITY,
+    SurfaceParams,
+    Terrain,
+    friction_triple,
+)
 
 
 class FlatParams(SurfaceParams):

@@ -9,7 +9,13 @@ import numpy as np
 from pydantic import Field
 from scipy.ndimage import gaussian_filter
 
-from gaitstack.world.terrain import TERRAIN_GEOM_DEFAULTS, TERRAIN_PRIORITY, SurfaceParams, Terrain, friction_triple
+from gaitstack.world.terrain import (
+    TERRAIN_GEOM_DEFAULTS,
+    TERRAIN_PRIORITY,
+    SurfaceParams,
+    Terrain,
+    friction_triple,
+)
 
 
 class HeightfieldParams(SurfaceParams):
