@@ -40,6 +40,7 @@ def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--budget", type=int, default=300, help="trials per tuning run")
     parser.add_argument("--seeds", type=int, default=3)
+    parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--length", type=float, default=8.0, help="experiment length [m]")
     parser.add_argument("--repeats", type=int, default=1,
                         help="trials per candidate (mean cost; a failed one costs failed_cost): noise-aware tuning")
@@ -59,7 +60,7 @@ def main() -> None:
         for name in ("nelder-mead", "cma-es", "random-search"):
             if only and (name, cost_kind) not in only:
                 continue
-            for seed in range(args.seeds):
+            for seed in range(args.first_seed, args.first_seed + args.seeds):
                 rng = np.random.default_rng(seed)
                 if name == "nelder-mead":
                     opt = NelderMead(NelderMeadParams(x0=HAND_TUNED.tolist(), initial_step=0.15), bounds, rng)
