@@ -113,3 +113,9 @@ def test_error_messages_keep_units_in_brackets(manifest_file, capsys):
     manifest_file.write_text(manifest_file.read_text().replace("duration = 0.5", "duration = -1.0"))
     code, _, err = run_cli(["validate", str(manifest_file)], capsys)
     assert code == 2 and "task.params.duration" in err and "greater than 0" in err
+
+
+@pytest.mark.parametrize("args", [["run"], ["no-such-command"], ["validate", "x.toml", "--bogus"]])
+def test_usage_errors_exit_2_without_traceback(args, capsys):
+    code, out, err = run_cli(args, capsys)
+    assert code == 2 and "Traceback" not in out + err and err.strip()
