@@ -52,12 +52,14 @@ def load_asf_amc(asf_path: str | Path, amc_path: str | Path, fps: float = 120.0)
     meters = 0.0254 / length_unit
     degrees = units.get("angle", "deg").lower().startswith("deg")
     root_order = ["TX", "TY", "TZ", "RX", "RY", "RZ"]
-    root_axis = "XYZ"
+    root_axis, root_orientation = "XYZ", [0.0, 0.0, 0.0]
     for r in sec.get("root", []):
         if r[0].lower() == "order":
             root_order = [v.upper() for v in r[1:]]
         elif r[0].lower() == "axis":
             root_axis = r[1].upper()
+        elif r[0].lower() == "orientation":
+            root_orientation = [float(v) for v in r[1:4]]
     bones: dict[str, dict] = {}
     current: dict | None = None
     for r in sec.get("bonedata", []):
@@ -139,7 +141,7 @@ def load_asf_amc(asf_path: str | Path, amc_path: str | Path, fps: float = 120.0)
     local[..., 0] = 1.0
     root_pos = np.zeros((t, 3))
     root_rot = np.tile([1.0, 0, 0, 0], (t, 1))
-    c_root = Rotation.identity() if root_axis == "XYZ" else Rotation.identity()
+    c_root = Rotation.from_euler(root_axis.lower(), root_orientation, degrees=degrees)  # the root's axis frame
     for f, frame in enumerate(frames):
         values = dict(zip(root_order, frame.get("root", [0.0] * len(root_order))))
         root_pos[f] = [values.get("TX", 0.0) * meters, values.get("TY", 0.0) * meters, values.get("TZ", 0.0) * meters]

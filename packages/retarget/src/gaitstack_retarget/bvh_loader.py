@@ -31,7 +31,6 @@ def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionC
     names, parents, offsets, channels = [], [], [], []
     stack: list[int] = []
     i = 0
-    pending_end = False
     while i < len(tokens_by_line):
         tok = tokens_by_line[i]
         if not tok:
@@ -48,12 +47,10 @@ def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionC
             parents.append(stack[-1])
             offsets.append(np.zeros(3))
             channels.append([])
-            pending_end = True
         elif head == "{":
             stack.append(len(names) - 1)
         elif head == "}":
             stack.pop()
-            pending_end = False
         elif head == "OFFSET":
             offsets[-1] = np.array([float(v) for v in tok[1:4]])
         elif head == "CHANNELS":
@@ -64,7 +61,6 @@ def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionC
         elif head == "MOTION":
             break
         i += 1
-    del pending_end
     if not names:
         raise GaitstackError("no HIERARCHY found", where=str(path))
     try:

@@ -4,20 +4,15 @@ from __future__ import annotations
 
 import gaitstack
 
-from gaitstack_retarget.retargeters import (
-    IKParams,
-    IKRetargeter,
-    JointMapParams,
-    JointMapRetargeter,
-)
+from gaitstack_retarget.retargeters import IKParams, JointMapParams, ik_retargeter, joint_map_retargeter
 
 
 @gaitstack.hookimpl
 def gaitstack_retargeters():
     yield gaitstack.RetargeterSpec("joint-map", "Per-joint map q = k_s q_s + k_0 through the robot's mapping file, "
-                                   "truncated to limits", JointMapRetargeter, JointMapParams)
+                                   "truncated to limits", joint_map_retargeter, JointMapParams)
     yield gaitstack.RetargeterSpec("ik", "Keypoint IK (Pinocchio, hard joint limits) seeded by the joint map",
-                                   IKRetargeter, IKParams)
+                                   ik_retargeter, IKParams)
 
 
 @gaitstack.hookimpl

@@ -135,4 +135,4 @@ def retarget(clip: MotionClip, robot: RobotDescription, method: Method = "ik", *
         "notes": list(clip.notes),
     }
     return RetargetResult(method, clip.fps, robot.joint_names, root_out, quat_out, joints_out, contact, names,
-                          targets - np.array([0, 0, 0.0]), robot_kp, metrics)
+                          targets, robot_kp, metrics)

@@ -1,15 +1,15 @@
-"""The two registered retargeting methods."""
+"""The two registered retargeting methods: one class, the method fixed at registration."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from gaitstack.robot import RobotDescription
-from gaitstack.specs import Params
 from pydantic import Field
 
+from gaitstack.robot import RobotDescription
+from gaitstack.specs import Params
 from gaitstack_retarget.motion_clip import MotionClip
-from gaitstack_retarget.retarget_pipeline import RetargetResult, retarget
+from gaitstack_retarget.retarget_pipeline import Method, RetargetResult, retarget
 
 
 class JointMapParams(Params):
@@ -20,23 +20,18 @@ class IKParams(JointMapParams):
     foot_lock: bool = Field(False, description="pin stance feet (and hold them flat) to cut sliding")
 
 
-class JointMapRetargeter:
-    name = "joint-map"
-
-    def __init__(self, params: JointMapParams | None = None) -> None:
-        self.params = params or JointMapParams()
+class Retargeter:
+    def __init__(self, method: Method, params: JointMapParams) -> None:
+        self.name, self.params = method, params
 
     def retarget(self, clip: MotionClip, robot: RobotDescription) -> RetargetResult:
         mapping = Path(self.params.mapping) if self.params.mapping else None
-        return retarget(clip, robot, "joint-map", mapping_path=mapping)
+        return retarget(clip, robot, self.name, mapping_path=mapping, foot_lock=getattr(self.params, "foot_lock", False))
 
 
-class IKRetargeter:
-    name = "ik"
+def joint_map_retargeter(params: JointMapParams | None = None) -> Retargeter:
+    return Retargeter("joint-map", params or JointMapParams())
 
-    def __init__(self, params: IKParams | None = None) -> None:
-        self.params = params or IKParams()
 
-    def retarget(self, clip: MotionClip, robot: RobotDescription) -> RetargetResult:
-        mapping = Path(self.params.mapping) if self.params.mapping else None
-        return retarget(clip, robot, "ik", mapping_path=mapping, foot_lock=self.params.foot_lock)
+def ik_retargeter(params: IKParams | None = None) -> Retargeter:
+    return Retargeter("ik", params or IKParams())

@@ -22,11 +22,9 @@ class CommandApplier:
         self._n = len(self._act)
         self._names = world.robot.joint_names
 
-        # copies of the gains written last: the model's gain/bias arrays are rewritten only when
-        # the commanded gains change (by value, so in-place edits by a controller are seen too)
-        self._kp = np.full(self._n, np.nan)
-        self._kd = np.full(self._n, np.nan)
-        self._gain_key = b""  # bytes of the last (kp, kd): a cheap exact comparison every tick
+        # the model's gain/bias arrays are rewritten only when the commanded gains change, compared
+        # by value (the bytes of kp and kd), so in-place edits by a controller are seen too
+        self._gain_key = b""
         self._gain = np.ones(self._n)
 
     def _check(self, command: JointCommand) -> None:
@@ -51,7 +49,6 @@ class CommandApplier:
             model.actuator_gainprm[self._act, 0] = self._gain
             model.actuator_biasprm[self._act, 1] = -kp
             model.actuator_biasprm[self._act, 2] = -kd
-            self._kp, self._kd = kp.copy(), kd.copy()
             self._gain_key = key
         if np.shape(command.q) != self._gain.shape or np.shape(command.qd) != self._gain.shape or (
             np.shape(command.tau_ff) != self._gain.shape

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from functools import cached_property
 from typing import Literal
 
 import mujoco
@@ -43,6 +44,7 @@ class Heightfield(Terrain):
         self.params = params
         self._heights: np.ndarray | None = None  # (nrow, ncol) [m], row i at y_i, column j at x_j
 
+    @cached_property
     def _grid(self) -> tuple[np.ndarray, np.ndarray]:
         p = self.params
         ncol = max(int(round(p.size[0] / p.resolution)) + 1, 2)
@@ -56,7 +58,7 @@ class Heightfield(Terrain):
         if self._heights is not None:
             return self._heights
         p = self.params
-        xs, ys = self._grid()
+        xs, ys = self._grid
         if p.mode == "waves":
             h = p.amplitude * (np.sin(2 * np.pi * xs / p.wavelength_x)[None, :]
                                + np.sin(2 * np.pi * ys / p.wavelength_y)[:, None]) + 2 * p.amplitude
@@ -92,7 +94,7 @@ class Heightfield(Terrain):
     def height_at(self, x: float, y: float) -> float:
         if self._heights is None:
             return -np.inf
-        xs, ys = self._grid()
+        xs, ys = self._grid
         if not (xs[0] <= x <= xs[-1] and ys[0] <= y <= ys[-1]):
             return -np.inf
         return float(self._interp((y, x)))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from functools import cached_property
 from typing import Literal
 
 import mujoco
@@ -34,6 +35,7 @@ class Stairs(Terrain):
     def __init__(self, params: StairsParams) -> None:
         self.params = params
 
+    @cached_property
     def _blocks(self) -> list[tuple[float, float, float]]:
         """(x0, x1, top height) of every solid block [m]."""
         p = self.params
@@ -49,7 +51,7 @@ class Stairs(Terrain):
 
     def add_to(self, spec: mujoco.MjSpec, rng: np.random.Generator, prefix: str) -> None:
         half_w = self.params.width / 2
-        for i, (x0, x1, top) in enumerate(self._blocks()):
+        for i, (x0, x1, top) in enumerate(self._blocks):
             add_static_box(
                 spec, f"{prefix}step{i}", ((x0 + x1) / 2, 0.0, top / 2),
                 ((x1 - x0) / 2, half_w, top / 2), self.params.friction,
@@ -58,7 +60,7 @@ class Stairs(Terrain):
     def height_at(self, x: float, y: float) -> float:
         if abs(y) > self.params.width / 2:
             return -np.inf
-        for x0, x1, top in self._blocks():
+        for x0, x1, top in self._blocks:
             if x0 <= x <= x1:
                 return top
         return -np.inf
