@@ -7,7 +7,7 @@ from pathlib import Path
 
 import gaitstack
 
-ROBOT_NAMES = ("a1", "aliengo", "humanoid22", "rhex")
+ROBOT_NAMES = ("a1", "aliengo", "humanoid22", "rhex", "quadruped-ctrnn", "biped")
 
 _PACKAGE = Path(__file__).resolve().parent
 

@@ -74,3 +74,41 @@ def run(
     if not isinstance(manifest, Manifest):
         manifest = load_manifest(manifest, overrides)
     return build(manifest).run(out, write=write, progress=progress)
+
+
+def run_job(
+    manifest: Manifest | str | Path,
+    *,
+    out: str | Path | None = None,
+    budget: int | None = None,
+    resume: bool = True,
+    progress: bool = False,
+    overrides: dict[str, Any] | None = None,
+    runs_root: str | Path = "runs",
+    expect: tuple[str, ...] = (),
+) -> dict[str, Any]:
+    """Run a manifest whose task is a long job (evolve-gait, tune-gait, train-primitive, ...); see
+    :mod:`gaitstack.job`. ``expect`` names the task kinds a command accepts (``gaitstack tune``
+    refuses an evolve manifest)."""
+    from gaitstack.errors import GaitstackError
+    from gaitstack.job import Job, JobContext, is_job
+    from gaitstack.run_folder import write_metrics
+
+    if not isinstance(manifest, Manifest):
+        manifest = load_manifest(manifest, overrides)
+    task = manifest.task.spec.name
+    if not is_job(manifest) or (expect and task not in expect):
+        raise GaitstackError(f"task '{task}' is not {'one of ' + ', '.join(expect) if expect else 'a long job'}",
+                             where="task.name", choices=list(expect) or None,
+                             fix="Use `gaitstack run` for control-loop tasks, or the command that matches the task")
+    job = manifest.task.spec.factory(manifest.task.params)
+    assert isinstance(job, Job)
+    out_dir = Path(out) if out is not None else Path(runs_root) / manifest.name
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "manifest.toml").write_text(manifest.text or "")
+    metrics = job.run_job(JobContext(manifest, out_dir, budget, resume, progress))
+    metrics.setdefault("name", manifest.name)
+    metrics.setdefault("task_name", task)
+    write_metrics(out_dir / "metrics.json", metrics)
+    metrics["out_dir"] = str(out_dir)
+    return metrics

@@ -58,10 +58,50 @@ def run(
     if video is not None:
         overrides["run.video"] = video
     loaded = api.load_manifest(manifest, overrides)
+    from gaitstack.job import is_job
+
+    if is_job(loaded):
+        metrics = api.run_job(loaded, out=out, progress=not quiet and sys.stderr.isatty())
+        print_job_metrics(metrics)
+        return
     stack = api.build(loaded)
     result = stack.run(out, progress=not quiet and sys.stderr.isatty())
     _print_metrics(result.metrics)
     console.print(f"run folder: [bold]{result.run_dir}[/]")
+
+
+def print_job_metrics(metrics: dict[str, Any]) -> None:
+    """The scalar figures of a long job and where its result folder is."""
+    table = Table(title=f"{metrics.get('name', 'job')}", show_header=True)
+    table.add_column("metric")
+    table.add_column("value", justify="right")
+    for key, value in metrics.items():
+        if key == "out_dir" or isinstance(value, (dict, list)):
+            continue
+        table.add_row(key, f"{value:.4g}" if isinstance(value, float) else escape(str(value)))
+    console.print(table)
+    console.print(f"result folder: [bold]{metrics.get('out_dir')}[/]")
+
+
+def add_job_command(app_: typer.Typer, command: str, tasks: tuple[str, ...], summary: str) -> None:
+    """Add ``gaitstack <command> MANIFEST [--budget N] [--out DIR] [--fresh]`` for job tasks."""
+
+    def job_command(
+        manifest: Annotated[Path, typer.Argument(help="manifest TOML file")],
+        budget: Annotated[Optional[int], typer.Option("--budget", min=1, help="evaluations / samples for a quick run (default: the manifest's full budget)")] = None,
+        out: Annotated[Optional[Path], typer.Option("--out", help="result folder (default runs/<name>/); a checkpoint there is resumed")] = None,
+        fresh: Annotated[bool, typer.Option("--fresh", help="ignore a checkpoint and start over")] = False,
+        set_: Annotated[Optional[list[str]], typer.Option("--set", help="override a key: --set task.params.budget=50")] = None,
+        quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar")] = False,
+    ) -> None:
+        from gaitstack import api
+
+        metrics = api.run_job(manifest, out=out, budget=budget, resume=not fresh, overrides=_parse_set(set_),
+                              progress=not quiet, expect=tasks)
+        print_job_metrics(metrics)
+
+    job_command.__doc__ = summary
+    app_.command(command)(job_command)
 
 
 def _print_metrics(metrics: dict[str, Any]) -> None:
