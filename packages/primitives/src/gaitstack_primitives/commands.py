@@ -1,0 +1,35 @@
+"""Velocity-command schedules for training episodes (see :class:`~.env_params.CommandParams`)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from gaitstack_primitives.env_params import CommandParams
+
+
+class CommandSchedule:
+    """Per environment: (segments, 3) commands drawn at reset; ``at(t)`` picks the segment."""
+
+    def __init__(self, params: CommandParams, batch: int) -> None:
+        self.p = params
+        self.table = np.zeros((batch, 5, 3))
+
+    def reset(self, index: np.ndarray, rng: np.random.Generator) -> None:
+        p, k = self.p, len(index)
+        if p.mode == "fixed":
+            self.table[index] = np.asarray(p.fixed)
+            return
+        vx = rng.uniform(*p.vx_range, k)
+        vy = rng.uniform(*p.vy_range, k) * rng.choice([-1.0, 1.0], k)
+        segs = np.zeros((k, 5, 3))  # standing, forward, lateral, diagonal, standing
+        segs[:, 1, 0] = vx
+        segs[:, 2, 1] = vy
+        segs[:, 3, 0], segs[:, 3, 1] = vx * 0.7, vy * 0.7
+        self.table[index] = segs
+
+    def at(self, t: np.ndarray) -> np.ndarray:
+        """(B, 3) commands at episode times t (B,) [s]."""
+        if self.p.mode == "fixed":
+            return self.table[:, 0].copy()
+        seg = np.minimum((t // self.p.segment_s).astype(int), 4)
+        return self.table[np.arange(len(t)), seg]

@@ -1,0 +1,59 @@
+"""Parameters of the locomotion environment (:mod:`gaitstack_primitives.locomotion_batch`)."""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from gaitstack.specs import Params
+from pydantic import BaseModel, ConfigDict, Field
+
+# the issue's quadruped velocity-tracking set, with its weights (gaitstack-rewards' defaults)
+DEFAULT_REWARDS: dict[str, float] = {
+    "lin_vel_xy_tracking": 10.0, "yaw": -10.0, "ang_vel_z": -0.1, "ang_vel_xy": -0.001, "torques": -1e-4,
+    "joint_pos_deviation": -0.005, "joint_vel": -5e-4, "hip_deviation": -1.0, "foot_slip": -0.1,
+    "foot_height": -1.0, "action_rate": -0.5, "action_smoothness": -0.5, "terminal": -200.0,
+}
+
+
+class TerrainRef(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    name: str = Field("flat", description="registered terrain")
+    params: dict[str, Any] = Field(default_factory=dict, description="its parameters")
+
+
+class CommandParams(Params):
+    """Velocity commands during an episode.
+
+    ``cycle``: segments of ``segment_s`` through standing, forward, lateral, diagonal and back to
+    standing, the speeds drawn per episode uniformly from ``vx_range`` / ``vy_range`` (signs
+    included). ``fixed``: ``fixed`` (vx, vy, yaw rate) all episode."""
+
+    mode: Literal["cycle", "fixed"] = Field("cycle", description="cycle or fixed")
+    segment_s: float = Field(4.0, gt=0, description="length of each command segment [s]")
+    vx_range: tuple[float, float] = Field((0.3, 1.2), description="forward speed range [m/s]")
+    vy_range: tuple[float, float] = Field((0.2, 0.5), description="lateral speed range [m/s] (either sign)")
+    fixed: tuple[float, float, float] = Field((1.0, 0.0, 0.0), description="fixed (vx, vy, yaw rate)")
+
+
+class LocomotionEnvParams(Params):
+    robot: str = Field("aliengo", description="registered robot")
+    terrain: list[TerrainRef] = Field(default_factory=lambda: [TerrainRef()], description="terrain features")
+    rewards: dict[str, float | dict[str, Any]] = Field(default_factory=lambda: dict(DEFAULT_REWARDS),
+                                                      description="reward weight table (gaitstack-rewards terms)")
+    reward_machine: str | None = Field(None, description="registered reward machine teaching the contact pattern")
+    machine_mode: Literal["bonus", "potential"] = Field("bonus", description="transition bonus or potential shaping")
+    machine_bonus: float = Field(400.0, description="bonus b per paid transition [-]")
+    min_dwell: int = Field(10, ge=0, description="steps in a machine state before a transition pays")
+    gamma: float = Field(0.99, gt=0, le=1, description="discount of potential shaping (match PPO's)")
+    reference: str | None = Field(None, description="reference motion .npz (q (T, n) [rad], dt [s]) for "
+                                                    "imitation terms; adds the clip phase to the observation")
+    physics_dt: float = Field(0.005, gt=0, description="physics step [s]")
+    decimation: int = Field(4, ge=1, description="physics steps per action (control period = physics_dt x this)")
+    action_scale: float = Field(0.5, gt=0, description="q_target = q_default + action_scale * a [rad], a in [-1, 1]")
+    kp: float | None = Field(None, gt=0, description="PD stiffness [N m/rad]; default robot.toml's")
+    kd: float | None = Field(None, ge=0, description="PD damping [N m s/rad]; default robot.toml's")
+    episode_s: float = Field(20.0, gt=0, description="episode length before truncation [s]")
+    commands: CommandParams = Field(default_factory=CommandParams, description="velocity commands")
+    hip_joints: list[str] = Field(["hip_joint"], description="suffixes of the hip (abduction) joint names")
+    init_noise: float = Field(0.05, ge=0, description="std of the initial joint-position noise [rad]")
+    terminate_on_fall: bool = Field(True, description="also end an episode on robot.toml's fall thresholds")

@@ -1,0 +1,248 @@
+"""A batch of B legged velocity-tracking environments sharing one compiled MuJoCo model.
+
+Each step: the actions a (B, n) in [-1, 1] become PD targets ``q_target = q_default + s a``; MuJoCo
+applies ``tau = Kp (q_target - q) - Kd qdot`` at every physics step (the world builder's PD servo
+actuators), ``decimation`` physics steps per action, one ``mj_step`` call per environment. The state
+is gathered into (B, ...) arrays, and everything after that (observations, the reward table, the
+reward machine, terminations) is vectorised numpy over the batch: the Python cost per environment
+and step is a handful of array copies.
+
+Terminations: a forbidden contact (any robot geom other than a foot touching anything: a calf, a
+thigh or the body) or, with ``terminate_on_fall``, robot.toml's fall thresholds; both pay the
+``terminal`` term. Truncation at ``episode_s``. No auto-reset here: the Gymnasium env and the
+vectorised env decide when to reset.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import mujoco
+import numpy as np
+from gaitstack.errors import GaitstackError
+from gaitstack.registry import get_registry
+from gaitstack.robot import RobotDescription
+from gaitstack.sim.command_applier import CommandApplier
+from gaitstack.types import JointCommand
+from gaitstack.world.builder import build_world
+from gaitstack_rewards.reward_batch import RewardBatch
+from gaitstack_rewards.reward_table import RewardTable
+
+from gaitstack_primitives.commands import CommandSchedule
+from gaitstack_primitives.env_params import LocomotionEnvParams
+from gaitstack_primitives.observation import ObservationSpec, build_observation, quat_to_rotation
+
+
+def load_machine(name: str, robot: RobotDescription, where: str = "env.reward_machine"):
+    """The registered reward machine ``name``; its propositions must be the robot's feet."""
+    spec = get_registry().get("reward_machines", name, where=where)
+    machine = spec.factory(spec.params())
+    feet = list(robot.foot_names)
+    if list(machine.propositions) != feet:
+        raise GaitstackError(f"reward machine '{name}' is over propositions {list(machine.propositions)}, robot "
+                             f"'{robot.name}' has feet {feet}", where=where,
+                             fix="Use a machine written for this robot's feet (same names, robot.toml order)")
+    return machine
+
+
+class LocomotionBatch:
+    def __init__(self, params: LocomotionEnvParams, num_envs: int = 1, seed: int = 0) -> None:
+        from gaitstack_reward_machines.reward_machine import VectorRewardMachine
+
+        self.p, self.num_envs = params, num_envs
+        registry = get_registry()
+        robot = RobotDescription.from_folder(registry.get("robots", params.robot, where="env.robot").folder)
+        terrains = []
+        for i, ref in enumerate(params.terrain):
+            spec = registry.get("terrains", ref.name, where=f"env.terrain[{i}].name")
+            terrains.append((ref.name, spec.factory(spec.params.model_validate(ref.params))))
+        self.world = world = build_world(robot, terrains, physics_dt=params.physics_dt, seed=seed)
+        self.robot, self.model = robot, world.model
+        self.flat = all(name == "flat" for name, _ in terrains)
+        self.datas = [world.make_data() for _ in range(num_envs)]
+        self._views = [(d.qpos, d.qvel, d.actuator_force, d.site_xpos) for d in self.datas]
+        ix = world.indices
+        self.ix, self.n = ix, robot.n_joints
+        self.q_default = robot.pose("default")
+        kp = np.full(self.n, params.kp) if params.kp is not None else robot.kp
+        kd = np.full(self.n, params.kd) if params.kd is not None else robot.kd
+        if np.any(kp <= 0):
+            raise GaitstackError("the environment's PD needs kp > 0 on every joint", where="env.kp")
+        # gains are constant: set them once; then ctrl = q_target (see gaitstack.sim.command_applier)
+        CommandApplier(world).apply(self.datas[0], JointCommand(self.q_default, np.zeros(self.n), kp, kd,
+                                                                np.zeros(self.n)))
+        self.kp, self.kd = kp, kd
+        self.rewards = RewardTable.from_config(params.rewards, where="env.rewards")
+        self.machine = load_machine(params.reward_machine, robot) if params.reward_machine else None
+        self.vrm = (VectorRewardMachine(self.machine, num_envs, min_dwell=params.min_dwell, mode=params.machine_mode,
+                                        bonus=params.machine_bonus, gamma=params.gamma) if self.machine else None)
+        self.reference = self._load_reference(params.reference) if params.reference else None
+        self.obs_spec = ObservationSpec(self.n, len(self.machine.states) if self.machine else 0,
+                                        self.reference is not None)
+        ngeom = self.model.ngeom
+        self.foot_of_geom = np.full(ngeom, -1)
+        self.foot_of_geom[ix.foot_geoms] = np.arange(len(ix.foot_geoms))
+        self.forbidden_geom = np.zeros(ngeom, bool)
+        self.forbidden_geom[ix.robot_geoms] = True
+        self.forbidden_geom[ix.foot_geoms] = False
+        self.hip_index = np.array([i for i, name in enumerate(robot.joint_names)
+                                   if any(name.endswith(s) for s in params.hip_joints)], dtype=int)
+        self.control_dt = params.physics_dt * params.decimation
+        self.max_steps = int(round(params.episode_s / self.control_dt))
+        self.commands = CommandSchedule(params.commands, num_envs)
+        self.rng = np.random.default_rng(seed)
+        fall = robot.config.fall
+        self.min_height, self.cos_max_tilt = fall.min_base_height, math.cos(fall.max_tilt)
+        B, n, f = num_envs, self.n, len(ix.foot_sites)
+        self.qpos = np.zeros((B, self.model.nq))
+        self.qvel = np.zeros((B, self.model.nv))
+        self.tau = np.zeros((B, n))
+        self.feet = np.zeros((B, f, 3))
+        self.feet_prev = np.zeros((B, f, 3))
+        self.contact = np.zeros((B, f), bool)
+        self.forbidden = np.zeros(B, bool)
+        self.a1 = np.zeros((B, n))
+        self.a2 = np.zeros((B, n))
+        self.steps = np.zeros(B, dtype=np.int64)
+        self.heading = np.zeros(B)
+        self.command = np.zeros((B, 3))
+
+    # -- helpers -----------------------------------------------------------------------------
+    def _load_reference(self, path: str) -> dict[str, np.ndarray]:
+        from pathlib import Path
+
+        file = Path(path)
+        if not file.is_file():
+            raise GaitstackError(f"reference motion '{path}' not found", where="env.reference")
+        with np.load(file) as z:
+            q = np.asarray(z["q"], dtype=float)
+            dt = float(z["dt"])
+        if q.ndim != 2 or q.shape[1] != self.n:
+            raise GaitstackError(f"reference q has shape {q.shape}, expected (T, {self.n}) for robot "
+                                 f"'{self.robot.name}'", where="env.reference")
+        return {"q": q, "dt": dt}
+
+    def _gather(self, i: int, d: mujoco.MjData) -> None:
+        qpos, qvel, force, sites = self._views[i]  # views made once: MjData's buffers do not move
+        self.qpos[i] = qpos
+        self.qvel[i] = qvel
+        self.tau[i] = force[self.ix.actuators]
+        self.feet[i] = sites[self.ix.foot_sites]
+        ncon = d.ncon
+        if ncon:
+            g = d.contact.geom
+            feet = self.foot_of_geom[g]
+            self.contact[i] = np.bincount(feet[feet >= 0], minlength=self.contact.shape[1]) > 0
+            self.forbidden[i] = self.forbidden_geom[g].any()
+        else:
+            self.contact[i] = False
+            self.forbidden[i] = False
+
+    def _base_height(self) -> np.ndarray:
+        z = self.qpos[:, self.ix.base_qpos + 2]
+        if self.flat:
+            return z
+        xy = self.qpos[:, self.ix.base_qpos : self.ix.base_qpos + 2]
+        return z - np.array([self.world.ground_height(float(x), float(y)) for x, y in xy])
+
+    def _phase(self) -> np.ndarray:
+        ref = self.reference
+        period = len(ref["q"]) * ref["dt"]
+        return 2 * math.pi * ((self.steps * self.control_dt) % period) / period
+
+    def _ref_q(self, offset: int = 0) -> np.ndarray:
+        ref = self.reference
+        k = ((self.steps + offset) * self.control_dt / ref["dt"]).astype(int) % len(ref["q"])
+        return ref["q"][k]
+
+    def observe(self) -> np.ndarray:
+        ix = self.ix
+        quat = self.qpos[:, ix.base_qpos + 3 : ix.base_qpos + 7]
+        rot = quat_to_rotation(quat)
+        return build_observation(
+            self.obs_spec, self.qpos[:, ix.joint_qpos], self.q_default, self.qvel[:, ix.joint_dof], self._base_height(),
+            rot, self.qvel[:, ix.base_dof : ix.base_dof + 3], self.qvel[:, ix.base_dof + 3 : ix.base_dof + 6],
+            self.a1, self.a2, self.command, self.vrm.observation() if self.vrm else None,
+            self._phase() if self.reference is not None else None)
+
+    # -- episode -------------------------------------------------------------------------------
+    def reset(self, mask: np.ndarray | None = None) -> np.ndarray:
+        """Reset the environments where mask (B,) is True (all by default); returns every observation."""
+        mask = np.ones(self.num_envs, bool) if mask is None else np.asarray(mask, bool)
+        index = np.flatnonzero(mask)
+        ix = self.ix
+        for i in index:
+            d = self.datas[i]
+            mujoco.mj_resetData(self.model, d)
+            d.qpos[:] = self.world.initial_qpos
+            d.qpos[ix.joint_qpos] += self.rng.normal(0.0, self.p.init_noise, self.n)
+            d.ctrl[ix.actuators] = self.q_default
+            mujoco.mj_forward(self.model, d)
+            self._gather(i, d)
+        self.feet_prev[index] = self.feet[index]
+        self.a1[index] = 0.0
+        self.a2[index] = 0.0
+        self.steps[index] = 0
+        quat = self.qpos[index][:, ix.base_qpos + 3 : ix.base_qpos + 7]
+        self.heading[index] = np.arctan2(2 * (quat[:, 0] * quat[:, 3] + quat[:, 1] * quat[:, 2]),
+                                         1 - 2 * (quat[:, 2] ** 2 + quat[:, 3] ** 2))
+        self.commands.reset(index, self.rng)
+        self.command[index] = self.commands.at(np.zeros(self.num_envs))[index]
+        if self.vrm is not None:
+            self.vrm.reset(mask)
+        return self.observe()
+
+    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
+        """Advance every environment one control period with actions (B, n); returns (obs (B, D),
+        reward (B,), terminated (B,), truncated (B,), info) with info['terms'] the weighted reward
+        terms (B,) each, info['foot_contact'] (B, f)."""
+        a = np.clip(np.asarray(actions, dtype=float).reshape(self.num_envs, self.n), -1.0, 1.0)
+        target = self.q_default + self.p.action_scale * a
+        act, nsub, model = self.ix.actuators, self.p.decimation, self.model
+        for i, d in enumerate(self.datas):
+            d.ctrl[act] = target[i]
+            mujoco.mj_step(model, d, nsub)
+            self._gather(i, d)
+        self.steps += 1
+        ix = self.ix
+        quat = self.qpos[:, ix.base_qpos + 3 : ix.base_qpos + 7]
+        rot = quat_to_rotation(quat)
+        up_z = rot[:, 2, 2]
+        height = self._base_height()
+        fallen = (up_z < self.cos_max_tilt) | (height < self.min_height)
+        forbidden = self.forbidden | (fallen if self.p.terminate_on_fall else False)
+        yaw = np.arctan2(rot[:, 1, 0], rot[:, 0, 0])
+        roll = np.arctan2(rot[:, 2, 1], rot[:, 2, 2])
+        pitch = -np.arcsin(np.clip(rot[:, 2, 0], -1, 1))
+        self.heading += self.command[:, 2] * self.control_dt
+        yaw_error = (self.heading - yaw + math.pi) % (2 * math.pi) - math.pi
+        lin_body = np.einsum("bji,bj->bi", rot, self.qvel[:, ix.base_dof : ix.base_dof + 3])
+        foot_vel = (self.feet - self.feet_prev) / self.control_dt
+        q = self.qpos[:, ix.joint_qpos]
+        batch = RewardBatch(
+            command=self.command, base_lin_vel=lin_body, base_ang_vel=self.qvel[:, ix.base_dof + 3 : ix.base_dof + 6],
+            yaw_error=yaw_error, rpy=np.stack([roll, pitch, yaw], -1), tau=self.tau, q=q,
+            q_init=np.broadcast_to(self.q_default, q.shape), qd=self.qvel[:, ix.joint_dof], hip_index=self.hip_index,
+            foot_contact=self.contact, foot_pos=self.feet, foot_vel=foot_vel, action=a, action_prev=self.a1,
+            action_prev2=self.a2, forbidden_contact=forbidden, groups=self._groups())
+        if self.reference is not None:
+            batch.q_ref, batch.q_next, batch.q_ref_next = self._ref_q(-1), q, self._ref_q(0)
+        reward, terms = self.rewards(batch)
+        if self.vrm is not None:
+            machine_reward, _ = self.vrm.step(self.contact)
+            terms["reward_machine"] = machine_reward
+            reward = reward + machine_reward
+        self.a2, self.a1 = self.a1, a
+        self.feet_prev[:] = self.feet
+        truncated = self.steps >= self.max_steps
+        self.command = self.commands.at(self.steps * self.control_dt)
+        obs = self.observe()
+        info = {"terms": terms, "foot_contact": self.contact.copy(), "fallen": fallen, "forbidden": self.forbidden.copy(),
+                "base_lin_vel": lin_body}
+        return obs, reward.astype(np.float32), forbidden.copy(), truncated & ~forbidden, info
+
+    def _groups(self) -> dict[str, np.ndarray]:
+        if not hasattr(self, "_group_cols"):
+            self._group_cols = {g: self.robot.group_indices(g) for g in self.robot.config.joint_groups}
+        return self._group_cols

@@ -1,0 +1,87 @@
+"""The policy observation, built the same way in training (a batch) and in the ``primitive``
+controller (one robot): one function, so the two cannot drift apart.
+
+Layout (B, D), in this order, with the scales applied:
+
+==========================  =========  =======  ==================================================
+block                       size       scale    meaning
+==========================  =========  =======  ==================================================
+``joint_pos``               n          1        q - q_default [rad]
+``joint_vel``               n          0.05     qdot [rad/s]
+``base_height``             1          1        base z above the terrain [m]
+``gravity``                 3          1        world -z (gravity direction) in the body frame [-]
+``base_lin_vel``            3          2        body-frame linear velocity [m/s]
+``base_ang_vel``            3          0.25     body-frame angular velocity [rad/s]
+``last_action``             n          1        a_{t-1}
+``last_action2``            n          1        a_{t-2}
+``command``                 3          2,2,0.25 (vx, vy, yaw rate)
+``machine``                 U + 1      1        reward-machine state one-hot, dwell / min_dwell
+``phase``                   2          1        sin, cos of the reference clip phase
+==========================  =========  =======  ==================================================
+
+The last two blocks exist only with a reward machine / a reference motion.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+JOINT_VEL_SCALE, LIN_VEL_SCALE, ANG_VEL_SCALE = 0.05, 2.0, 0.25
+COMMAND_SCALE = np.array([2.0, 2.0, 0.25])
+
+
+@dataclass(frozen=True)
+class ObservationSpec:
+    n_joints: int
+    machine_states: int = 0  # U, 0 without a machine
+    phase: bool = False
+
+    @property
+    def blocks(self) -> dict[str, int]:
+        n = self.n_joints
+        out = {"joint_pos": n, "joint_vel": n, "base_height": 1, "gravity": 3, "base_lin_vel": 3,
+               "base_ang_vel": 3, "last_action": n, "last_action2": n, "command": 3}
+        if self.machine_states:
+            out["machine"] = self.machine_states + 1
+        if self.phase:
+            out["phase"] = 2
+        return out
+
+    @property
+    def size(self) -> int:
+        return sum(self.blocks.values())
+
+    def as_dict(self) -> dict:
+        return {**asdict(self), "size": self.size, "blocks": self.blocks}
+
+
+def quat_to_rotation(quat: np.ndarray) -> np.ndarray:
+    """(B, 4) unit quaternions (w, x, y, z), world<-body, to (B, 3, 3) rotation matrices."""
+    w, x, y, z = quat[:, 0], quat[:, 1], quat[:, 2], quat[:, 3]
+    return np.stack([
+        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+    ], -2)
+
+
+def build_observation(spec: ObservationSpec, q: np.ndarray, q_default: np.ndarray, qd: np.ndarray,
+                      base_height: np.ndarray, rotation: np.ndarray, lin_vel_world: np.ndarray,
+                      ang_vel_body: np.ndarray, last_action: np.ndarray, last_action2: np.ndarray,
+                      command: np.ndarray, machine: np.ndarray | None = None,
+                      phase: np.ndarray | None = None) -> np.ndarray:
+    """(B, spec.size) float32. Shapes: q, qd, actions (B, n); base_height (B,); rotation (B, 3, 3)
+    world<-body; lin_vel_world (B, 3) [m/s]; ang_vel_body (B, 3) [rad/s]; command (B, 3);
+    machine (B, U + 1); phase (B,) [rad]."""
+    rt = np.transpose(rotation, (0, 2, 1))
+    gravity = -rt[:, :, 2]  # body-frame image of world -z
+    lin_body = np.einsum("bij,bj->bi", rt, lin_vel_world)
+    parts = [q - q_default, JOINT_VEL_SCALE * qd, base_height[:, None], gravity, LIN_VEL_SCALE * lin_body,
+             ANG_VEL_SCALE * ang_vel_body, last_action, last_action2, command * COMMAND_SCALE]
+    if spec.machine_states:
+        parts.append(machine)
+    if spec.phase:
+        parts += [np.stack([np.sin(phase), np.cos(phase)], -1)]
+    return np.concatenate(parts, axis=1).astype(np.float32)

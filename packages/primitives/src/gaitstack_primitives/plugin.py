@@ -1,0 +1,33 @@
+"""Registers the ``primitive`` controller, the ``train-primitive`` task and the ``gaitstack train``
+and ``gaitstack eval`` commands."""
+
+from __future__ import annotations
+
+import gaitstack
+
+
+@gaitstack.hookimpl
+def gaitstack_controllers():
+    from gaitstack_primitives.primitive_controller import PrimitiveController, PrimitiveParams
+
+    yield gaitstack.ControllerSpec("primitive", "A trained gait primitive from the gait library (ONNX policy)",
+                                   PrimitiveController, PrimitiveParams)
+
+
+@gaitstack.hookimpl
+def gaitstack_tasks():
+    from gaitstack_primitives.train_job import TrainPrimitive, TrainPrimitiveParams
+
+    yield gaitstack.TaskSpec("train-primitive", "Long job: train a gait primitive with PPO (stable-baselines3)",
+                             TrainPrimitive, TrainPrimitiveParams)
+
+
+@gaitstack.hookimpl
+def gaitstack_cli(app):
+    from gaitstack.cli import add_job_command
+
+    from gaitstack_primitives.eval_cli import add_eval_command
+
+    add_job_command(app, "train", ("train-primitive",), "Train a gait primitive (task train-primitive): progress, "
+                    "TensorBoard, atomic checkpoints, resume after a kill; writes it into the gait library.")
+    add_eval_command(app)

@@ -1,0 +1,96 @@
+"""``primitive``: run a trained gait primitive from the gait library as a controller.
+
+Each tick: the observation is built from the sensed :class:`~gaitstack.types.RobotState` exactly as
+in training (:func:`~.observation.build_observation`; the reward machine, if the primitive has one,
+is stepped with the foot contacts like the training environment does), the ONNX policy maps it to
+an action a in [-1, 1]^n, and the joint command is ``q = q_default + s a`` with the primitive's PD
+gains. The run's control period must be the primitive's (``physics_dt * decimation``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from gaitstack.controller import ControlContext, Controller
+from gaitstack.errors import GaitstackError
+from gaitstack.specs import Params
+from gaitstack.types import JointCommand, RobotState, VelocityCommand
+from pydantic import Field
+
+from gaitstack_primitives.gait_library import find_primitive
+from gaitstack_primitives.observation import ObservationSpec, build_observation
+
+
+class PrimitiveParams(Params):
+    name: str = Field(..., description="gait-library entry (e.g. aliengo-trot) or a primitive folder")
+
+
+class PrimitiveController(Controller):
+    def __init__(self, params: PrimitiveParams) -> None:
+        self.p = params
+
+    def reset(self, context: ControlContext, state: RobotState) -> None:
+        from gaitstack_primitives.policy_export import OnnxPolicy
+
+        prim = find_primitive(self.p.name)
+        meta = prim.meta
+        robot = context.robot
+        act = meta["action"]
+        if meta["robot"] != robot.name or list(act["joint_names"]) != list(robot.joint_names):
+            raise GaitstackError(
+                f"primitive '{prim.name}' was trained for robot '{meta['robot']}' ({len(act['joint_names'])} joints), "
+                f"this run's robot is '{robot.name}' ({robot.n_joints} joints): observation and action do not match",
+                where="controller.params.name", fix=f"Use a primitive trained for '{robot.name}', or set robot.name "
+                f"= \"{meta['robot']}\"")
+        obs = meta["observation"]
+        self.spec = ObservationSpec(obs["n_joints"], obs["machine_states"], obs["phase"])
+        self.policy = OnnxPolicy(prim.onnx_path)
+        if self.policy.obs_size != self.spec.size:
+            raise GaitstackError(f"primitive '{prim.name}': policy.onnx takes {self.policy.obs_size} inputs, "
+                                 f"primitive.json describes {self.spec.size}", where=str(prim.folder))
+        if self.spec.phase:
+            raise GaitstackError(f"primitive '{prim.name}' tracks a reference clip; the controller does not replay "
+                                 "clip phases yet", where="controller.params.name")
+        if abs(context.control_dt - meta["control_dt"]) > 1e-9:
+            raise GaitstackError(f"primitive '{prim.name}' acts every {meta['control_dt']} s, the run's control_dt is "
+                                 f"{context.control_dt} s", where="run.control_dt",
+                                 fix=f"Set run.control_dt = {meta['control_dt']} (and physics_dt = {meta['physics_dt']})")
+        self.q_default = np.asarray(act["q_default"])
+        self.scale = float(act["scale"])
+        self.kp, self.kd = np.asarray(act["kp"]), np.asarray(act["kd"])
+        n = len(self.q_default)
+        self.a1, self.a2 = np.zeros((1, n)), np.zeros((1, n))
+        self.world = context.world
+        self.vrm = None
+        if meta.get("reward_machine"):
+            from gaitstack_reward_machines.reward_machine import VectorRewardMachine
+
+            from gaitstack_primitives.locomotion_batch import load_machine
+
+            rm = meta["reward_machine"]
+            self.vrm = VectorRewardMachine(load_machine(rm["name"], robot), 1, min_dwell=rm["min_dwell"],
+                                           mode=rm["mode"], bonus=rm["bonus"], gamma=rm["gamma"])
+        self._first = True
+        self.last_action = np.zeros(n)
+
+    def compute(self, state: RobotState, command: VelocityCommand) -> JointCommand:
+        if self.vrm is not None and not self._first:
+            self.vrm.step(state.foot_contact[None, :])
+        self._first = False
+        x, y, z = state.base_pos
+        height = np.array([z - self.world.ground_height(float(x), float(y))])
+        obs = build_observation(
+            self.spec, state.q[None, :], self.q_default, state.qd[None, :], height, state.rotation[None], state.base_lin_vel[None],
+            state.base_ang_vel[None], self.a1, self.a2, np.array([[command.vx, command.vy, command.yaw_rate]]),
+            self.vrm.observation() if self.vrm is not None else None)
+        a = np.clip(self.policy(obs)[0].astype(float), -1.0, 1.0)
+        self.a2, self.a1 = self.a1, a[None, :]
+        self.last_action = a
+        q = self.q_default + self.scale * a
+        zeros = np.zeros_like(q)
+        return JointCommand(q, zeros, self.kp, self.kd, zeros)
+
+    def signals(self) -> dict:
+        out = {"action": self.last_action.copy()}
+        if self.vrm is not None:
+            out["machine_state"] = int(self.vrm.s.state[0])
+        return out

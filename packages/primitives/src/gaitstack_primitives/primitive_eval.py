@@ -1,0 +1,61 @@
+"""``gaitstack eval MANIFEST``: replay a primitive over several episodes and score it.
+
+Episode k runs the manifest with the initial heading drawn uniformly from +-``yaw_jitter`` rad
+(seeded by the manifest seed and k), so the episodes differ. Per episode: fell, mean |vx error|
+and |vy error| over the task's scored ticks, lateral drift (track-velocity's), and, when the
+primitive has a reward machine, the share of 2 s windows whose contacts follow its automaton
+(:mod:`.contact_windows`). The first episode's run folder (plots, optional video) is written to
+``<out>/episode-0``; ``<out>/eval.json`` holds every episode and the summary.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from gaitstack import api
+
+
+def evaluate_manifest(manifest_path: Path, episodes: int = 20, out: Path | None = None, yaw_jitter: float = 0.1,
+                      video: bool = False, overrides: dict[str, Any] | None = None) -> dict[str, Any]:
+    base = api.load_manifest(manifest_path, overrides)
+    out = out or Path("runs") / f"eval-{base.name}"
+    out.mkdir(parents=True, exist_ok=True)
+    rng = np.random.default_rng(base.model.seed)
+    rows = []
+    machine = None
+    for k in range(episodes):
+        yaw = float(rng.uniform(-yaw_jitter, yaw_jitter))
+        manifest = api.load_manifest(manifest_path, {**(overrides or {}), "robot.params.base_yaw": yaw,
+                                                     "run.video": video and k == 0})
+        stack = api.build(manifest)
+        result = stack.run(out / "episode-0" if k == 0 else None, write=k == 0)
+        m = result.metrics
+        row = {"episode": k, "base_yaw": yaw, "fell": m["fell"], "vx_error": m["mean_abs_error"]["vx"],
+               "vy_error": m["mean_abs_error"]["vy"], "lateral_drift_m": m.get("lateral_drift_m"),
+               "distance_m": m.get("distance_m")}
+        controller = stack.controller
+        if getattr(controller, "vrm", None) is not None:
+            from gaitstack_primitives.contact_windows import automaton_windows
+
+            machine = controller.vrm.machine
+            stand = getattr(stack.task.params, "stand_time", 0.0) + 1.0
+            start = int(round(stand / manifest.run.control_dt))
+            row.update(automaton_windows(machine, result.recording.foot_contact, manifest.run.control_dt, start=start))
+        rows.append(row)
+    summary = {
+        "manifest": str(manifest_path), "episodes": episodes, "falls": int(sum(r["fell"] for r in rows)),
+        "mean_vx_error": float(np.mean([r["vx_error"] for r in rows])),
+        "max_vx_error": float(np.max([r["vx_error"] for r in rows])),
+        "mean_lateral_drift_m": float(np.mean([r["lateral_drift_m"] or 0.0 for r in rows])),
+        "max_lateral_drift_m": float(np.max([r["lateral_drift_m"] or 0.0 for r in rows])),
+    }
+    if machine is not None:
+        summary["automaton"] = machine.name
+        summary["follow_share"] = float(np.mean([r["follow_share"] for r in rows]))
+        summary["min_follow_share"] = float(np.min([r["follow_share"] for r in rows]))
+    (out / "eval.json").write_text(json.dumps({"summary": summary, "episodes": rows}, indent=1) + "\n")
+    summary["out_dir"] = str(out)
+    return summary

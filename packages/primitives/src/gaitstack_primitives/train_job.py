@@ -1,0 +1,200 @@
+"""``train-primitive``: train a gait primitive with PPO (stable-baselines3) and put it in the library.
+
+The manifest names the robot, the controller ``primitive`` (its ``name`` is the library entry this
+job writes) and this task. Training: SB3's PPO (a maintained implementation; nothing here
+re-implements PPO) on :class:`~.sb3_vec_env.LocomotionVecEnv` with SB3's ``VecNormalize``; actor and
+critic MLPs ``net_arch`` (default 256-128-32) with LeakyReLU; seeded; TensorBoard logs in
+``<out>/tb`` (SB3's rollout/train scalars plus ``reward/<term>`` per reward term and ``episode/fell``).
+
+Checkpoints, atomically, every ``checkpoint_every`` samples: the files go to ``checkpoint.tmp/``,
+which then replaces ``checkpoint/`` by renames (a kill at any moment leaves a complete
+``checkpoint/`` or ``checkpoint.old/``). Running the same command again resumes from it.
+
+Result: ``<library>/<name>/`` (see :mod:`.gait_library`), ``learning_curve.csv`` / ``.png``.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import shutil
+import time
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+from gaitstack.errors import GaitstackError
+from gaitstack.job import Job, JobContext
+from gaitstack.specs import Params
+from pydantic import Field
+
+from gaitstack_primitives.env_params import LocomotionEnvParams
+
+
+class PPOParams(Params):
+    n_envs: int = Field(32, ge=1, description="environments stepped together (one batch)")
+    n_steps: int = Field(64, ge=1, description="steps per environment per rollout")
+    batch_size: int = Field(512, ge=1, description="minibatch size")
+    n_epochs: int = Field(5, ge=1, description="epochs per rollout")
+    learning_rate: float = Field(3e-4, gt=0, description="Adam step size")
+    gamma: float = Field(0.99, gt=0, le=1, description="discount")
+    gae_lambda: float = Field(0.95, ge=0, le=1, description="GAE lambda")
+    clip_range: float = Field(0.2, gt=0, description="PPO ratio clip")
+    ent_coef: float = Field(0.0, ge=0, description="entropy bonus")
+    vf_coef: float = Field(0.5, ge=0, description="value loss weight")
+    max_grad_norm: float = Field(1.0, gt=0, description="gradient clip")
+    target_kl: float | None = Field(None, gt=0, description="early stop of the epochs at this KL")
+    net_arch: list[int] = Field([256, 128, 32], min_length=1, description="hidden sizes of actor and critic")
+    activation: Literal["leaky_relu", "elu", "tanh", "relu"] = Field("leaky_relu", description="hidden activation")
+    log_std_init: float = Field(-1.0, description="initial log std of the Gaussian policy")
+    normalize_obs: bool = Field(True, description="VecNormalize observations")
+    normalize_reward: bool = Field(True, description="VecNormalize rewards (by the return's std)")
+    clip_obs: float = Field(10.0, gt=0, description="clip of normalised observations")
+    torch_threads: int = Field(1, ge=1, description="torch intra-op threads (1 for small networks)")
+
+
+class TrainPrimitiveParams(Params):
+    env: LocomotionEnvParams = Field(default_factory=LocomotionEnvParams,
+                                     description="the environment (its robot is the manifest's)")
+    ppo: PPOParams = Field(default_factory=PPOParams, description="PPO settings")
+    total_timesteps: int = Field(20_000_000, ge=1, description="samples of the full run")
+    checkpoint_every: int = Field(200_000, ge=1, description="samples between checkpoints")
+    gait: str = Field("", description="label of the gait (defaults to the reward machine's name)")
+    library: str | None = Field(None, description="gait-library folder to write the primitive into "
+                                                  "(default <out>/library)")
+
+
+ACTIVATIONS = {"leaky_relu": "LeakyReLU", "elu": "ELU", "tanh": "Tanh", "relu": "ReLU"}
+
+
+def _save_checkpoint(folder: Path, model, vecnorm, state: dict) -> None:
+    tmp, old = folder.with_name(folder.name + ".tmp"), folder.with_name(folder.name + ".old")
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir(parents=True)
+    model.save(tmp / "policy.zip")
+    vecnorm.save(str(tmp / "vecnormalize.pkl"))
+    (tmp / "state.json").write_text(json.dumps(state))
+    shutil.rmtree(old, ignore_errors=True)
+    if folder.exists():
+        os.replace(folder, old)
+    os.replace(tmp, folder)
+    shutil.rmtree(old, ignore_errors=True)
+
+
+def _checkpoint_folder(out: Path) -> Path | None:
+    for name in ("checkpoint", "checkpoint.old"):
+        folder = out / name
+        if (folder / "state.json").is_file() and (folder / "policy.zip").is_file():
+            return folder
+    return None
+
+
+class TrainPrimitive(Job):
+    def __init__(self, params: TrainPrimitiveParams) -> None:
+        self.p = params
+
+    def run_job(self, context: JobContext) -> dict[str, Any]:
+        import torch
+        from stable_baselines3 import PPO
+        from stable_baselines3.common.vec_env import VecNormalize
+
+        from gaitstack_primitives.sb3_vec_env import LocomotionVecEnv
+        from gaitstack_primitives.training_callback import TrainingCallback
+
+        p, manifest, out = self.p, context.manifest, context.out_dir
+        if manifest.controller.spec.name != "primitive":
+            raise GaitstackError("train-primitive writes the primitive the controller names; the manifest's "
+                                 f"controller is '{manifest.controller.spec.name}'", where="controller.name",
+                                 choices=["primitive"], fix='Set [controller] name = "primitive", params = { name = "..." }')
+        name = manifest.controller.params.name
+        env_params = p.env.model_copy(update={"robot": manifest.robot.spec.name})
+        seed = manifest.model.seed
+        total = context.budget or p.total_timesteps
+        torch.set_num_threads(p.ppo.torch_threads)
+        venv = LocomotionVecEnv(env_params, p.ppo.n_envs, seed)
+        ckpt = _checkpoint_folder(out) if context.resume else None
+        state: dict[str, Any] = {"curve": [], "wall_s": 0.0}
+        if ckpt is not None:
+            vecnorm = VecNormalize.load(str(ckpt / "vecnormalize.pkl"), venv)
+            model = PPO.load(ckpt / "policy.zip", env=vecnorm, device="cpu")
+            state = json.loads((ckpt / "state.json").read_text())
+            # a different budget extends (or ends) the run: training continues to the new total, and a
+            # total already reached just exports the checkpoint
+        else:
+            shutil.rmtree(out / "tb", ignore_errors=True)
+            vecnorm = VecNormalize(venv, norm_obs=p.ppo.normalize_obs, norm_reward=p.ppo.normalize_reward,
+                                   clip_obs=p.ppo.clip_obs, gamma=p.ppo.gamma)
+            arch = list(p.ppo.net_arch)
+            model = PPO(
+                "MlpPolicy", vecnorm, n_steps=p.ppo.n_steps, batch_size=p.ppo.batch_size, n_epochs=p.ppo.n_epochs,
+                learning_rate=p.ppo.learning_rate, gamma=p.ppo.gamma, gae_lambda=p.ppo.gae_lambda,
+                clip_range=p.ppo.clip_range, ent_coef=p.ppo.ent_coef, vf_coef=p.ppo.vf_coef,
+                max_grad_norm=p.ppo.max_grad_norm, target_kl=p.ppo.target_kl, seed=seed, device="cpu", verbose=0,
+                tensorboard_log=str(out / "tb"),
+                policy_kwargs={"net_arch": {"pi": arch, "vf": arch}, "log_std_init": p.ppo.log_std_init,
+                               "activation_fn": getattr(torch.nn, ACTIVATIONS[p.ppo.activation])})
+        state["total"] = total
+        start_steps = int(model.num_timesteps)
+        callback = TrainingCallback(venv, out, total, p.checkpoint_every, state,
+                                    lambda: _save_checkpoint(out / "checkpoint", model, vecnorm, state),
+                                    progress=context.progress, title=f"train {manifest.name}")
+        start = time.perf_counter()
+        if total > start_steps:
+            model.learn(total_timesteps=total - start_steps, callback=callback, reset_num_timesteps=ckpt is None,
+                        tb_log_name="ppo")
+        wall = time.perf_counter() - start
+        state["wall_s"] = state.get("wall_s", 0.0) + wall
+        callback.finish()
+        _save_checkpoint(out / "checkpoint", model, vecnorm, state)
+        library = Path(p.library) if p.library else out / "library"
+        folder = self._export(library / name, manifest, model, vecnorm, venv, env_params, state)
+        curve = state["curve"]
+        metrics = {
+            "primitive": name, "folder": str(folder), "timesteps": int(model.num_timesteps),
+            "resumed_from": start_steps, "wall_s": state["wall_s"],
+            "samples_per_s": (model.num_timesteps - start_steps) / wall if wall > 0 and total > start_steps else 0.0,
+            "first_mean_step_reward": curve[0]["mean_step_reward"] if curve else None,
+            "last_mean_step_reward": curve[-1]["mean_step_reward"] if curve else None,
+            "last_ep_return": curve[-1]["ep_return"] if curve else None,
+            "success": bool(curve),
+        }
+        return metrics
+
+    def _export(self, folder: Path, manifest, model, vecnorm, venv, env_params: LocomotionEnvParams,
+                state: dict) -> Path:
+        from gaitstack_primitives.policy_export import export_onnx
+        from gaitstack_primitives.training_plots import plot_learning_curve
+
+        folder.mkdir(parents=True, exist_ok=True)
+        batch = venv.batch
+        model.save(folder / "policy.zip")
+        vecnorm.save(str(folder / "vecnormalize.pkl"))
+        rms = vecnorm.obs_rms
+        mean = rms.mean if vecnorm.norm_obs else np.zeros(batch.obs_spec.size)
+        var = rms.var if vecnorm.norm_obs else np.ones(batch.obs_spec.size) - vecnorm.epsilon
+        export_onnx(model, mean, var, vecnorm.clip_obs, vecnorm.epsilon, folder / "policy.onnx")
+        machine = None
+        if env_params.reward_machine:
+            machine = {"name": env_params.reward_machine, "min_dwell": env_params.min_dwell,
+                       "mode": env_params.machine_mode, "bonus": env_params.machine_bonus, "gamma": env_params.gamma}
+        meta = {
+            "name": folder.name, "robot": batch.robot.name, "gait": self.p.gait or env_params.reward_machine or "free",
+            "reward_machine": machine, "observation": batch.obs_spec.as_dict(),
+            "action": {"joint_names": list(batch.robot.joint_names), "q_default": batch.q_default.tolist(),
+                       "scale": env_params.action_scale, "kp": batch.kp.tolist(), "kd": batch.kd.tolist()},
+            "control_dt": batch.control_dt, "physics_dt": env_params.physics_dt,
+            "normalizer": {"mean": mean.tolist(), "var": var.tolist(), "clip": vecnorm.clip_obs,
+                           "epsilon": vecnorm.epsilon},
+            "training": {"manifest": "train.toml", "timesteps": int(model.num_timesteps), "wall_s": state["wall_s"],
+                         "seed": manifest.model.seed, "command": f"gaitstack train {manifest.source or 'train.toml'}"},
+        }
+        (folder / "primitive.json").write_text(json.dumps(meta, indent=1) + "\n")
+        (folder / "train.toml").write_text(manifest.text or "")
+        with (folder / "learning_curve.csv").open("w", newline="") as f:
+            if state["curve"]:
+                writer = csv.DictWriter(f, fieldnames=list(state["curve"][0]))
+                writer.writeheader()
+                writer.writerows(state["curve"])
+        plot_learning_curve(state["curve"], folder / "learning_curve.png", title=folder.name)
+        return folder

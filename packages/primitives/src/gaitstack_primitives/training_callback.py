@@ -1,0 +1,77 @@
+"""The SB3 callback of ``train-primitive``: progress bar, learning curve, TensorBoard reward terms,
+periodic atomic checkpoints."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+from stable_baselines3.common.callbacks import BaseCallback
+
+
+class TrainingCallback(BaseCallback):
+    def __init__(self, venv, out: Path, total: int, checkpoint_every: int, state: dict,
+                 save: Callable[[], None], progress: bool, title: str) -> None:
+        super().__init__()
+        self.venv, self.out, self.total, self.every = venv, out, total, checkpoint_every
+        self.state, self.save = state, save
+        self.title, self.show = title, progress
+        self.bar = None
+        self._next = None
+        self._terms: dict[str, list[float]] = {}
+        self._returns: list[float] = []
+        self._lengths: list[int] = []
+
+    def _on_training_start(self) -> None:
+        self._next = (self.num_timesteps // self.every + 1) * self.every
+        if self.show:
+            from rich.progress import (
+                BarColumn,
+                MofNCompleteColumn,
+                Progress,
+                TextColumn,
+                TimeRemainingColumn,
+            )
+
+            self.bar = Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
+                                TextColumn("{task.fields[status]}"), TimeRemainingColumn())
+            self.bar.start()
+            self.task = self.bar.add_task(self.title, total=self.total, completed=self.num_timesteps, status="")
+
+    def _on_step(self) -> bool:
+        for info in self.locals.get("infos", []):
+            if "reward_terms" in info:
+                for k, v in info["reward_terms"].items():
+                    self._terms.setdefault(k, []).append(v)
+                self._returns.append(info["episode"]["r"])
+                self._lengths.append(info["episode"]["l"])
+        if self.num_timesteps >= self._next:
+            self._next += self.every
+            self.save()
+        return True
+
+    def _on_rollout_end(self) -> None:
+        v = self.venv
+        row = {"timesteps": int(self.num_timesteps),
+               "mean_step_reward": v.raw_reward_sum / max(v.raw_steps, 1),
+               "ep_return": float(np.mean(self._returns)) if self._returns else float("nan"),
+               "ep_length_s": float(np.mean(self._lengths)) * v.batch.control_dt if self._lengths else float("nan"),
+               "fell_share": v.fell / max(v.episodes, 1) if v.episodes else float("nan")}
+        for k, values in self._terms.items():
+            row[f"term/{k}"] = float(np.mean(values))
+            self.logger.record(f"reward/{k}", float(np.mean(values)))
+        self.logger.record("episode/mean_step_reward_raw", row["mean_step_reward"])
+        if v.episodes:
+            self.logger.record("episode/fell_share", row["fell_share"])
+        self.state["curve"].append(row)
+        v.raw_reward_sum, v.raw_steps, v.fell, v.episodes = 0.0, 0, 0, 0
+        self._terms, self._returns, self._lengths = {}, [], []
+        if self.bar is not None:
+            self.bar.update(self.task, completed=self.num_timesteps,
+                            status=f"reward/step {row['mean_step_reward']:.2f}")
+
+    def finish(self) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+            self.bar = None

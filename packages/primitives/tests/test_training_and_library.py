@@ -1,0 +1,122 @@
+"""Training at a tiny budget learns (the mean episode return rises), checkpoints resume, the ONNX
+export matches the torch policy, and the primitive runs from a manifest in a fresh simulation."""
+
+from __future__ import annotations
+
+import json
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+from gaitstack import api
+from gaitstack.errors import GaitstackError
+
+pytest.importorskip("stable_baselines3")
+
+TRAIN = textwrap.dedent("""\
+    name = "train-tiny"
+    seed = 1
+    [robot]
+    name = "aliengo"
+    [controller]
+    name = "primitive"
+    params = {{ name = "aliengo-tiny" }}
+    [task]
+    name = "train-primitive"
+    [task.params]
+    total_timesteps = {total}
+    checkpoint_every = 4096
+    library = "{library}"
+    [task.params.env]
+    reward_machine = "trot"
+    episode_s = 4.0
+    kp = 40.0
+    kd = 1.0
+    action_scale = 0.25
+    [task.params.ppo]
+    n_envs = 16
+    n_steps = 64
+    batch_size = 256
+    n_epochs = 4
+    net_arch = [64, 32]
+    """)
+
+
+def eval_manifest(folder: Path, robot: str = "aliengo") -> str:
+    return textwrap.dedent(f"""\
+        name = "eval-tiny"
+        [robot]
+        name = "{robot}"
+        [controller]
+        name = "primitive"
+        params = {{ name = "{folder}" }}
+        [task]
+        name = "track-velocity"
+        params = {{ duration = 2.0, stand_time = 0.5, command = [0.5, 0.0, 0.0] }}
+        [run]
+        physics_dt = 0.005
+        control_dt = 0.02
+        detect_falls = false
+        """)
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    out = tmp_path_factory.mktemp("train")
+    library = out / "library"
+    metrics = api.run_job(api.loads_manifest(TRAIN.format(total=24576, library=library)), out=out / "run")
+    return out, library / "aliengo-tiny", metrics
+
+
+@pytest.mark.slow
+def test_tiny_training_raises_the_mean_episode_return(trained):
+    _, folder, metrics = trained
+    rows = [line.split(",") for line in (folder / "learning_curve.csv").read_text().splitlines()]
+    header, rows = rows[0], rows[1:]
+    ret = [float(r[header.index("ep_return")]) for r in rows]
+    ret = [r for r in ret if np.isfinite(r)]
+    assert len(ret) >= 20
+    first, last = np.mean(ret[:5]), np.mean(ret[-5:])
+    assert last > first + 100, (first, last)
+    for name in ("policy.onnx", "policy.zip", "primitive.json", "train.toml", "learning_curve.png"):
+        assert (folder / name).is_file()
+    assert (trained[0] / "run" / "tb").is_dir()
+
+
+@pytest.mark.slow
+def test_resume_continues_from_the_checkpoint(trained):
+    out, _, first = trained
+    more = api.run_job(api.loads_manifest(TRAIN.format(total=28672, library=out / "library2")), out=out / "run")
+    assert more["resumed_from"] == first["timesteps"]
+    assert more["timesteps"] >= 28672
+
+
+@pytest.mark.slow
+def test_onnx_export_matches_the_torch_policy(trained):
+    from gaitstack_primitives.policy_export import OnnxPolicy
+    from stable_baselines3 import PPO
+
+    _, folder, _ = trained
+    meta = json.loads((folder / "primitive.json").read_text())
+    model = PPO.load(folder / "policy.zip", device="cpu")
+    norm = meta["normalizer"]
+    rng = np.random.default_rng(0)
+    raw = rng.normal(0, 1, (256, meta["observation"]["size"])).astype(np.float32) * 2
+    normed = np.clip((raw - np.array(norm["mean"])) / np.sqrt(np.array(norm["var"]) + norm["epsilon"]),
+                     -norm["clip"], norm["clip"]).astype(np.float32)
+    torch_actions, _ = model.predict(normed, deterministic=True)
+    onnx_actions = OnnxPolicy(folder / "policy.onnx")(raw)
+    assert np.max(np.abs(onnx_actions - np.clip(torch_actions, -1, 1))) <= 1e-5
+
+
+@pytest.mark.slow
+def test_primitive_controller_runs_and_refuses_another_robot(trained):
+    _, folder, _ = trained
+    result = api.run(api.loads_manifest(eval_manifest(folder)), write=False)
+    assert result.metrics["duration_s"] == pytest.approx(2.0, abs=0.03)
+    assert "machine_state" in result.recording.extra
+    with pytest.raises(GaitstackError, match="trained for robot 'aliengo'"):
+        api.run(api.loads_manifest(eval_manifest(folder, robot="a1")), write=False)
+    with pytest.raises(GaitstackError, match="no trained primitive 'nope'"):
+        api.run(api.loads_manifest(eval_manifest(Path("nope"))), write=False)
