@@ -17,6 +17,7 @@ matrix=(
   "packages/rewards|packages/rewards packages/gaitstack|pytest"
   "packages/reward-machines|packages/reward-machines packages/gaitstack|pytest"
   "packages/evo|packages/evo packages/gaitstack packages/rewards robots|pytest"
+  "packages/primitives|packages/primitives packages/gaitstack packages/rewards packages/reward-machines robots|pytest"
 )
 
 for row in "${matrix[@]}"; do

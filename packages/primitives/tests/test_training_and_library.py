@@ -120,3 +120,18 @@ def test_primitive_controller_runs_and_refuses_another_robot(trained):
         api.run(api.loads_manifest(eval_manifest(folder, robot="a1")), write=False)
     with pytest.raises(GaitstackError, match="no trained primitive 'nope'"):
         api.run(api.loads_manifest(eval_manifest(Path("nope"))), write=False)
+
+
+@pytest.mark.slow
+def test_eval_scores_episodes_and_every_matching_automaton(trained, tmp_path):
+    from gaitstack_primitives.primitive_eval import evaluate_manifest
+
+    _, folder, _ = trained
+    manifest = tmp_path / "eval.toml"
+    manifest.write_text(eval_manifest(folder))
+    summary = evaluate_manifest(manifest, episodes=2, out=tmp_path / "eval")
+    assert summary["episodes"] == 2 and summary["automaton"] == "trot"
+    assert {"follow_share/trot", "follow_share/bound", "follow_share/pace"} <= set(summary)
+    assert (tmp_path / "eval" / "episode-0" / "metrics.json").is_file()
+    data = json.loads((tmp_path / "eval" / "eval.json").read_text())
+    assert len(data["episodes"]) == 2 and data["episodes"][0]["base_yaw"] != data["episodes"][1]["base_yaw"]

@@ -40,7 +40,8 @@ class LocomotionEnvParams(Params):
     terrain: list[TerrainRef] = Field(default_factory=lambda: [TerrainRef()], description="terrain features")
     rewards: dict[str, float | dict[str, Any]] = Field(default_factory=lambda: dict(DEFAULT_REWARDS),
                                                       description="reward weight table (gaitstack-rewards terms)")
-    reward_machine: str | None = Field(None, description="registered reward machine teaching the contact pattern")
+    reward_machine: str | None = Field(None, description="registered reward machine teaching the contact pattern; "
+                                                          "unset or empty: none")
     machine_mode: Literal["bonus", "potential"] = Field("bonus", description="transition bonus or potential shaping")
     machine_bonus: float = Field(400.0, description="bonus b per paid transition [-]")
     min_dwell: int = Field(10, ge=0, description="steps in a machine state before a transition pays")

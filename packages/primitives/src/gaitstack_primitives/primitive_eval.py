@@ -17,6 +17,19 @@ from typing import Any
 import numpy as np
 from gaitstack import api
 
+from gaitstack_primitives.contact_windows import automaton_windows
+
+
+def _machines_for(robot) -> list:
+    from gaitstack.registry import get_registry
+
+    out = []
+    for name, spec in get_registry().specs("reward_machines").items():
+        machine = spec.factory(spec.params())
+        if list(machine.propositions) == list(robot.foot_names):
+            out.append(machine)
+    return out
+
 
 def evaluate_manifest(manifest_path: Path, episodes: int = 20, out: Path | None = None, yaw_jitter: float = 0.1,
                       video: bool = False, overrides: dict[str, Any] | None = None) -> dict[str, Any]:
@@ -37,13 +50,16 @@ def evaluate_manifest(manifest_path: Path, episodes: int = 20, out: Path | None 
                "vy_error": m["mean_abs_error"]["vy"], "lateral_drift_m": m.get("lateral_drift_m"),
                "distance_m": m.get("distance_m")}
         controller = stack.controller
+        stand = getattr(stack.task.params, "stand_time", 0.0) + 1.0
+        start = int(round(stand / manifest.run.control_dt))
+        contacts = result.recording.foot_contact
+        # every machine written for this robot's feet: which gait the contacts follow (ablations)
+        for other in _machines_for(stack.world.robot):
+            row[f"follow_share/{other.name}"] = automaton_windows(other, contacts, manifest.run.control_dt,
+                                                                  start=start)["follow_share"]
         if getattr(controller, "vrm", None) is not None:
-            from gaitstack_primitives.contact_windows import automaton_windows
-
             machine = controller.vrm.machine
-            stand = getattr(stack.task.params, "stand_time", 0.0) + 1.0
-            start = int(round(stand / manifest.run.control_dt))
-            row.update(automaton_windows(machine, result.recording.foot_contact, manifest.run.control_dt, start=start))
+            row.update(automaton_windows(machine, contacts, manifest.run.control_dt, start=start))
         rows.append(row)
     summary = {
         "manifest": str(manifest_path), "episodes": episodes, "falls": int(sum(r["fell"] for r in rows)),
@@ -52,6 +68,9 @@ def evaluate_manifest(manifest_path: Path, episodes: int = 20, out: Path | None 
         "mean_lateral_drift_m": float(np.mean([r["lateral_drift_m"] or 0.0 for r in rows])),
         "max_lateral_drift_m": float(np.max([r["lateral_drift_m"] or 0.0 for r in rows])),
     }
+    for key in rows[0]:
+        if key.startswith("follow_share/"):
+            summary[key] = float(np.mean([r[key] for r in rows]))
     if machine is not None:
         summary["automaton"] = machine.name
         summary["follow_share"] = float(np.mean([r["follow_share"] for r in rows]))
