@@ -1,4 +1,9 @@
-"""Rollouts per second per core of a 5 s rhex clock-gait trial (physics 1 kHz, gait at 500 Hz).
+"""Rollouts per second per core of a 5 s rhex clock-gait trial, side by side:
+
+* the gaitstack loop (StateReader -> ClockGait -> CommandApplier -> mj_step) at 1 kHz physics;
+* ``mujoco.rollout`` of the precomputed open-loop controls (no steering, one thread) at 1, 2 and 4 ms
+  physics — what an optimiser of the open-loop gait can use;
+* bare ``mj_step`` of the same model at 1 ms (no control at all).
 
     uv run python tools/bench/bench_rhex_rollouts.py
 """
@@ -8,6 +13,7 @@ from __future__ import annotations
 import time
 
 import mujoco
+import numpy as np
 from gaitstack.controller import ControlContext
 from gaitstack.robot import RobotDescription
 from gaitstack.sim.command_applier import CommandApplier
@@ -16,34 +22,51 @@ from gaitstack.types import VelocityCommand
 from gaitstack.world.builder import build_world
 from gaitstack.world.flat import FlatGround, FlatParams
 from gaitstack_evo.clock_gait import ClockGait, ClockGaitParams
+from gaitstack_evo.open_loop_rollout import clock_gait_controls, rollout_controls
 from gaitstack_robots import robot_folder
 
+GAIT = ClockGaitParams(period=0.6, sweep=1.0)
 
-def rollout(world, seconds: float = 5.0) -> None:
+
+def loop_rollout(world, seconds: float = 5.0) -> float:
     data = world.make_data()
     reader, applier = StateReader(world), CommandApplier(world)
-    gait = ClockGait(ClockGaitParams(period=0.6, sweep=1.0))
+    gait = ClockGait(GAIT)
     gait.reset(ControlContext(world.robot, world, 0.001, 0.002), reader.read(data))
     zero = VelocityCommand()
     for _ in range(int(seconds / 0.002)):
         applier.apply(data, gait.compute(reader.read(data), zero))
         mujoco.mj_step(world.model, data, 2)
+    return float(data.qpos[0])
 
 
 def main() -> None:
-    world = build_world(RobotDescription.from_folder(robot_folder("rhex")), [("flat", FlatGround(FlatParams()))])
-    rollout(world, 0.5)
+    robot = RobotDescription.from_folder(robot_folder("rhex"))
+    world = build_world(robot, [("flat", FlatGround(FlatParams()))], physics_dt=0.001)
+    loop_rollout(world, 0.5)
     n = 10
     start = time.perf_counter()
     for _ in range(n):
-        rollout(world)
+        x_loop = loop_rollout(world)
     per = (time.perf_counter() - start) / n
+    rows = [("gaitstack loop", "1 ms", 1 / per, x_loop)]
+    for dt in (0.001, 0.002, 0.004):
+        w = build_world(robot, [("flat", FlatGround(FlatParams()))], physics_dt=dt)
+        controls = clock_gait_controls(w, GAIT, 5.0, max(0.002, dt))
+        batch = np.repeat(controls[None], 20, axis=0)
+        rollout_controls(w, batch[:1])
+        start = time.perf_counter()
+        states = rollout_controls(w, batch, threads=1)
+        rate = 20 / (time.perf_counter() - start)
+        rows.append((f"mujoco.rollout, open loop", f"{dt * 1e3:.0f} ms", rate, float(states[0, -1, 1])))
     data = world.make_data()
     start = time.perf_counter()
     mujoco.mj_step(world.model, data, 5000)
-    bare = time.perf_counter() - start
-    print(f"5 s rhex trial with the gaitstack loop: {per:.3f} s -> {1 / per:.1f} rollouts/s per core")
-    print(f"5 s of bare mj_step (no control): {bare:.3f} s -> {1 / bare:.1f} rollouts/s per core (upper bound)")
+    rows.append(("bare mj_step, no control", "1 ms", 1 / (time.perf_counter() - start), float(data.qpos[0])))
+    print("| form | physics step | 5 s rollouts/s per core | x after 5 s [m] |")
+    print("|---|---|---|---|")
+    for form, dt, rate, x in rows:
+        print(f"| {form} | {dt} | {rate:.1f} | {x:.3f} |")
 
 
 if __name__ == "__main__":

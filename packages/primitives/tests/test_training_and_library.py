@@ -135,3 +135,33 @@ def test_eval_scores_episodes_and_every_matching_automaton(trained, tmp_path):
     assert (tmp_path / "eval" / "episode-0" / "metrics.json").is_file()
     data = json.loads((tmp_path / "eval" / "eval.json").read_text())
     assert len(data["episodes"]) == 2 and data["episodes"][0]["base_yaw"] != data["episodes"][1]["base_yaw"]
+
+
+@pytest.mark.slow
+def test_onnx_primitive_in_a_fresh_run_walks_like_the_torch_policy_in_training(trained):
+    """The torch policy in the training environment and the ONNX primitive in the gaitstack run loop,
+    from the same start and under the same command, trace the same base path."""
+    from gaitstack_primitives.env_params import CommandParams, LocomotionEnvParams
+    from gaitstack_primitives.locomotion_env import LocomotionEnv
+    from stable_baselines3 import PPO
+
+    _, folder, _ = trained
+    meta = json.loads((folder / "primitive.json").read_text())
+    norm = meta["normalizer"]
+    model = PPO.load(folder / "policy.zip", device="cpu")
+    env = LocomotionEnv(LocomotionEnvParams(robot="aliengo", reward_machine="trot", kp=40.0, kd=1.0, action_scale=0.25,
+                                            init_noise=0.0, commands=CommandParams(mode="fixed", fixed=(0.5, 0.0, 0.0))))
+    obs, _ = env.reset(seed=0)
+    xs = []
+    for _ in range(50):
+        x = np.clip((obs - np.array(norm["mean"])) / np.sqrt(np.array(norm["var"]) + norm["epsilon"]),
+                    -norm["clip"], norm["clip"]).astype(np.float32)
+        action, _ = model.predict(x, deterministic=True)
+        obs, _, term, _, _ = env.step(action)
+        xs.append(env.batch.qpos[0, :3].copy())
+        if term:
+            break
+    text = eval_manifest(folder).replace("stand_time = 0.5", "stand_time = 0.0").replace("duration = 2.0", "duration = 1.0")
+    run = api.run(api.loads_manifest(text), write=False)
+    walked = run.recording.base_pos[1 : len(xs) + 1]
+    assert np.max(np.abs(walked - np.array(xs)[: len(walked)])) < 0.01

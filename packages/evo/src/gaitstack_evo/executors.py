@@ -100,6 +100,9 @@ class RayExecutor(Executor):
                                  fix="pip install ray (or uv add ray), or use kind = 'local'") from None
         self.ray = ray
         self.started = not ray.is_initialized()
+        # under `uv run`, Ray would package the working tree and rebuild the uv environment for its
+        # workers; local workers already share this interpreter's environment
+        os.environ.setdefault("RAY_ENABLE_UV_RUN_RUNTIME_ENV", "0")
         if self.started:
             if address:
                 ray.init(address=address, log_to_driver=False)

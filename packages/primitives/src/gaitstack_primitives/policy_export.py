@@ -16,7 +16,9 @@ import numpy as np
 
 def export_onnx(model, obs_mean: np.ndarray, obs_var: np.ndarray, clip_obs: float, epsilon: float,
                 path: Path) -> None:
-    import torch
+    from gaitstack_primitives.torch_setup import import_torch
+
+    torch = import_torch()
 
     class Deterministic(torch.nn.Module):
         def __init__(self, policy) -> None:
@@ -38,7 +40,7 @@ def export_onnx(model, obs_mean: np.ndarray, obs_var: np.ndarray, clip_obs: floa
     with torch.no_grad():
         torch.onnx.export(module, (dummy,), str(path), input_names=["obs"], output_names=["action"],
                           dynamic_shapes=({0: torch.export.Dim("batch")},), opset_version=18,
-                          dynamo=True, external_data=False)
+                          dynamo=True, external_data=False, verbose=False)
 
 
 class OnnxPolicy:

@@ -95,7 +95,9 @@ class TrainPrimitive(Job):
         self.p = params
 
     def run_job(self, context: JobContext) -> dict[str, Any]:
-        import torch
+        from gaitstack_primitives.torch_setup import import_torch
+
+        torch = import_torch()
         from stable_baselines3 import PPO
         from stable_baselines3.common.vec_env import VecNormalize
 

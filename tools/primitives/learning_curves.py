@@ -1,0 +1,55 @@
+"""Learning curves of several train-primitive runs on one figure (the reward-machine ablation), from
+their checkpoint state or exported learning_curve.csv.
+
+    uv run python tools/primitives/learning_curves.py results/primitives/train-aliengo-trot \
+        results/primitives/train-aliengo-free --out results/primitives/learning_curves.png
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+from gaitstack_primitives.training_plots import plot_learning_curve
+
+
+def load(run: Path) -> list[dict]:
+    state = run / "checkpoint" / "state.json"
+    if state.is_file():
+        return json.loads(state.read_text())["curve"]
+    for path in run.rglob("learning_curve.csv"):
+        with path.open() as f:
+            return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+    raise FileNotFoundError(f"no learning curve under {run}")
+
+
+def smooth(rows: list[dict], k: int = 20) -> list[dict]:
+    out = []
+    for i in range(0, len(rows), k):
+        w = rows[i : i + k]
+        out.append({key: float(np.nanmean([r.get(key, np.nan) for r in w])) for key in w[-1]} | {
+            "timesteps": w[-1]["timesteps"]})
+    return out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("runs", nargs="+", type=Path)
+    parser.add_argument("--out", type=Path, required=True)
+    parser.add_argument("--smooth", type=int, default=20, help="rollouts averaged per point")
+    args = parser.parse_args()
+    curves = {run.name.removeprefix("train-"): smooth(load(run), args.smooth) for run in args.runs}
+    plot_learning_curve(curves, args.out, title="PPO learning curves (aliengo)")
+    print("| run | samples | mean reward / step (last 5 %) | episode length [s] | share of falls |")
+    print("|---|---|---|---|---|")
+    for name, rows in curves.items():
+        tail = rows[-max(len(rows) // 20, 1):]
+        print(f"| {name} | {int(rows[-1]['timesteps'])} | {np.nanmean([r['mean_step_reward'] for r in tail]):.2f} | "
+              f"{np.nanmean([r['ep_length_s'] for r in tail]):.2f} | {np.nanmean([r['fell_share'] for r in tail]):.2f} |")
+
+
+if __name__ == "__main__":
+    main()
