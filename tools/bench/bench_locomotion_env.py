@@ -37,7 +37,7 @@ def main() -> None:
     print("|---|---|---|---|---|")
     rng = np.random.default_rng(0)
     for label, envs in (("gymnasium env", 1), ("vectorised (LocomotionVecEnv batch)", 16),
-                        ("vectorised (LocomotionVecEnv batch)", 64)):
+                        ("vectorised (LocomotionVecEnv batch)", 64), ("vectorised (LocomotionVecEnv batch)", 256)):
         if envs == 1:
             env = LocomotionEnv(params)
             env.reset(seed=0)

@@ -98,6 +98,9 @@ class LocomotionBatch:
         self.qpos = np.zeros((B, self.model.nq))
         self.qvel = np.zeros((B, self.model.nv))
         self.tau = np.zeros((B, n))
+        self._force = np.zeros((B, self.model.nu))
+        self._sites = np.zeros((B, self.model.nsite, 3))
+        self._all = np.arange(B)
         self.feet = np.zeros((B, f, 3))
         self.feet_prev = np.zeros((B, f, 3))
         self.contact = np.zeros((B, f), bool)
@@ -124,20 +127,33 @@ class LocomotionBatch:
         return {"q": q, "dt": dt}
 
     def _gather(self, i: int, d: mujoco.MjData) -> None:
+        """Copy one environment's state into the batch arrays (reset path)."""
+        self._copy(i, d)
+        self._contacts([d.contact.geom], np.array([i]))
+
+    def _copy(self, i: int, d: mujoco.MjData) -> None:
         qpos, qvel, force, sites = self._views[i]  # views made once: MjData's buffers do not move
         self.qpos[i] = qpos
         self.qvel[i] = qvel
-        self.tau[i] = force[self.ix.actuators]
-        self.feet[i] = sites[self.ix.foot_sites]
-        ncon = d.ncon
-        if ncon:
-            g = d.contact.geom
-            feet = self.foot_of_geom[g]
-            self.contact[i] = np.bincount(feet[feet >= 0], minlength=self.contact.shape[1]) > 0
-            self.forbidden[i] = self.forbidden_geom[g].any()
-        else:
-            self.contact[i] = False
-            self.forbidden[i] = False
+        self._force[i] = force
+        self._sites[i] = sites
+
+    def _contacts(self, geoms: list[np.ndarray], envs: np.ndarray) -> None:
+        """Foot contacts and forbidden contacts of the environments ``envs`` from their contact
+        geom pairs (ncon_e, 2), all at once; also finishes tau and foot positions."""
+        self.tau[envs] = self._force[envs][:, self.ix.actuators]
+        self.feet[envs] = self._sites[envs][:, self.ix.foot_sites]
+        self.contact[envs] = False
+        self.forbidden[envs] = False
+        counts = np.fromiter((len(g) for g in geoms), dtype=np.int64, count=len(geoms))
+        if counts.sum() == 0:
+            return
+        pairs = np.concatenate(geoms)  # (M, 2)
+        owner = np.repeat(envs, counts)  # (M,)
+        foot = self.foot_of_geom[pairs]  # (M, 2), -1 where not a foot
+        hit = foot >= 0
+        self.contact[np.broadcast_to(owner[:, None], foot.shape)[hit], foot[hit]] = True
+        self.forbidden[owner[self.forbidden_geom[pairs].any(axis=1)]] = True
 
     def _base_height(self) -> np.ndarray:
         z = self.qpos[:, self.ix.base_qpos + 2]
@@ -156,10 +172,10 @@ class LocomotionBatch:
         k = ((self.steps + offset) * self.control_dt / ref["dt"]).astype(int) % len(ref["q"])
         return ref["q"][k]
 
-    def observe(self) -> np.ndarray:
+    def observe(self, rot: np.ndarray | None = None) -> np.ndarray:
         ix = self.ix
-        quat = self.qpos[:, ix.base_qpos + 3 : ix.base_qpos + 7]
-        rot = quat_to_rotation(quat)
+        if rot is None:
+            rot = quat_to_rotation(self.qpos[:, ix.base_qpos + 3 : ix.base_qpos + 7])
         return build_observation(
             self.obs_spec, self.qpos[:, ix.joint_qpos], self.q_default, self.qvel[:, ix.joint_dof], self._base_height(),
             rot, self.qvel[:, ix.base_dof : ix.base_dof + 3], self.qvel[:, ix.base_dof + 3 : ix.base_dof + 6],
@@ -200,10 +216,13 @@ class LocomotionBatch:
         a = np.clip(np.asarray(actions, dtype=float).reshape(self.num_envs, self.n), -1.0, 1.0)
         target = self.q_default + self.p.action_scale * a
         act, nsub, model = self.ix.actuators, self.p.decimation, self.model
+        geoms = []
         for i, d in enumerate(self.datas):
             d.ctrl[act] = target[i]
             mujoco.mj_step(model, d, nsub)
-            self._gather(i, d)
+            self._copy(i, d)
+            geoms.append(d.contact.geom)
+        self._contacts(geoms, self._all)
         self.steps += 1
         ix = self.ix
         quat = self.qpos[:, ix.base_qpos + 3 : ix.base_qpos + 7]
@@ -237,7 +256,7 @@ class LocomotionBatch:
         self.feet_prev[:] = self.feet
         truncated = self.steps >= self.max_steps
         self.command = self.commands.at(self.steps * self.control_dt)
-        obs = self.observe()
+        obs = self.observe(rot)
         info = {"terms": terms, "foot_contact": self.contact.copy(), "fallen": fallen, "forbidden": self.forbidden.copy(),
                 "base_lin_vel": lin_body}
         return obs, reward.astype(np.float32), forbidden.copy(), truncated & ~forbidden, info
