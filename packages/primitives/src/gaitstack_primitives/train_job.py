@@ -138,19 +138,23 @@ class TrainPrimitive(Job):
                                "activation_fn": getattr(torch.nn, ACTIVATIONS[p.ppo.activation])})
         state["total"] = total
         start_steps = int(model.num_timesteps)
-        callback = TrainingCallback(venv, out, total, p.checkpoint_every, state,
-                                    lambda: _save_checkpoint(out / "checkpoint", model, vecnorm, state),
-                                    progress=context.progress, title=f"train {manifest.name}")
         start = time.perf_counter()
+        wall_before = float(state.get("wall_s", 0.0))
+
+        def save() -> None:
+            state["wall_s"] = wall_before + time.perf_counter() - start
+            _save_checkpoint(out / "checkpoint", model, vecnorm, state)
+
+        callback = TrainingCallback(venv, out, total, p.checkpoint_every, state, save,
+                                    progress=context.progress, title=f"train {manifest.name}")
         if total > start_steps:
             model.learn(total_timesteps=total - start_steps, callback=callback, reset_num_timesteps=ckpt is None,
                         tb_log_name="ppo")
         wall = time.perf_counter() - start
-        state["wall_s"] = state.get("wall_s", 0.0) + wall
         callback.finish()
-        _save_checkpoint(out / "checkpoint", model, vecnorm, state)
+        save()
         library = Path(p.library) if p.library else out / "library"
-        folder = self._export(library / name, manifest, model, vecnorm, venv, env_params, state)
+        folder = self._export(library / name, manifest, model, vecnorm, venv, env_params, state, context.budget)
         curve = state["curve"]
         metrics = {
             "primitive": name, "folder": str(folder), "timesteps": int(model.num_timesteps),
@@ -164,7 +168,7 @@ class TrainPrimitive(Job):
         return metrics
 
     def _export(self, folder: Path, manifest, model, vecnorm, venv, env_params: LocomotionEnvParams,
-                state: dict) -> Path:
+                state: dict, budget: int | None = None) -> Path:
         from gaitstack_primitives.policy_export import export_onnx
         from gaitstack_primitives.training_plots import plot_learning_curve
 
@@ -189,7 +193,9 @@ class TrainPrimitive(Job):
             "normalizer": {"mean": mean.tolist(), "var": var.tolist(), "clip": vecnorm.clip_obs,
                            "epsilon": vecnorm.epsilon},
             "training": {"manifest": "train.toml", "timesteps": int(model.num_timesteps), "wall_s": state["wall_s"],
-                         "seed": manifest.model.seed, "command": f"gaitstack train {manifest.source or 'train.toml'}"},
+                         "seed": manifest.model.seed,
+                         "command": f"gaitstack train {manifest.source or 'train.toml'}"
+                                    + (f" --budget {budget}" if budget else "")},
         }
         (folder / "primitive.json").write_text(json.dumps(meta, indent=1) + "\n")
         (folder / "train.toml").write_text(manifest.text or "")
