@@ -5,7 +5,7 @@ Each kind is exercised the way a manifest would use it, on a short run:
 * robots: :func:`gaitstack.robot_check.check_robot_folder` (compiles, limits, Pinocchio parity);
 * terrains: the robot on flat ground plus the terrain, held by ``pd-hold``;
 * controllers: the robot on flat ground under the ``stand`` task;
-* tasks: the robot under ``pd-hold``.
+* tasks: the robot under ``pd-hold``; long-job tasks (:class:`gaitstack.job.Job`) are only built.
 
 Runs last ``duration`` simulated seconds (a task's ``duration`` parameter is overridden). A
 component whose parameters have required fields is checked only with ``params[(kind, name)]``
@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 from gaitstack.errors import GaitstackError
+from gaitstack.job import Job
 from gaitstack.manifest import validate_manifest
 from gaitstack.registry import get_registry
 from gaitstack.robot_check import check_robot_folder
@@ -102,6 +103,10 @@ def check_component(
             detail = _run(_raw(robot, terrain=(("flat", {}), (name, params)), duration=duration))
         elif plural == "controllers":
             detail = _run(_raw(robot, controller=(name, params), duration=duration))
+        elif plural == "tasks" and isinstance(spec.factory, type) and issubclass(spec.factory, Job):
+            # a long job (training, evolution, tuning) takes minutes to hours: built, not run
+            job = spec.factory(spec.params.model_validate(params))
+            detail = "" if isinstance(job, Job) else f"factory returned {type(job).__name__}, not a Job"
         elif plural == "tasks":
             detail = _run(_raw(robot, task=(name, params), duration=duration))
         else:
