@@ -22,7 +22,7 @@ def load(run: Path) -> list[dict]:
         return json.loads(state.read_text())["curve"]
     for path in run.rglob("learning_curve.csv"):
         with path.open() as f:
-            return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+            return [{k: float(v) if v else float("nan") for k, v in row.items()} for row in csv.DictReader(f)]
     raise FileNotFoundError(f"no learning curve under {run}")
 
 
@@ -42,7 +42,7 @@ def main() -> None:
     parser.add_argument("--smooth", type=int, default=20, help="rollouts averaged per point")
     args = parser.parse_args()
     curves = {run.name.removeprefix("train-"): smooth(load(run), args.smooth) for run in args.runs}
-    plot_learning_curve(curves, args.out, title="PPO learning curves (aliengo)")
+    plot_learning_curve(curves, args.out, title="PPO learning curves (aliengo)", window=1)
     print("| run | samples | mean reward / step (last 5 %) | episode length [s] | share of falls |")
     print("|---|---|---|---|---|")
     for name, rows in curves.items():
