@@ -25,6 +25,12 @@ from gaitstack.specs import Params
 from pydantic import Field
 
 
+# Under `uv run`, Ray packages the working tree and rebuilds the uv environment for its workers
+# (slow, and it fails on a loaded machine); local workers already share this interpreter's
+# environment. Ray reads the switch when it is imported, so it is set here, before any import of ray.
+os.environ.setdefault("RAY_ENABLE_UV_RUN_RUNTIME_ENV", "0")
+
+
 class ExecutorParams(Params):
     kind: Literal["serial", "local", "ray"] = Field("local", description="where evaluations run")
     workers: int = Field(0, ge=0, description="worker processes / Ray actors; 0 = one per CPU core")
@@ -100,9 +106,7 @@ class RayExecutor(Executor):
                                  fix="pip install ray (or uv add ray), or use kind = 'local'") from None
         self.ray = ray
         self.started = not ray.is_initialized()
-        # under `uv run`, Ray would package the working tree and rebuild the uv environment for its
-        # workers; local workers already share this interpreter's environment
-        os.environ.setdefault("RAY_ENABLE_UV_RUN_RUNTIME_ENV", "0")
+
         if self.started:
             if address:
                 ray.init(address=address, log_to_driver=False)
