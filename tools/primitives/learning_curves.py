@@ -42,7 +42,8 @@ def main() -> None:
     parser.add_argument("--smooth", type=int, default=20, help="rollouts averaged per point")
     args = parser.parse_args()
     curves = {run.name.removeprefix("train-"): smooth(load(run), args.smooth) for run in args.runs}
-    plot_learning_curve(curves, args.out, title="PPO learning curves (aliengo)", window=1)
+    plot_learning_curve(curves, args.out, title=f"PPO learning curves (aliengo), means of {args.smooth} rollouts",
+                        window=1)
     print("| run | samples | mean reward / step (last 5 %) | episode length [s] | share of falls |")
     print("|---|---|---|---|---|")
     for name, rows in curves.items():

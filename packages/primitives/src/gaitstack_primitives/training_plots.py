@@ -44,7 +44,7 @@ def plot_learning_curve(curve: list[dict] | dict[str, list[dict]], path: Path, t
         ax.grid(alpha=0.3)
     if len(series) > 1:
         axes[0].legend()
-    axes[-1].set_xlabel(f"samples (moving average over {window} rollouts)")
+    axes[-1].set_xlabel(f"samples (moving average over {window} rollouts)" if window > 1 else "samples")
     axes[0].set_title(title)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
