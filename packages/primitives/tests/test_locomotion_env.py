@@ -91,3 +91,19 @@ def test_bad_input_is_clear():
         LocomotionEnv(robot="aliengo", action_scale=-1)
     with pytest.raises(GaitstackError, match="feet"):
         LocomotionEnv(robot="quadruped-ctrnn", reward_machine="trot")
+
+
+def test_machine_gate_scales_the_machine_reward_by_the_tracking_error():
+    params = dict(robot="aliengo", reward_machine="trot", commands={"mode": "fixed", "fixed": (1.0, 0.0, 0.0)})
+    gated = LocomotionBatch(LocomotionEnvParams(**params, machine_gate=0.5), 1)
+    plain = LocomotionBatch(LocomotionEnvParams(**params), 1)
+    for batch in (gated, plain):
+        batch.reset()
+        batch.vrm.step = lambda contacts: (np.array([400.0]), np.array([True]))  # a paid transition every step
+    _, _, _, _, info_g = gated.step(np.zeros((1, 12)))
+    _, _, _, _, info_p = plain.step(np.zeros((1, 12)))
+    v = info_g["base_lin_vel"][0, :2]
+    expected = 400.0 * np.exp(-np.sum((np.array([1.0, 0.0]) - v) ** 2) / 0.25)
+    assert info_g["terms"]["reward_machine"][0] == pytest.approx(expected)
+    assert info_g["terms"]["reward_machine"][0] < 10.0  # standing at a 1 m/s command: almost nothing
+    assert info_p["terms"]["reward_machine"][0] == 400.0

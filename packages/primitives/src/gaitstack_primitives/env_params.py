@@ -45,6 +45,9 @@ class LocomotionEnvParams(Params):
     machine_mode: Literal["bonus", "potential"] = Field("bonus", description="transition bonus or potential shaping")
     machine_bonus: float = Field(400.0, description="bonus b per paid transition [-]")
     min_dwell: int = Field(10, ge=0, description="steps in a machine state before a transition pays")
+    machine_gate: float | None = Field(None, gt=0, description="if set, the machine's reward is scaled by "
+                                       "exp(-|v_d,xy - v_xy|^2 / gate^2) [m/s]: the pattern pays only while the "
+                                       "command is tracked (unset: no gate, as the issue's default)")
     gamma: float = Field(0.99, gt=0, le=1, description="discount of potential shaping (match PPO's)")
     reference: str | None = Field(None, description="reference motion .npz (q (T, n) [rad], dt [s]) for "
                                                     "imitation terms; adds the clip phase to the observation")

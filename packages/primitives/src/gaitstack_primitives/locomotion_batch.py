@@ -250,6 +250,9 @@ class LocomotionBatch:
         reward, terms = self.rewards(batch)
         if self.vrm is not None:
             machine_reward, _ = self.vrm.step(self.contact)
+            if self.p.machine_gate is not None:
+                err = self.command[:, :2] - lin_body[:, :2]
+                machine_reward = machine_reward * np.exp(-np.sum(err * err, axis=1) / self.p.machine_gate**2)
             terms["reward_machine"] = machine_reward
             reward = reward + machine_reward
         self.a2, self.a1 = self.a1, a
