@@ -86,13 +86,16 @@ def test_ray_executor_with_a_local_instance():
 
 def test_episode_reports_a_fall_and_the_penalty():
     r = runner()
-    genes = np.zeros(54)
-    genes[36:42] = 16.0  # saturated biases: constant outputs
-    genes[48:50] = -1.0  # offsets at their lower bound: crouched hip and knee
-    result = r.run(genes, Ground(0.5))
-    assert isinstance(result.fell, bool)
-    if result.fell:
-        assert result.fitness == -100.0
+    falls = np.zeros(54)
+    falls[36:42] = 16.0  # saturated biases: full amplitudes
+    falls[48:50] = -1.0  # offsets at their lower bound: crouched hip and knee
+    result = r.run(falls, Ground(0.5))
+    assert result.fell and result.fitness == -100.0 and result.duration < 1.0
+    still = np.zeros(54)
+    still[36:42] = -16.0  # silent neurons: zero amplitudes, the robot holds its stand pose
+    result = r.run(still, Ground(0.5))
+    assert not result.fell and result.duration == pytest.approx(1.0)
+    assert abs(result.fitness) < 0.05
 
 
 def test_wrong_genotype_length_and_unknown_robot_are_clear_errors():

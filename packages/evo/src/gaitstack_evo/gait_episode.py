@@ -156,10 +156,3 @@ class EpisodeRunner:
 def friction_sweep() -> list[float]:
     """The issue's lateral frictions 0.05, 0.10, ..., 0.95."""
     return [round(0.05 * i, 2) for i in range(1, 20)]
-
-
-def mean_fitness(runner: EpisodeRunner, genes: np.ndarray, grounds: list[Ground]) -> float:
-    """Mean fitness over several grounds (multi-friction evolution)."""
-    return float(np.mean([runner.run(genes, g).fitness for g in grounds]))
-
-

@@ -39,6 +39,7 @@ def evaluate_manifest(manifest_path: Path, episodes: int = 20, out: Path | None 
     rng = np.random.default_rng(base.model.seed)
     rows = []
     machine = None
+    machines: list | None = None
     for k in range(episodes):
         yaw = float(rng.uniform(-yaw_jitter, yaw_jitter))
         manifest = api.load_manifest(manifest_path, {**(overrides or {}), "robot.params.base_yaw": yaw,
@@ -54,7 +55,9 @@ def evaluate_manifest(manifest_path: Path, episodes: int = 20, out: Path | None 
         start = int(round(stand / manifest.run.control_dt))
         contacts = result.recording.foot_contact
         # every machine written for this robot's feet: which gait the contacts follow (ablations)
-        for other in _machines_for(stack.world.robot):
+        if machines is None:  # the same robot every episode: compile its machines once
+            machines = _machines_for(stack.world.robot)
+        for other in machines:
             row[f"follow_share/{other.name}"] = automaton_windows(other, contacts, manifest.run.control_dt,
                                                                   start=start)["follow_share"]
         if getattr(controller, "vrm", None) is not None:
