@@ -107,3 +107,35 @@ def test_machine_gate_scales_the_machine_reward_by_the_tracking_error():
     assert info_g["terms"]["reward_machine"][0] == pytest.approx(expected)
     assert info_g["terms"]["reward_machine"][0] < 10.0  # standing at a 1 m/s command: almost nothing
     assert info_p["terms"]["reward_machine"][0] == 400.0
+
+
+def test_observed_command_adds_the_wrapped_clipped_heading_correction():
+    from gaitstack_primitives.observation import observed_command
+
+    command = np.array([[1.0, 0.1, 0.2], [0.0, 0.0, 0.0], [0.0, 0.0, -0.5]])
+    yaw_error = np.array([0.1, 3.5, -2.0])  # 3.5 rad wraps to 3.5 - 2 pi = -2.78 rad
+    out = observed_command(command, yaw_error, gain=2.0, limit=1.0)
+    assert out[:, :2] == pytest.approx(command[:, :2])
+    assert out[:, 2] == pytest.approx([0.2 + 0.2, -1.0, -0.5 - 1.0])
+    assert observed_command(command, yaw_error, gain=0.0, limit=1.0) is command  # off: unchanged
+
+
+def test_heading_hold_makes_the_heading_error_observable():
+    fixed = {"mode": "fixed", "fixed": (0.0, 0.0, 0.0)}
+    held = LocomotionBatch(LocomotionEnvParams(robot="aliengo", heading_gain=2.0, commands=fixed), 2)
+    plain = LocomotionBatch(LocomotionEnvParams(robot="aliengo", commands=fixed), 2)
+    start = held.obs_spec.size - 3  # the command block ends the observation without machine or clip
+    assert list(held.obs_spec.blocks)[-1] == "command"
+    stepped = []
+    for batch in (held, plain):
+        obs = batch.reset()
+        assert obs[:, start + 2] == pytest.approx(0.0)  # commanded heading = the robot's heading at reset
+        batch.heading += np.array([0.2, -3.0])  # command a heading 0.2 rad left / 3 rad right
+        stepped.append(batch.step(np.zeros((2, 12)))[0])
+    obs, obs_plain = stepped
+    rot = held.qpos[:, held.ix.base_qpos + 3 : held.ix.base_qpos + 7]
+    yaw = np.arctan2(2 * (rot[:, 0] * rot[:, 3] + rot[:, 1] * rot[:, 2]), 1 - 2 * (rot[:, 2] ** 2 + rot[:, 3] ** 2))
+    expected = np.clip(2.0 * (np.array([0.2, -3.0]) - yaw), -1.0, 1.0) * 0.25  # observation scale of yaw rate
+    assert obs[:, start + 2] == pytest.approx(expected, abs=1e-5)
+    assert expected == pytest.approx([0.1, -0.25], abs=0.01)
+    assert obs_plain[:, start + 2] == pytest.approx(0.0)  # without heading hold the error is invisible

@@ -34,6 +34,7 @@ TRAIN = textwrap.dedent("""\
     kp = 40.0
     kd = 1.0
     action_scale = 0.25
+    heading_gain = 1.0
     [task.params.ppo]
     n_envs = 16
     n_steps = 64
@@ -150,7 +151,7 @@ def test_onnx_primitive_in_a_fresh_run_walks_like_the_torch_policy_in_training(t
     norm = meta["normalizer"]
     model = PPO.load(folder / "policy.zip", device="cpu")
     env = LocomotionEnv(LocomotionEnvParams(robot="aliengo", reward_machine="trot", kp=40.0, kd=1.0, action_scale=0.25,
-                                            init_noise=0.0, commands=CommandParams(mode="fixed", fixed=(0.5, 0.0, 0.0))))
+                                            heading_gain=1.0, init_noise=0.0, commands=CommandParams(mode="fixed", fixed=(0.5, 0.0, 0.0))))
     obs, _ = env.reset(seed=0)
     xs = []
     for _ in range(50):

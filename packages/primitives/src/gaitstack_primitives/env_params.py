@@ -48,6 +48,10 @@ class LocomotionEnvParams(Params):
     machine_gate: float | None = Field(None, gt=0, description="if set, the machine's reward is scaled by "
                                        "exp(-|v_d,xy - v_xy|^2 / gate^2) [m/s]: the pattern pays only while the "
                                        "command is tracked (unset: no gate, as the issue's default)")
+    heading_gain: float = Field(0.0, ge=0, description="heading hold: the observed yaw-rate command is "
+                                "omega_d + clip(gain * heading error, +-heading_rate_limit) [1/s]; 0: off (the "
+                                "heading error is then penalised by the yaw term but not observed)")
+    heading_rate_limit: float = Field(1.0, gt=0, description="bound of the heading correction [rad/s]")
     gamma: float = Field(0.99, gt=0, le=1, description="discount of potential shaping (match PPO's)")
     reference: str | None = Field(None, description="reference motion .npz (q (T, n) [rad], dt [s]) for "
                                                     "imitation terms; adds the clip phase to the observation")

@@ -31,7 +31,13 @@ from gaitstack_rewards.reward_table import RewardTable
 
 from gaitstack_primitives.commands import CommandSchedule
 from gaitstack_primitives.env_params import LocomotionEnvParams
-from gaitstack_primitives.observation import ObservationSpec, build_observation, quat_to_rotation
+from gaitstack_primitives.observation import (
+    ObservationSpec,
+    build_observation,
+    observed_command,
+    quat_to_rotation,
+    wrap_angle,
+)
 
 
 def load_machine(name: str, robot: RobotDescription, where: str = "env.reward_machine"):
@@ -108,7 +114,8 @@ class LocomotionBatch:
         self.a1 = np.zeros((B, n))
         self.a2 = np.zeros((B, n))
         self.steps = np.zeros(B, dtype=np.int64)
-        self.heading = np.zeros(B)
+        self.heading = np.zeros(B)  # commanded heading psi_d [rad]
+        self.yaw_error = np.zeros(B)  # psi_d - psi after the last step [rad]
         self.command = np.zeros((B, 3))
 
     # -- helpers -----------------------------------------------------------------------------
@@ -179,7 +186,9 @@ class LocomotionBatch:
         return build_observation(
             self.obs_spec, self.qpos[:, ix.joint_qpos], self.q_default, self.qvel[:, ix.joint_dof], self._base_height(),
             rot, self.qvel[:, ix.base_dof : ix.base_dof + 3], self.qvel[:, ix.base_dof + 3 : ix.base_dof + 6],
-            self.a1, self.a2, self.command, self.vrm.observation() if self.vrm else None,
+            self.a1, self.a2, observed_command(self.command, self.yaw_error, self.p.heading_gain,
+                                               self.p.heading_rate_limit),
+            self.vrm.observation() if self.vrm else None,
             self._phase() if self.reference is not None else None)
 
     # -- episode -------------------------------------------------------------------------------
@@ -200,6 +209,7 @@ class LocomotionBatch:
         self.a1[index] = 0.0
         self.a2[index] = 0.0
         self.steps[index] = 0
+        self.yaw_error[index] = 0.0
         quat = self.qpos[index][:, ix.base_qpos + 3 : ix.base_qpos + 7]
         self.heading[index] = np.arctan2(2 * (quat[:, 0] * quat[:, 3] + quat[:, 1] * quat[:, 2]),
                                          1 - 2 * (quat[:, 2] ** 2 + quat[:, 3] ** 2))
@@ -235,7 +245,8 @@ class LocomotionBatch:
         roll = np.arctan2(rot[:, 2, 1], rot[:, 2, 2])
         pitch = -np.arcsin(np.clip(rot[:, 2, 0], -1, 1))
         self.heading += self.command[:, 2] * self.control_dt
-        yaw_error = (self.heading - yaw + math.pi) % (2 * math.pi) - math.pi
+        yaw_error = wrap_angle(self.heading - yaw)
+        self.yaw_error = yaw_error
         lin_body = np.einsum("bji,bj->bi", rot, self.qvel[:, ix.base_dof : ix.base_dof + 3])
         foot_vel = (self.feet - self.feet_prev) / self.control_dt
         q = self.qpos[:, ix.joint_qpos]

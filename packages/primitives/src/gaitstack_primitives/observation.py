@@ -20,6 +20,14 @@ block                       size       scale    meaning
 ==========================  =========  =======  ==================================================
 
 The last two blocks exist only with a reward machine / a reference motion.
+
+Heading hold (``heading_gain`` k > 0): the yaw-rate slot of ``command`` carries the commanded rate
+plus a heading correction, ``omega_obs = omega_d + clip(k * e_psi, -L, L)`` with
+``e_psi = wrap(psi_d - psi)`` [rad] the error to the commanded heading (psi_d integrates omega_d)
+and L = ``heading_rate_limit`` [rad/s] — the same law as legged_gym's heading commands. Without it
+the ``yaw`` reward term penalises a heading the policy cannot observe (no absolute yaw in the
+observation), so it cannot learn to correct drift. :func:`observed_command` is that law, used by
+training and by the controller.
 """
 
 from __future__ import annotations
@@ -55,6 +63,21 @@ class ObservationSpec:
 
     def as_dict(self) -> dict:
         return {**asdict(self), "size": self.size, "blocks": self.blocks}
+
+
+def wrap_angle(angle: np.ndarray) -> np.ndarray:
+    """Angles [rad] wrapped to [-pi, pi)."""
+    return (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi
+
+
+def observed_command(command: np.ndarray, yaw_error: np.ndarray, gain: float, limit: float) -> np.ndarray:
+    """(B, 3) command as the policy sees it: (vx, vy, omega_d + clip(gain * yaw_error, +-limit)).
+    command (B, 3) [m/s, m/s, rad/s]; yaw_error (B,) psi_d - psi [rad]; gain [1/s]; limit [rad/s]."""
+    if gain == 0.0:
+        return command
+    out = np.array(command, dtype=float, copy=True)
+    out[:, 2] += np.clip(gain * wrap_angle(yaw_error), -limit, limit)
+    return out
 
 
 def quat_to_rotation(quat: np.ndarray) -> np.ndarray:

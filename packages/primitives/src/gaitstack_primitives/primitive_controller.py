@@ -5,6 +5,9 @@ in training (:func:`~.observation.build_observation`; the reward machine, if the
 is stepped with the foot contacts like the training environment does), the ONNX policy maps it to
 an action a in [-1, 1]^n, and the joint command is ``q = q_default + s a`` with the primitive's PD
 gains. The run's control period must be the primitive's (``physics_dt * decimation``).
+A primitive trained with heading hold (primitive.json ``heading.gain`` > 0) gets the same heading
+correction in its yaw-rate command (:func:`~.observation.observed_command`), the commanded heading
+starting at the robot's heading when the controller is reset.
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ from gaitstack.types import JointCommand, RobotState, VelocityCommand
 from pydantic import Field
 
 from gaitstack_primitives.gait_library import find_primitive
-from gaitstack_primitives.observation import ObservationSpec, build_observation
+from gaitstack_primitives.observation import ObservationSpec, build_observation, observed_command
 
 
 class PrimitiveParams(Params):
@@ -69,18 +72,32 @@ class PrimitiveController(Controller):
             rm = meta["reward_machine"]
             self.vrm = VectorRewardMachine(load_machine(rm["name"], robot), 1, min_dwell=rm["min_dwell"],
                                            mode=rm["mode"], bonus=rm["bonus"], gamma=rm["gamma"])
+        heading = meta.get("heading") or {}
+        self.heading_gain = float(heading.get("gain", 0.0))
+        self.heading_limit = float(heading.get("rate_limit", 1.0))
+        self.control_dt = context.control_dt
+        self.heading = self._yaw(state)
         self._first = True
         self.last_action = np.zeros(n)
 
+    @staticmethod
+    def _yaw(state: RobotState) -> float:
+        r = state.rotation
+        return float(np.arctan2(r[1, 0], r[0, 0]))
+
     def compute(self, state: RobotState, command: VelocityCommand) -> JointCommand:
-        if self.vrm is not None and not self._first:
-            self.vrm.step(state.foot_contact[None, :])
+        if not self._first:
+            self.heading += command.yaw_rate * self.control_dt
+            if self.vrm is not None:
+                self.vrm.step(state.foot_contact[None, :])
         self._first = False
+        cmd = observed_command(np.array([[command.vx, command.vy, command.yaw_rate]]),
+                               np.array([self.heading - self._yaw(state)]), self.heading_gain, self.heading_limit)
         x, y, z = state.base_pos
         height = np.array([z - self.world.ground_height(float(x), float(y))])
         obs = build_observation(
             self.spec, state.q[None, :], self.q_default, state.qd[None, :], height, state.rotation[None], state.base_lin_vel[None],
-            state.base_ang_vel[None], self.a1, self.a2, np.array([[command.vx, command.vy, command.yaw_rate]]),
+            state.base_ang_vel[None], self.a1, self.a2, cmd,
             self.vrm.observation() if self.vrm is not None else None)
         a = np.clip(self.policy(obs)[0].astype(float), -1.0, 1.0)
         self.a2, self.a1 = self.a1, a[None, :]

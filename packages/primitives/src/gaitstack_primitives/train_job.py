@@ -32,6 +32,15 @@ from pydantic import Field
 from gaitstack_primitives.env_params import LocomotionEnvParams
 
 
+def _revive_constant_inputs(vecnorm, floor: float = 1e-6) -> None:
+    """Give observation dimensions that never varied in the checkpoint's run (running variance
+    below ``floor``) unit variance. A fine-tune that starts using such an input (e.g. the yaw-rate
+    slot under heading hold) would otherwise see it scaled by 1/sqrt(epsilon) = 1e4 and clipped to
+    +-clip_obs, a jolt that can wreck the policy; a still-constant input normalises to 0 either way."""
+    var = vecnorm.obs_rms.var
+    var[var < floor] = 1.0
+
+
 class PPOParams(Params):
     n_envs: int = Field(32, ge=1, description="environments stepped together (one batch)")
     n_steps: int = Field(64, ge=1, description="steps per environment per rollout")
@@ -120,6 +129,7 @@ class TrainPrimitive(Job):
         if ckpt is not None:
             vecnorm = VecNormalize.load(str(ckpt / "vecnormalize.pkl"), venv)
             model = PPO.load(ckpt / "policy.zip", env=vecnorm, device="cpu")
+            _revive_constant_inputs(vecnorm)
             state = json.loads((ckpt / "state.json").read_text())
             # a different budget extends (or ends) the run: training continues to the new total, and a
             # total already reached just exports the checkpoint
@@ -190,6 +200,7 @@ class TrainPrimitive(Job):
             "action": {"joint_names": list(batch.robot.joint_names), "q_default": batch.q_default.tolist(),
                        "scale": env_params.action_scale, "kp": batch.kp.tolist(), "kd": batch.kd.tolist()},
             "control_dt": batch.control_dt, "physics_dt": env_params.physics_dt,
+            "heading": {"gain": env_params.heading_gain, "rate_limit": env_params.heading_rate_limit},
             "normalizer": {"mean": mean.tolist(), "var": var.tolist(), "clip": vecnorm.clip_obs,
                            "epsilon": vecnorm.epsilon},
             "training": {"manifest": "train.toml", "timesteps": int(model.num_timesteps), "wall_s": state["wall_s"],
