@@ -98,3 +98,22 @@ def test_overrides_set_dotted_keys(testbot, manifest_text, tmp_path):
     path.write_text(manifest_text())
     m = api.load_manifest(path, overrides={"task.params.duration": 0.5, "run.control_dt": 0.004})
     assert m.task.params.duration == 0.5 and m.run.control_dt == 0.004
+
+
+def test_track_velocity_reports_lateral_drift_and_wrapped_heading_change():
+    from types import SimpleNamespace
+
+    from gaitstack.builtins.track_velocity_task import TrackVelocity, TrackVelocityParams
+
+    task = TrackVelocity(TrackVelocityParams(duration=2.0))
+    t = np.linspace(0.0, 2.0, 5)
+    # start heading 3.0 rad (almost -x), ending at -3.0 rad: turned 2 pi - 6 = 0.283 rad left, not -6
+    rpy = np.zeros((5, 3))
+    rpy[:, 2] = [3.0, 3.1, -3.1, -3.05, -3.0]
+    heading = np.array([np.cos(3.0), np.sin(3.0)])
+    left = np.array([-np.sin(3.0), np.cos(3.0)])
+    xy = np.outer(t, heading) + np.outer([0.0, 0.1, 0.3, 0.2, 0.25], left)  # 0.3 m to the left at most
+    recording = SimpleNamespace(t=t, rpy=rpy, base_pos=np.column_stack([xy, np.full(5, 0.3)]))
+    out = task.evaluate(recording, False, {"mean_abs_error": {"vx": 0.0, "vy": 0.0, "yaw_rate": 0.0}})
+    assert out["lateral_drift_m"] == pytest.approx(0.3)
+    assert out["heading_change_rad"] == pytest.approx(2 * np.pi - 6.0)

@@ -132,7 +132,7 @@ def test_eval_scores_episodes_and_every_matching_automaton(trained, tmp_path):
     manifest.write_text(eval_manifest(folder))
     summary = evaluate_manifest(manifest, episodes=2, out=tmp_path / "eval")
     assert summary["episodes"] == 2 and summary["automaton"] == "trot"
-    assert {"follow_share/trot", "follow_share/bound", "follow_share/pace"} <= set(summary)
+    assert {"follow_share/trot", "follow_share/bound", "follow_share/pace", "mean_abs_heading_change_rad"} <= set(summary)
     assert (tmp_path / "eval" / "episode-0" / "metrics.json").is_file()
     data = json.loads((tmp_path / "eval" / "eval.json").read_text())
     assert len(data["episodes"]) == 2 and data["episodes"][0]["base_yaw"] != data["episodes"][1]["base_yaw"]

@@ -49,7 +49,7 @@ def evaluate_manifest(manifest_path: Path, episodes: int = 20, out: Path | None 
         m = result.metrics
         row = {"episode": k, "base_yaw": yaw, "fell": m["fell"], "vx_error": m["mean_abs_error"]["vx"],
                "vy_error": m["mean_abs_error"]["vy"], "lateral_drift_m": m.get("lateral_drift_m"),
-               "distance_m": m.get("distance_m")}
+               "distance_m": m.get("distance_m"), "heading_change_rad": m.get("heading_change_rad")}
         controller = stack.controller
         stand = getattr(stack.task.params, "stand_time", 0.0) + 1.0
         start = int(round(stand / manifest.run.control_dt))
@@ -70,6 +70,7 @@ def evaluate_manifest(manifest_path: Path, episodes: int = 20, out: Path | None 
         "max_vx_error": float(np.max([r["vx_error"] for r in rows])),
         "mean_lateral_drift_m": float(np.mean([r["lateral_drift_m"] or 0.0 for r in rows])),
         "max_lateral_drift_m": float(np.max([r["lateral_drift_m"] or 0.0 for r in rows])),
+        "mean_abs_heading_change_rad": float(np.mean([abs(r["heading_change_rad"] or 0.0) for r in rows])),
     }
     for key in rows[0]:
         if key.startswith("follow_share/"):

@@ -99,4 +99,6 @@ class TrackVelocity(Task):
             "success": bool(all(within.values()) and not fell),
             "within_tolerance": within,
             "lateral_drift_m": float(np.abs(lateral).max()),
+            # heading at the end minus at the start [rad], wrapped: how far the robot turned away
+            "heading_change_rad": float((recording.rpy[-1, 2] - yaw0 + np.pi) % (2 * np.pi) - np.pi),
         }
