@@ -41,6 +41,7 @@ TRAIN = textwrap.dedent("""\
     batch_size = 256
     n_epochs = 4
     net_arch = [64, 32]
+    max_action_std = 0.3
     """)
 
 
@@ -83,6 +84,8 @@ def test_tiny_training_raises_the_mean_episode_return(trained):
     for name in ("policy.onnx", "policy.zip", "primitive.json", "train.toml", "learning_curve.png"):
         assert (folder / name).is_file()
     assert (trained[0] / "run" / "tb").is_dir()
+    std = [float(r[header.index("action_std")]) for r in rows]
+    assert max(std) <= 0.3 + 1e-6 < np.exp(-1.0)  # capped below log_std_init's 0.37 at every rollout
 
 
 @pytest.mark.slow
@@ -91,6 +94,20 @@ def test_resume_continues_from_the_checkpoint(trained):
     more = api.run_job(api.loads_manifest(TRAIN.format(total=28672, library=out / "library2")), out=out / "run")
     assert more["resumed_from"] == first["timesteps"]
     assert more["timesteps"] >= 28672
+
+
+@pytest.mark.slow
+def test_fine_tune_starts_from_a_library_primitive(trained, tmp_path):
+    out, folder, first = trained
+    text = TRAIN.format(total=28672, library=tmp_path / "library").replace(
+        "checkpoint_every = 4096", f'checkpoint_every = 4096\ninit_from = "{folder}"')
+    more = api.run_job(api.loads_manifest(text), out=tmp_path / "run")
+    assert more["resumed_from"] == first["timesteps"] and more["timesteps"] >= 28672
+    curve = (tmp_path / "library" / "aliengo-tiny" / "learning_curve.csv").read_text().splitlines()
+    assert len(curve) - 1 > len((folder / "learning_curve.csv").read_text().splitlines()) - 1  # lineage kept
+    with pytest.raises(GaitstackError, match="no trained primitive 'nope'"):
+        api.run_job(api.loads_manifest(text.replace(f'init_from = "{folder}"', 'init_from = "nope"')),
+                    out=tmp_path / "run2")
 
 
 @pytest.mark.slow

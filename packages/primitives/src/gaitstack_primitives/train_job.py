@@ -32,6 +32,29 @@ from pydantic import Field
 from gaitstack_primitives.env_params import LocomotionEnvParams
 
 
+def _primitive_start(name: str) -> Path:
+    from gaitstack_primitives.gait_library import find_primitive
+
+    folder = find_primitive(name, where="task.params.init_from").folder
+    for file in ("policy.zip", "vecnormalize.pkl"):
+        if not (folder / file).is_file():
+            raise GaitstackError(f"primitive folder '{folder}' has no {file} to fine-tune from",
+                                 where="task.params.init_from", fix="Name a primitive written by `gaitstack train`")
+    return folder
+
+
+def _primitive_state(folder: Path) -> dict[str, Any]:
+    """The lineage so far from a primitive folder: its learning curve and wall time."""
+    curve = []
+    csv_path = folder / "learning_curve.csv"
+    if csv_path.is_file():
+        with csv_path.open(newline="") as f:
+            curve = [{k: (int(v) if k == "timesteps" else float(v)) for k, v in row.items() if v != ""}
+                     for row in csv.DictReader(f)]
+    meta = json.loads((folder / "primitive.json").read_text())
+    return {"curve": curve, "wall_s": float(meta.get("training", {}).get("wall_s", 0.0))}
+
+
 def _revive_constant_inputs(vecnorm, floor: float = 1e-6) -> None:
     """Give observation dimensions that never varied in the checkpoint's run (running variance
     below ``floor``) unit variance. A fine-tune that starts using such an input (e.g. the yaw-rate
@@ -57,6 +80,11 @@ class PPOParams(Params):
     net_arch: list[int] = Field([256, 128, 32], min_length=1, description="hidden sizes of actor and critic")
     activation: Literal["leaky_relu", "elu", "tanh", "relu"] = Field("leaky_relu", description="hidden activation")
     log_std_init: float = Field(-1.0, description="initial log std of the Gaussian policy")
+    max_action_std: float | None = Field(
+        None, gt=0, description="upper bound of the policy's action std, log_std clamped before every rollout; "
+        "SB3 scores the unclipped Gaussian while the environment clips actions to [-1, 1], so nothing else "
+        "stops the std from growing past the action range (long fine-tunes reached std 4-10: bang-bang "
+        "exploration the deterministic policy never sees); unset: unbounded")
     normalize_obs: bool = Field(True, description="VecNormalize observations")
     normalize_reward: bool = Field(True, description="VecNormalize rewards (by the return's std)")
     clip_obs: float = Field(10.0, gt=0, description="clip of normalised observations")
@@ -72,6 +100,9 @@ class TrainPrimitiveParams(Params):
     gait: str = Field("", description="label of the gait (defaults to the reward machine's name)")
     library: str | None = Field(None, description="gait-library folder to write the primitive into "
                                                   "(default <out>/library)")
+    init_from: str | None = Field(None, description="fine-tune: start from this gait-library primitive (name or "
+                                  "folder: its policy.zip, vecnormalize.pkl and learning curve) when --out holds "
+                                  "no checkpoint; the budget counts the primitive's samples too")
 
 
 ACTIVATIONS = {"leaky_relu": "LeakyReLU", "elu": "ELU", "tanh": "Tanh", "relu": "ReLU"}
@@ -126,11 +157,13 @@ class TrainPrimitive(Job):
         venv = LocomotionVecEnv(env_params, p.ppo.n_envs, seed)
         ckpt = _checkpoint_folder(out) if context.resume else None
         state: dict[str, Any] = {"curve": [], "wall_s": 0.0}
-        if ckpt is not None:
-            vecnorm = VecNormalize.load(str(ckpt / "vecnormalize.pkl"), venv)
-            model = PPO.load(ckpt / "policy.zip", env=vecnorm, device="cpu")
+        start_from = ckpt if ckpt is not None else (_primitive_start(p.init_from) if p.init_from else None)
+        if start_from is not None:
+            vecnorm = VecNormalize.load(str(start_from / "vecnormalize.pkl"), venv)
+            model = PPO.load(start_from / "policy.zip", env=vecnorm, device="cpu")
             _revive_constant_inputs(vecnorm)
-            state = json.loads((ckpt / "state.json").read_text())
+            state = (json.loads((ckpt / "state.json").read_text()) if ckpt is not None
+                     else _primitive_state(start_from))
             # a different budget extends (or ends) the run: training continues to the new total, and a
             # total already reached just exports the checkpoint
         else:
@@ -156,9 +189,10 @@ class TrainPrimitive(Job):
             _save_checkpoint(out / "checkpoint", model, vecnorm, state)
 
         callback = TrainingCallback(venv, out, total, p.checkpoint_every, state, save,
-                                    progress=context.progress, title=f"train {manifest.name}")
+                                    progress=context.progress, title=f"train {manifest.name}",
+                                    max_action_std=p.ppo.max_action_std)
         if total > start_steps:
-            model.learn(total_timesteps=total - start_steps, callback=callback, reset_num_timesteps=ckpt is None,
+            model.learn(total_timesteps=total - start_steps, callback=callback, reset_num_timesteps=start_from is None,
                         tb_log_name="ppo")
         wall = time.perf_counter() - start
         callback.finish()
@@ -212,7 +246,9 @@ class TrainPrimitive(Job):
         (folder / "train.toml").write_text(manifest.text or "")
         with (folder / "learning_curve.csv").open("w", newline="") as f:
             if state["curve"]:
-                writer = csv.DictWriter(f, fieldnames=list(state["curve"][0]))
+                # a resumed lineage may add columns (e.g. action_std): every key, first-seen order
+                fields = list(dict.fromkeys(k for row in state["curve"] for k in row))
+                writer = csv.DictWriter(f, fieldnames=fields)
                 writer.writeheader()
                 writer.writerows(state["curve"])
         plot_learning_curve(state["curve"], folder / "learning_curve.png", title=folder.name)

@@ -1,5 +1,5 @@
 """The SB3 callback of ``train-primitive``: progress bar, learning curve, TensorBoard reward terms,
-periodic atomic checkpoints."""
+periodic atomic checkpoints, and the optional bound on the policy's action std."""
 
 from __future__ import annotations
 
@@ -12,12 +12,13 @@ from stable_baselines3.common.callbacks import BaseCallback
 
 class TrainingCallback(BaseCallback):
     def __init__(self, venv, out: Path, total: int, checkpoint_every: int, state: dict,
-                 save: Callable[[], None], progress: bool, title: str) -> None:
+                 save: Callable[[], None], progress: bool, title: str, max_action_std: float | None = None) -> None:
         super().__init__()
         self.venv, self.out, self.total, self.every = venv, out, total, checkpoint_every
         self.state, self.save = state, save
         self.title, self.show = title, progress
         self.bar = None
+        self.max_log_std = None if max_action_std is None else float(np.log(max_action_std))
         self._next = None
         self._terms: dict[str, list[float]] = {}
         self._returns: list[float] = []
@@ -39,6 +40,13 @@ class TrainingCallback(BaseCallback):
             self.bar.start()
             self.task = self.bar.add_task(self.title, total=self.total, completed=self.num_timesteps, status="")
 
+    def _on_rollout_start(self) -> None:
+        if self.max_log_std is not None:
+            import torch
+
+            with torch.no_grad():
+                self.model.policy.log_std.clamp_(max=self.max_log_std)
+
     def _on_step(self) -> bool:
         for info in self.locals.get("infos", []):
             if "reward_terms" in info:
@@ -57,11 +65,13 @@ class TrainingCallback(BaseCallback):
                "mean_step_reward": v.raw_reward_sum / max(v.raw_steps, 1),
                "ep_return": float(np.mean(self._returns)) if self._returns else float("nan"),
                "ep_length_s": float(np.mean(self._lengths)) * v.batch.control_dt if self._lengths else float("nan"),
-               "fell_share": v.fell / max(v.episodes, 1) if v.episodes else float("nan")}
+               "fell_share": v.fell / max(v.episodes, 1) if v.episodes else float("nan"),
+               "action_std": float(self.model.policy.log_std.detach().exp().mean())}
         for k, values in self._terms.items():
             row[f"term/{k}"] = float(np.mean(values))
             self.logger.record(f"reward/{k}", float(np.mean(values)))
         self.logger.record("episode/mean_step_reward_raw", row["mean_step_reward"])
+        self.logger.record("policy/action_std_mean", row["action_std"])
         if v.episodes:
             self.logger.record("episode/fell_share", row["fell_share"])
         self.state["curve"].append(row)
