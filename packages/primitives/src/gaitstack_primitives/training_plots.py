@@ -1,4 +1,5 @@
-"""Learning-curve figure: mean reward per step, episode return and length, share of falls."""
+"""Learning-curve figure: mean reward per step, episode length, share of falls, tracking reward and
+(where the run logged it) the policy's mean action std."""
 
 from __future__ import annotations
 
@@ -28,7 +29,8 @@ def plot_learning_curve(curve: list[dict] | dict[str, list[dict]], path: Path, t
     """One curve, or several labelled ones (label -> rows) on the same axes (ablations), each
     smoothed over ``window`` rollouts."""
     series = curve if isinstance(curve, dict) else {"": curve}
-    fig, axes = plt.subplots(4, 1, figsize=(7, 10), sharex=True)
+    with_std = any("action_std" in r for rows in series.values() for r in rows)
+    fig, axes = plt.subplots(5 if with_std else 4, 1, figsize=(7, 12 if with_std else 10), sharex=True)
     for label, rows in series.items():
         if not rows:
             continue
@@ -38,8 +40,10 @@ def plot_learning_curve(curve: list[dict] | dict[str, list[dict]], path: Path, t
         track = [r.get("term/lin_vel_xy_tracking", np.nan) / r["ep_length_s"] if r["ep_length_s"] else np.nan
                  for r in rows]
         axes[3].plot(t, _smooth(track, window), label=label or None)
+        if with_std:
+            axes[4].plot(t, [r.get("action_std", np.nan) for r in rows], label=label or None)
     for ax, name in zip(axes, ("mean reward per step", "episode length [s]", "share of episodes ending in a fall",
-                               "velocity-tracking reward\nper episode second")):
+                               "velocity-tracking reward\nper episode second", "policy action std\n(mean over joints)")):
         ax.set_ylabel(name)
         ax.grid(alpha=0.3)
     if len(series) > 1:
