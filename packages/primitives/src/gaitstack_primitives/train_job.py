@@ -250,6 +250,7 @@ class TrainPrimitive(Job):
                 fields = list(dict.fromkeys(k for row in state["curve"] for k in row))
                 writer = csv.DictWriter(f, fieldnames=fields)
                 writer.writeheader()
-                writer.writerows(state["curve"])
+                writer.writerows({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()}
+                                 for row in state["curve"])  # 6 significant digits: a third of the size
         plot_learning_curve(state["curve"], folder / "learning_curve.png", title=folder.name)
         return folder
