@@ -8,11 +8,11 @@ their checkpoint state or exported learning_curve.csv.
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 from pathlib import Path
 
 import numpy as np
+from gaitstack_primitives.learning_curve_csv import read_learning_curve
 from gaitstack_primitives.training_plots import plot_learning_curve
 
 
@@ -21,8 +21,7 @@ def load(run: Path) -> list[dict]:
     if state.is_file():
         return json.loads(state.read_text())["curve"]
     for path in run.rglob("learning_curve.csv"):
-        with path.open() as f:
-            return [{k: float(v) if v else float("nan") for k, v in row.items()} for row in csv.DictReader(f)]
+        return read_learning_curve(path)
     raise FileNotFoundError(f"no learning curve under {run}")
 
 

@@ -29,7 +29,8 @@ def main() -> None:
     act = meta["action"]
     rm = meta["reward_machine"]
     env = LocomotionEnv(LocomotionEnvParams(robot=meta["robot"], reward_machine=rm["name"] if rm else None,
-                                            kp=act["kp"][0], kd=act["kd"][0], action_scale=act["scale"]))
+                                            kp=act["kp"][0], kd=act["kd"][0], action_scale=act["scale"],
+                                            heading_gain=(meta.get("heading") or {}).get("gain", 0.0)))
     mean, std = np.array(norm["mean"]), np.sqrt(np.array(norm["var"]) + norm["epsilon"])
     obs, _ = env.reset(seed=3)
     worst = 0.0

@@ -181,6 +181,11 @@ def quat_to_matrix(quat: np.ndarray) -> np.ndarray:
     )
 
 
+def wrap_angle(angle: np.ndarray | float) -> np.ndarray:
+    """Angles [rad] wrapped to [-pi, pi)."""
+    return (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi
+
+
 def quat_to_rpy(quat: np.ndarray) -> np.ndarray:
     """ZYX Euler angles (roll, pitch, yaw) [rad] of quaternions (..., 4) in (w, x, y, z)."""
     q = np.asarray(quat, dtype=float)

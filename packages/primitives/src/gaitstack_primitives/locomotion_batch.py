@@ -24,7 +24,7 @@ from gaitstack.errors import GaitstackError
 from gaitstack.registry import get_registry
 from gaitstack.robot import RobotDescription
 from gaitstack.sim.command_applier import CommandApplier
-from gaitstack.types import JointCommand
+from gaitstack.types import JointCommand, quat_to_rpy, wrap_angle
 from gaitstack.world.builder import build_world
 from gaitstack_rewards.reward_batch import RewardBatch
 from gaitstack_rewards.reward_table import RewardTable
@@ -36,7 +36,6 @@ from gaitstack_primitives.observation import (
     build_observation,
     observed_command,
     quat_to_rotation,
-    wrap_angle,
 )
 
 
@@ -210,9 +209,7 @@ class LocomotionBatch:
         self.a2[index] = 0.0
         self.steps[index] = 0
         self.yaw_error[index] = 0.0
-        quat = self.qpos[index][:, ix.base_qpos + 3 : ix.base_qpos + 7]
-        self.heading[index] = np.arctan2(2 * (quat[:, 0] * quat[:, 3] + quat[:, 1] * quat[:, 2]),
-                                         1 - 2 * (quat[:, 2] ** 2 + quat[:, 3] ** 2))
+        self.heading[index] = quat_to_rpy(self.qpos[index][:, ix.base_qpos + 3 : ix.base_qpos + 7])[:, 2]
         self.commands.reset(index, self.rng)
         self.command[index] = self.commands.at(np.zeros(self.num_envs))[index]
         if self.vrm is not None:
@@ -241,18 +238,15 @@ class LocomotionBatch:
         height = self._base_height()
         fallen = (up_z < self.cos_max_tilt) | (height < self.min_height)
         forbidden = self.forbidden | (fallen if self.p.terminate_on_fall else False)
-        yaw = np.arctan2(rot[:, 1, 0], rot[:, 0, 0])
-        roll = np.arctan2(rot[:, 2, 1], rot[:, 2, 2])
-        pitch = -np.arcsin(np.clip(rot[:, 2, 0], -1, 1))
+        rpy = quat_to_rpy(quat)
         self.heading += self.command[:, 2] * self.control_dt
-        yaw_error = wrap_angle(self.heading - yaw)
-        self.yaw_error = yaw_error
+        self.yaw_error = wrap_angle(self.heading - rpy[:, 2])
         lin_body = np.einsum("bji,bj->bi", rot, self.qvel[:, ix.base_dof : ix.base_dof + 3])
         foot_vel = (self.feet - self.feet_prev) / self.control_dt
         q = self.qpos[:, ix.joint_qpos]
         batch = RewardBatch(
             command=self.command, base_lin_vel=lin_body, base_ang_vel=self.qvel[:, ix.base_dof + 3 : ix.base_dof + 6],
-            yaw_error=yaw_error, rpy=np.stack([roll, pitch, yaw], -1), tau=self.tau, q=q,
+            yaw_error=self.yaw_error, rpy=rpy, tau=self.tau, q=q,
             q_init=np.broadcast_to(self.q_default, q.shape), qd=self.qvel[:, ix.joint_dof], hip_index=self.hip_index,
             foot_contact=self.contact, foot_pos=self.feet, foot_vel=foot_vel, action=a, action_prev=self.a1,
             action_prev2=self.a2, forbidden_contact=forbidden, groups=self._groups())

@@ -35,6 +35,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 import numpy as np
+from gaitstack.types import wrap_angle
 
 JOINT_VEL_SCALE, LIN_VEL_SCALE, ANG_VEL_SCALE = 0.05, 2.0, 0.25
 COMMAND_SCALE = np.array([2.0, 2.0, 0.25])
@@ -63,11 +64,6 @@ class ObservationSpec:
 
     def as_dict(self) -> dict:
         return {**asdict(self), "size": self.size, "blocks": self.blocks}
-
-
-def wrap_angle(angle: np.ndarray) -> np.ndarray:
-    """Angles [rad] wrapped to [-pi, pi)."""
-    return (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi
 
 
 def observed_command(command: np.ndarray, yaw_error: np.ndarray, gain: float, limit: float) -> np.ndarray:

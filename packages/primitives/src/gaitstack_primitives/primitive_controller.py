@@ -76,14 +76,9 @@ class PrimitiveController(Controller):
         self.heading_gain = float(heading.get("gain", 0.0))
         self.heading_limit = float(heading.get("rate_limit", 1.0))
         self.control_dt = context.control_dt
-        self.heading = self._yaw(state)
+        self.heading = float(state.rpy[2])
         self._first = True
         self.last_action = np.zeros(n)
-
-    @staticmethod
-    def _yaw(state: RobotState) -> float:
-        r = state.rotation
-        return float(np.arctan2(r[1, 0], r[0, 0]))
 
     def compute(self, state: RobotState, command: VelocityCommand) -> JointCommand:
         if not self._first:
@@ -92,7 +87,7 @@ class PrimitiveController(Controller):
                 self.vrm.step(state.foot_contact[None, :])
         self._first = False
         cmd = observed_command(np.array([[command.vx, command.vy, command.yaw_rate]]),
-                               np.array([self.heading - self._yaw(state)]), self.heading_gain, self.heading_limit)
+                               np.array([self.heading - state.rpy[2]]), self.heading_gain, self.heading_limit)
         x, y, z = state.base_pos
         height = np.array([z - self.world.ground_height(float(x), float(y))])
         obs = build_observation(

@@ -15,7 +15,6 @@ Result: ``<library>/<name>/`` (see :mod:`.gait_library`), ``learning_curve.csv``
 
 from __future__ import annotations
 
-import csv
 import json
 import os
 import shutil
@@ -30,29 +29,22 @@ from gaitstack.specs import Params
 from pydantic import Field
 
 from gaitstack_primitives.env_params import LocomotionEnvParams
+from gaitstack_primitives.learning_curve_csv import read_learning_curve, write_learning_curve
 
 
-def _primitive_start(name: str) -> Path:
+def _primitive_start(name: str) -> tuple[Path, dict[str, Any]]:
+    """The folder of the library primitive ``name`` to fine-tune from, and the lineage so far (its
+    learning curve and wall time) as the run's starting state."""
     from gaitstack_primitives.gait_library import find_primitive
 
-    folder = find_primitive(name, where="task.params.init_from").folder
+    prim = find_primitive(name, where="task.params.init_from")
     for file in ("policy.zip", "vecnormalize.pkl"):
-        if not (folder / file).is_file():
-            raise GaitstackError(f"primitive folder '{folder}' has no {file} to fine-tune from",
+        if not (prim.folder / file).is_file():
+            raise GaitstackError(f"primitive folder '{prim.folder}' has no {file} to fine-tune from",
                                  where="task.params.init_from", fix="Name a primitive written by `gaitstack train`")
-    return folder
-
-
-def _primitive_state(folder: Path) -> dict[str, Any]:
-    """The lineage so far from a primitive folder: its learning curve and wall time."""
-    curve = []
-    csv_path = folder / "learning_curve.csv"
-    if csv_path.is_file():
-        with csv_path.open(newline="") as f:
-            curve = [{k: (int(v) if k == "timesteps" else float(v)) for k, v in row.items() if v != ""}
-                     for row in csv.DictReader(f)]
-    meta = json.loads((folder / "primitive.json").read_text())
-    return {"curve": curve, "wall_s": float(meta.get("training", {}).get("wall_s", 0.0))}
+    csv_path = prim.folder / "learning_curve.csv"
+    curve = read_learning_curve(csv_path) if csv_path.is_file() else []
+    return prim.folder, {"curve": curve, "wall_s": float(prim.meta.get("training", {}).get("wall_s", 0.0))}
 
 
 def _revive_constant_inputs(vecnorm, floor: float = 1e-6) -> None:
@@ -157,13 +149,15 @@ class TrainPrimitive(Job):
         venv = LocomotionVecEnv(env_params, p.ppo.n_envs, seed)
         ckpt = _checkpoint_folder(out) if context.resume else None
         state: dict[str, Any] = {"curve": [], "wall_s": 0.0}
-        start_from = ckpt if ckpt is not None else (_primitive_start(p.init_from) if p.init_from else None)
+        start_from = None
+        if ckpt is not None:
+            start_from, state = ckpt, json.loads((ckpt / "state.json").read_text())
+        elif p.init_from:
+            start_from, state = _primitive_start(p.init_from)
         if start_from is not None:
             vecnorm = VecNormalize.load(str(start_from / "vecnormalize.pkl"), venv)
             model = PPO.load(start_from / "policy.zip", env=vecnorm, device="cpu")
             _revive_constant_inputs(vecnorm)
-            state = (json.loads((ckpt / "state.json").read_text()) if ckpt is not None
-                     else _primitive_state(start_from))
             # a different budget extends (or ends) the run: training continues to the new total, and a
             # total already reached just exports the checkpoint
         else:
@@ -244,13 +238,6 @@ class TrainPrimitive(Job):
         }
         (folder / "primitive.json").write_text(json.dumps(meta, indent=1) + "\n")
         (folder / "train.toml").write_text(manifest.text or "")
-        with (folder / "learning_curve.csv").open("w", newline="") as f:
-            if state["curve"]:
-                # a resumed lineage may add columns (e.g. action_std): every key, first-seen order
-                fields = list(dict.fromkeys(k for row in state["curve"] for k in row))
-                writer = csv.DictWriter(f, fieldnames=fields)
-                writer.writeheader()
-                writer.writerows({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()}
-                                 for row in state["curve"])  # 6 significant digits: a third of the size
+        write_learning_curve(state["curve"], folder / "learning_curve.csv")
         plot_learning_curve(state["curve"], folder / "learning_curve.png", title=folder.name)
         return folder

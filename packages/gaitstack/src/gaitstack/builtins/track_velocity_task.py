@@ -10,7 +10,7 @@ from pydantic import Field, model_validator
 from gaitstack.sim.recorder import Recording
 from gaitstack.specs import Params
 from gaitstack.task import Task
-from gaitstack.types import RobotState, VelocityCommand
+from gaitstack.types import RobotState, VelocityCommand, wrap_angle
 
 
 class CommandSegment(Params):
@@ -100,5 +100,5 @@ class TrackVelocity(Task):
             "within_tolerance": within,
             "lateral_drift_m": float(np.abs(lateral).max()),
             # heading at the end minus at the start [rad], wrapped: how far the robot turned away
-            "heading_change_rad": float((recording.rpy[-1, 2] - yaw0 + np.pi) % (2 * np.pi) - np.pi),
+            "heading_change_rad": float(wrap_angle(recording.rpy[-1, 2] - yaw0)),
         }
