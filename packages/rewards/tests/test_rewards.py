@@ -61,6 +61,15 @@ def test_each_term_against_a_hand_computed_value(name):
     assert np.allclose(total, EXPECTED[name])
 
 
+def test_tracking_kernel_scale_is_a_parameter():
+    # batch(): velocity error 0.5 m/s in env 0, none in env 1
+    table = RewardTable.from_config({"lin_vel_xy_tracking": {"params": {"scale": 4.0}}})
+    _, parts = table(batch())
+    assert np.allclose(parts["lin_vel_xy_tracking"], [10.0 * np.exp(-4.0 * 0.25), 10.0])
+    with pytest.raises(GaitstackError, match="rewards.lin_vel_xy_tracking.scale"):
+        RewardTable.from_config({"lin_vel_xy_tracking": {"params": {"scale": -1.0}}})
+
+
 def test_default_weights_are_the_issues():
     table = RewardTable.from_config({"lin_vel_xy_tracking": {}, "terminal": {}, "torques": {}})
     assert table.weights == {"lin_vel_xy_tracking": 10.0, "terminal": -200.0, "torques": -1e-4}

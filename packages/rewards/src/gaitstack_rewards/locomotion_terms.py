@@ -3,7 +3,7 @@
 =========================  ================================================  ==============
 term                       value (B,)                                        default weight
 =========================  ================================================  ==============
-``lin_vel_xy_tracking``    exp(-0.8 |v_d,xy - v_xy|^2)                       10
+``lin_vel_xy_tracking``    exp(-c |v_d,xy - v_xy|^2), c = 0.8 s^2/m^2         10
 ``yaw``                    yaw_error^2                                       -10
 ``ang_vel_z``              omega_z^2                                         -0.1
 ``ang_vel_xy``             |omega_xy|^2                                      -0.001
@@ -17,22 +17,34 @@ term                       value (B,)                                        def
 ``action_smoothness``      |a_t - 2 a_t-1 + a_t-2|^2                         -0.5
 ``terminal``               1 where a calf or the body touches anything        -200
 =========================  ================================================  ==============
+
+``lin_vel_xy_tracking`` takes one parameter, ``scale`` (c above, default 0.8 s^2/m^2, the issue's
+kernel): a sharper kernel (legged_gym's sigma = 0.25 m/s is c = 4) pays more for the last 0.1-0.2
+m/s of error, where exp(-0.8 e^2) is nearly flat (0.97 at e = 0.2 m/s).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from gaitstack.specs import Params
+from pydantic import Field
+
 from gaitstack_rewards.reward_batch import RewardBatch
+
+
+class TrackingScaleParams(Params):
+    scale: float = Field(0.8, gt=0, description="kernel sharpness c of exp(-c |v_d - v|^2) [s^2/m^2]")
 
 
 def _sq(x: np.ndarray) -> np.ndarray:
     return np.sum(x * x, axis=-1)
 
 
-def lin_vel_xy_tracking(b: RewardBatch) -> np.ndarray:
+def lin_vel_xy_tracking(b: RewardBatch, scale: float = 0.8) -> np.ndarray:
+    """exp(-scale |v_d,xy - v_xy|^2) (B,), velocities in the body frame [m/s], scale [s^2/m^2]."""
     err = b.need("command", "lin_vel_xy_tracking")[:, :2] - b.need("base_lin_vel", "lin_vel_xy_tracking")[:, :2]
-    return np.exp(-0.8 * _sq(err))
+    return np.exp(-scale * _sq(err))
 
 
 def yaw(b: RewardBatch) -> np.ndarray:

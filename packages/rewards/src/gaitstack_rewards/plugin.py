@@ -6,12 +6,17 @@ import gaitstack
 from gaitstack.specs import NoParams
 
 from gaitstack_rewards import imitation_terms as im
-from gaitstack_rewards.locomotion_terms import LOCOMOTION_TERMS
+from gaitstack_rewards.locomotion_terms import LOCOMOTION_TERMS, TrackingScaleParams, lin_vel_xy_tracking
 
 
 @gaitstack.hookimpl
 def gaitstack_reward_terms():
     for name, (fn, weight, summary) in LOCOMOTION_TERMS.items():
+        if fn is lin_vel_xy_tracking:
+            yield gaitstack.RewardTermSpec(name, f"exp(-scale |v_d,xy - v_xy|^2); default weight {weight:g}",
+                                           factory=lambda p: lambda b: lin_vel_xy_tracking(b, p.scale),
+                                           params=TrackingScaleParams, default_weight=weight)
+            continue
         yield gaitstack.RewardTermSpec(name, f"{summary}; default weight {weight:g}", factory=lambda p, _f=fn: _f,
                                        params=NoParams, default_weight=weight)
     yield gaitstack.RewardTermSpec("imitation_tracking", "exp(-Phi), Phi the weighted joint-error potential",
