@@ -1,7 +1,12 @@
 """Max |torch - ONNX| action difference of a library primitive over observations visited in its
-training environment (the ONNX graph takes the raw observation, SB3 the normalised one).
+training environment (the ONNX graph takes the raw observation, SB3 the normalised one), and the
+base path of the torch policy in its training environment against the ONNX primitive in a fresh
+gaitstack run (controller ``primitive``, task track-velocity), same start, same command.
 
-    uv run python tools/primitives/onnx_parity.py aliengo-trot-gated [--steps 500]
+    uv run python tools/primitives/onnx_parity.py aliengo-trot-gated [--steps 500] [--path-s 2.0] [--vx 1.0]
+
+The two paths are two simulations of a chaotic system whose actions differ by ~1e-6, so they part
+eventually; the figure is the largest base-position difference over the first ``--path-s`` seconds.
 """
 
 from __future__ import annotations
@@ -19,6 +24,8 @@ def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("primitive")
     parser.add_argument("--steps", type=int, default=500)
+    parser.add_argument("--path-s", type=float, default=2.0, help="seconds of base path compared (0: skip)")
+    parser.add_argument("--vx", type=float, default=1.0, help="forward command of the path comparison [m/s]")
     args = parser.parse_args()
     from stable_baselines3 import PPO
 
@@ -42,6 +49,56 @@ def main() -> None:
         if term or trunc:
             obs, _ = env.reset()
     print(f"{prim.name}: max |torch - onnx| over {args.steps} visited observations: {worst:.2e}")
+    if args.path_s > 0:
+        gap = path_gap(prim, model, args.path_s, args.vx)  # (T,) [m], one per control step
+        dt = args.path_s / len(gap) if len(gap) else 1.0
+        marks = [s for s in (1.0, 2.0, 5.0, 10.0) if s < args.path_s] + [args.path_s]
+        text = ", ".join(f"{s:g} s: {np.max(gap[: max(1, int(round(s / dt)))]) * 1000:.2f} mm" for s in marks)
+        print(f"{prim.name}: base path, torch in the training env vs ONNX in a fresh gaitstack run at vx = {args.vx} "
+              f"m/s, max |dp| over the first {text}")
+
+
+def path_gap(prim, model, seconds: float, vx: float) -> np.ndarray:
+    """Base-position difference (T,) [m], one per control step, between the torch policy stepped in its training env and
+    the ONNX primitive in the gaitstack run loop, over ``seconds`` at command (vx, 0, 0)."""
+    from gaitstack import api
+    from gaitstack_primitives.env_params import CommandParams
+
+    meta, norm = prim.meta, prim.meta["normalizer"]
+    act, rm = meta["action"], meta["reward_machine"]
+    env = LocomotionEnv(LocomotionEnvParams(robot=meta["robot"], reward_machine=rm["name"] if rm else None,
+                                            kp=act["kp"][0], kd=act["kd"][0], action_scale=act["scale"],
+                                            heading_gain=(meta.get("heading") or {}).get("gain", 0.0), init_noise=0.0,
+                                            commands=CommandParams(mode="fixed", fixed=(vx, 0.0, 0.0))))
+    mean, std = np.array(norm["mean"]), np.sqrt(np.array(norm["var"]) + norm["epsilon"])
+    obs, _ = env.reset(seed=0)
+    steps = int(round(seconds / env.batch.control_dt))
+    torch_path = []
+    for _ in range(steps):
+        a, _ = model.predict(np.clip((obs - mean) / std, -norm["clip"], norm["clip"]).astype(np.float32),
+                             deterministic=True)
+        obs, _, term, _, _ = env.step(a)
+        torch_path.append(env.batch.qpos[0, :3].copy())
+        if term:
+            break
+    manifest = f"""
+name = "onnx-path-{prim.name}"
+[robot]
+name = "{meta['robot']}"
+[controller]
+name = "primitive"
+params = {{ name = "{prim.name}" }}
+[task]
+name = "track-velocity"
+params = {{ duration = {seconds + 0.5}, stand_time = 0.0, command = [{vx}, 0.0, 0.0] }}
+[run]
+physics_dt = {env.batch.p.physics_dt}
+control_dt = {env.batch.control_dt}
+detect_falls = false
+"""
+    run = api.run(api.loads_manifest(manifest), write=False)
+    walked = run.recording.base_pos[1 : len(torch_path) + 1]
+    return np.linalg.norm(walked - np.array(torch_path)[: len(walked)], axis=1)
 
 
 if __name__ == "__main__":
