@@ -39,15 +39,22 @@ def test_transitions_and_dwell_on_a_scripted_sequence():
     assert rewards == [0, 0, 0, 0, 0, 400.0, 0, 0, 0, 400.0]
 
 
-def test_vectorised_equals_one_by_one():
+@pytest.mark.parametrize("mode", ["bonus", "potential"])
+def test_vectorised_equals_one_by_one(mode):
+    # a batch of one takes the scalar path: rewards, transitions and observations must agree
     rng = np.random.default_rng(0)
     contacts = rng.random((200, 64, 4)) < 0.5
-    batch = VectorRewardMachine(trot(), 64, min_dwell=2)
-    singles = [VectorRewardMachine(trot(), 1, min_dwell=2) for _ in range(64)]
+    batch = VectorRewardMachine(trot(), 64, min_dwell=2, mode=mode)
+    singles = [VectorRewardMachine(trot(), 1, min_dwell=2, mode=mode) for _ in range(64)]
+    moves = 0
     for step in contacts:
-        r, _ = batch.step(step)
-        r1 = [s.step(step[i : i + 1])[0][0] for i, s in enumerate(singles)]
-        assert np.allclose(r, r1)
+        r, moved = batch.step(step)
+        out = [s.step(step[i : i + 1]) for i, s in enumerate(singles)]
+        assert np.allclose(r, [o[0][0] for o in out])
+        assert np.array_equal(moved, [o[1][0] for o in out])
+        assert np.allclose(batch.observation(), np.concatenate([s.observation() for s in singles]))
+        moves += int(moved.sum())
+    assert moves > 0
 
 
 def test_potential_mode_pays_shaping():

@@ -159,7 +159,12 @@ class MachineBatchState:
 
 
 class VectorRewardMachine:
-    """Steps a reward machine over a batch of environments."""
+    """Steps a reward machine over a batch of environments.
+
+    A batch of one (a single Gymnasium environment, the ``primitive`` controller) takes a scalar
+    path with the same results: numpy's per-call overhead on (1,)-arrays made the layer cost 18% of
+    an aliengo control step there, against 0.4% per environment at B = 64.
+    """
 
     def __init__(self, machine: RewardMachine, batch: int, *, min_dwell: int = 10,
                  mode: Literal["bonus", "potential"] = "bonus", bonus: float = 400.0, gamma: float = 0.99) -> None:
@@ -169,6 +174,11 @@ class VectorRewardMachine:
         self.machine, self.min_dwell, self.mode, self.bonus, self.gamma = machine, min_dwell, mode, bonus, gamma
         self._values = machine.values(gamma) if mode == "potential" else None
         self.s = MachineBatchState(np.full(batch, machine.initial), np.zeros(batch, dtype=np.int64))
+        self._one_hot = np.eye(len(machine.states))
+        # scalar path (B = 1): the tables as nested Python lists
+        self._next_list = machine.next_state.tolist()
+        self._reward_list = machine.reward.tolist()
+        self._value_list = self._values.tolist() if self._values is not None else None
 
     def reset(self, mask: np.ndarray | None = None) -> None:
         mask = np.ones(len(self.s.state), bool) if mask is None else mask
@@ -177,6 +187,8 @@ class VectorRewardMachine:
 
     def step(self, contacts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Advance with propositions (B, P) bool; returns (reward (B,), transitioned (B,) bool)."""
+        if len(self.s.state) == 1:
+            return self._step_one(contacts)
         m = self.machine
         v = m.valuation(contacts)
         u = self.s.state
@@ -192,8 +204,31 @@ class VectorRewardMachine:
         self.s.state = u_next
         return reward, moved
 
+    def _step_one(self, contacts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        v = 0
+        for bit, on in enumerate(np.asarray(contacts).reshape(-1).tolist()):
+            if on:
+                v |= 1 << bit
+        u, dwell = int(self.s.state[0]), int(self.s.dwell[0])
+        u_next = self._next_list[u][v]
+        moved = u_next != u
+        paid = moved and dwell >= self.min_dwell
+        if self.mode == "bonus":
+            reward = self.bonus * self._reward_list[u][v] if paid else 0.0
+        else:
+            reward = (self.gamma * self._value_list[u_next] - self._value_list[u]) if moved else 0.0
+            reward += self._reward_list[u][v] if paid else 0.0
+        self.s.dwell[0] = 0 if moved else dwell + 1
+        self.s.state[0] = u_next
+        return np.array([reward]), np.array([moved])
+
     def observation(self) -> np.ndarray:
         """(B, U + 1): one-hot machine state and the dwell counter scaled by min_dwell (clipped at 1)."""
-        one_hot = np.eye(len(self.machine.states))[self.s.state]
+        if len(self.s.state) == 1:
+            out = np.zeros((1, len(self._one_hot) + 1))
+            out[0, int(self.s.state[0])] = 1.0
+            out[0, -1] = min(int(self.s.dwell[0]) / max(self.min_dwell, 1), 1.0)
+            return out
+        one_hot = self._one_hot[self.s.state]
         dwell = np.minimum(self.s.dwell / max(self.min_dwell, 1), 1.0)[:, None]
         return np.concatenate([one_hot, dwell], axis=1)
