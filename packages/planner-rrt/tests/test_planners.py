@@ -114,6 +114,26 @@ def test_seeded_and_deterministic():
         assert np.array_equal(a.path, b.path) and a.nodes == b.nodes
 
 
+def test_rrt_star_path_never_lengthens_with_more_samples():
+    # sample budgets, not time, so the runs are deterministic: the same random stream, a longer prefix.
+    # Every node's cost is its true path length (rewiring shifts the descendants' costs), so the goal
+    # cost is the traced path's length and it never grows (a lazy RRT* with stale descendant costs
+    # can accept a rewire that lengthens the true path)
+    inflated = grid_from_pixels(random_map(np.random.default_rng(5), n_boxes=20)).inflate(0.05)
+    start, goal = np.array([3.5, 3.5]), np.array([150.5, 110.5])
+    if not (inflated.is_free_uv(start) and inflated.is_free_uv(goal)):
+        pytest.skip("generated map blocks the fixed query")
+    lengths = []
+    for loops in (2000, 4000, 8000):
+        res = RRTStar(RRTStarParams(time_budget=1e6, smooth=False, max_loops=loops, samples_per_loop=1)).plan(
+            inflated, start, goal, np.random.default_rng(0))
+        assert res.iterations == loops
+        assert res.stats["raw_cost_cells"] == pytest.approx(res.length_cells, rel=1e-9)
+        lengths.append(res.length_cells)
+    assert lengths[0] >= lengths[1] >= lengths[2]
+    assert lengths[2] < lengths[0]
+
+
 def test_rrt_star_improves_with_time():
     inflated = grid_from_pixels(random_map(np.random.default_rng(5), n_boxes=20)).inflate(0.05)
     start, goal = np.array([3.5, 3.5]), np.array([150.5, 110.5])

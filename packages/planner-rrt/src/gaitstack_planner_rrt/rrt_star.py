@@ -2,7 +2,9 @@
 
 Near-neighbour radius ``r_n = min(gamma sqrt(log n / n), step_length)`` [cells]; a new node takes
 the cheapest collision-free parent within r_n, then rewires the neighbours through itself when
-that shortens them. The goal is connected whenever a node lands within ``step_length`` of it.
+that shortens them, and the cost change flows down to the rewired node's descendants, so every
+node's cost is its true path length from the start and the returned path never gets longer as
+the search goes on. The goal is connected whenever a node lands within ``step_length`` of it.
 """
 
 from __future__ import annotations
@@ -39,6 +41,7 @@ class RRTStar:
         nn = NearestNeighbors()
         nn.add(start)
         parents, cost = [-1], [0.0]
+        children: list[list[int]] = [[]]
         goal_parent, goal_cost = -1, np.inf
         first = None
         iterations = 0
@@ -65,11 +68,18 @@ class RRTStar:
             idx = nn.add(new)
             parents.append(best)
             cost.append(best_cost)
+            children.append([])
+            children[best].append(idx)
             for j in neighbours:
+                j = int(j)
                 c = best_cost + float(np.linalg.norm(nn.points[j] - new))
                 if c < cost[j] and grid.segment_free(new, nn.points[j], p.check_step):
+                    children[parents[j]].remove(j)
+                    children[idx].append(j)
                     parents[j] = idx
-                    cost[j] = c  # descendants keep stale costs until touched: standard lazy RRT*
+                    _shift_costs(children, cost, j, c - cost[j])
+            if goal_parent > 0:  # the goal's parent may have been shortened by the rewiring
+                goal_cost = cost[goal_parent] + float(np.linalg.norm(goal - nn.points[goal_parent]))
             d_goal = float(np.linalg.norm(goal - new))
             if d_goal <= p.step_length and best_cost + d_goal < goal_cost and grid.segment_free(new, goal, p.check_step):
                 goal_parent, goal_cost = idx, best_cost + d_goal
@@ -84,3 +94,12 @@ class RRTStar:
         path = smooth_path(raw, grid, p.check_step, rng, p.smoothing_iterations) if p.smooth else raw
         return PlanResult(path, raw, edges, self.name, nn.n, first or 0.0, time.perf_counter() - t0, iterations,
                           {"raw_cost_cells": goal_cost})
+
+
+def _shift_costs(children: list[list[int]], cost: list[float], root: int, delta: float) -> None:
+    """Add ``delta`` [cells] to the cost of ``root`` and of every node below it in the tree."""
+    stack = [root]
+    while stack:
+        node = stack.pop()
+        cost[node] += delta
+        stack.extend(children[node])
