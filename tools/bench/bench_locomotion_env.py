@@ -3,13 +3,16 @@ same model and decimation, and PPO end-to-end samples per second.
 
     uv run python tools/bench/bench_locomotion_env.py [--robot aliengo] [--ppo-samples 40000]
 
-Side by side in one run (ratios), one process, torch pinned to one thread. "bare" steps B MjData of
-the same compiled model with ``mj_step(model, data, decimation)`` and nothing else.
+Side by side in one run (ratios of alternating env and bare blocks, median over rounds), one
+process, torch pinned to one thread. "bare" steps copies of the
+environments' own B MjData (same states, same contacts) with ``mj_step(model, data, decimation)``
+and nothing else.
 """
 
 from __future__ import annotations
 
 import argparse
+import copy
 import platform
 import time
 
@@ -26,14 +29,15 @@ def main() -> None:
 
     parser = argparse.ArgumentParser()
     parser.add_argument("--robot", default="aliengo")
-    parser.add_argument("--steps", type=int, default=300, help="control steps per measurement")
+    parser.add_argument("--steps", type=int, default=60, help="control steps per block")
+    parser.add_argument("--rounds", type=int, default=7, help="alternating env / bare blocks per batch size")
     parser.add_argument("--ppo-samples", type=int, default=40960)
     args = parser.parse_args()
     torch.set_num_threads(1)
     params = LocomotionEnvParams(robot=args.robot, reward_machine="trot")
     print(f"machine: {platform.machine()}, {platform.python_version()}, MuJoCo {mujoco.__version__}; robot "
           f"{args.robot}, physics {params.physics_dt} s x decimation {params.decimation}")
-    print("| form | envs | env steps/s | bare mj_step steps/s | env / bare |")
+    print("| form | envs | env steps/s | bare mj_step steps/s | env / bare, median (range) of the rounds |")
     print("|---|---|---|---|---|")
     rng = np.random.default_rng(0)
     for label, envs in (("gymnasium env", 1), ("vectorised (LocomotionVecEnv batch)", 16),
@@ -41,33 +45,45 @@ def main() -> None:
         if envs == 1:
             env = LocomotionEnv(params)
             env.reset(seed=0)
-            model, datas = env.batch.model, [env.batch.world.make_data()]
-            actions = rng.uniform(-0.2, 0.2, (args.steps, 12)).astype(np.float32)
-            start = time.perf_counter()
-            for a in actions:
-                _, _, term, trunc, _ = env.step(a)
-                if term or trunc:
-                    env.reset()
-            t_env = time.perf_counter() - start
+            model, live = env.batch.model, env.batch.datas
+
+            def env_block(actions, env=env):
+                for a in actions:
+                    _, _, term, trunc, _ = env.step(a[0].astype(np.float32))
+                    if term or trunc:
+                        env.reset()
         else:
             batch = LocomotionBatch(params, envs)
             batch.reset()
-            model, datas = batch.model, [batch.world.make_data() for _ in range(envs)]
+            model, live = batch.model, batch.datas
+
+            def env_block(actions, batch=batch):
+                for a in actions:
+                    _, _, term, trunc, _ = batch.step(a)
+                    done = term | trunc
+                    if done.any():
+                        batch.reset(done)
+        # alternate env and bare blocks and take the median of the per-round ratios: the machine's
+        # speed drifts by tens of percent over a minute, and a ratio of two blocks run far apart
+        # measured that drift, not the env's overhead
+        ratios, env_rates, bare_rates = [], [], []
+        for _ in range(args.rounds):
             actions = rng.uniform(-0.2, 0.2, (args.steps, envs, 12))
             start = time.perf_counter()
-            for a in actions:
-                _, _, term, trunc, _ = batch.step(a)
-                done = term | trunc
-                if done.any():
-                    batch.reset(done)
+            env_block(actions)
             t_env = time.perf_counter() - start
-        start = time.perf_counter()
-        for _ in range(args.steps):
-            for d in datas:
-                mujoco.mj_step(model, d, params.decimation)
-        t_bare = time.perf_counter() - start
-        n = args.steps * envs
-        print(f"| {label} | {envs} | {n / t_env:.0f} | {n / t_bare:.0f} | {t_bare / t_env:.2f} |", flush=True)
+            datas = [copy.copy(d) for d in live]  # the bare step runs from the env's own states (same contacts)
+            start = time.perf_counter()
+            for _ in range(args.steps):
+                for d in datas:
+                    mujoco.mj_step(model, d, params.decimation)
+            t_bare = time.perf_counter() - start
+            n = args.steps * envs
+            env_rates.append(n / t_env)
+            bare_rates.append(n / t_bare)
+            ratios.append(t_bare / t_env)
+        print(f"| {label} | {envs} | {np.median(env_rates):.0f} | {np.median(bare_rates):.0f} | "
+              f"{np.median(ratios):.2f} ({min(ratios):.2f}-{max(ratios):.2f}) |", flush=True)
 
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
