@@ -26,8 +26,7 @@ m/s of error, where exp(-0.8 e^2) is nearly flat (0.97 at e = 0.2 m/s).
 from __future__ import annotations
 
 import numpy as np
-
-from gaitstack.specs import Params
+from gaitstack.specs import NoParams, Params
 from pydantic import Field
 
 from gaitstack_rewards.reward_batch import RewardBatch
@@ -101,18 +100,19 @@ def terminal(b: RewardBatch) -> np.ndarray:
 
 
 LOCOMOTION_TERMS = {
-    "lin_vel_xy_tracking": (lin_vel_xy_tracking, 10.0, "exp(-0.8 |v_d,xy - v_xy|^2)"),
-    "yaw": (yaw, -10.0, "yaw_error^2 [rad^2]"),
-    "ang_vel_z": (ang_vel_z, -0.1, "omega_z^2 [rad^2/s^2]"),
-    "ang_vel_xy": (ang_vel_xy, -0.001, "|omega_xy|^2 [rad^2/s^2]"),
-    "torques": (torques, -1e-4, "|tau|^2 [N^2 m^2]"),
-    "joint_pos_deviation": (joint_pos_deviation, -0.005, "|q - q_init|^2 [rad^2]"),
-    "joint_vel": (joint_vel, -5e-4, "|qdot|^2 [rad^2/s^2]"),
-    "hip_deviation": (hip_deviation, -1.0, "sum over hips (q - q_init)^2 [rad^2]"),
-    "foot_slip": (foot_slip, -0.1, "sum_i P_i |pdot_xy,i|^2, P_i foot i in contact [m^2/s^2]"),
-    "foot_height": (foot_height, -1.0, "sum_i (p_z,i - 0.1)^2 |pdot_xy,i|^0.5"),
-    "action_rate": (action_rate, -0.5, "|a_t - a_t-1|^2"),
-    "action_smoothness": (action_smoothness, -0.5, "|a_t - 2 a_t-1 + a_t-2|^2"),
-    "terminal": (terminal, -200.0, "1 where a calf or the body touches anything"),
+    "lin_vel_xy_tracking": (lin_vel_xy_tracking, 10.0, "exp(-scale |v_d,xy - v_xy|^2), scale 0.8 s^2/m^2 by default",
+                            TrackingScaleParams),
+    "yaw": (yaw, -10.0, "yaw_error^2 [rad^2]", NoParams),
+    "ang_vel_z": (ang_vel_z, -0.1, "omega_z^2 [rad^2/s^2]", NoParams),
+    "ang_vel_xy": (ang_vel_xy, -0.001, "|omega_xy|^2 [rad^2/s^2]", NoParams),
+    "torques": (torques, -1e-4, "|tau|^2 [N^2 m^2]", NoParams),
+    "joint_pos_deviation": (joint_pos_deviation, -0.005, "|q - q_init|^2 [rad^2]", NoParams),
+    "joint_vel": (joint_vel, -5e-4, "|qdot|^2 [rad^2/s^2]", NoParams),
+    "hip_deviation": (hip_deviation, -1.0, "sum over hips (q - q_init)^2 [rad^2]", NoParams),
+    "foot_slip": (foot_slip, -0.1, "sum_i P_i |pdot_xy,i|^2, P_i foot i in contact [m^2/s^2]", NoParams),
+    "foot_height": (foot_height, -1.0, "sum_i (p_z,i - 0.1)^2 |pdot_xy,i|^0.5", NoParams),
+    "action_rate": (action_rate, -0.5, "|a_t - a_t-1|^2", NoParams),
+    "action_smoothness": (action_smoothness, -0.5, "|a_t - 2 a_t-1 + a_t-2|^2", NoParams),
+    "terminal": (terminal, -200.0, "1 where a calf or the body touches anything", NoParams),
 }
-"""name -> (function, default weight, summary)"""
+"""name -> (function(batch, **params), default weight, summary, params model)"""

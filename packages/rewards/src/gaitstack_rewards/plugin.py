@@ -2,23 +2,21 @@
 
 from __future__ import annotations
 
+from functools import partial
+
 import gaitstack
 from gaitstack.specs import NoParams
 
 from gaitstack_rewards import imitation_terms as im
-from gaitstack_rewards.locomotion_terms import LOCOMOTION_TERMS, TrackingScaleParams, lin_vel_xy_tracking
+from gaitstack_rewards.locomotion_terms import LOCOMOTION_TERMS
 
 
 @gaitstack.hookimpl
 def gaitstack_reward_terms():
-    for name, (fn, weight, summary) in LOCOMOTION_TERMS.items():
-        if fn is lin_vel_xy_tracking:
-            yield gaitstack.RewardTermSpec(name, f"exp(-scale |v_d,xy - v_xy|^2); default weight {weight:g}",
-                                           factory=lambda p: lambda b: lin_vel_xy_tracking(b, p.scale),
-                                           params=TrackingScaleParams, default_weight=weight)
-            continue
-        yield gaitstack.RewardTermSpec(name, f"{summary}; default weight {weight:g}", factory=lambda p, _f=fn: _f,
-                                       params=NoParams, default_weight=weight)
+    for name, (fn, weight, summary, params) in LOCOMOTION_TERMS.items():
+        yield gaitstack.RewardTermSpec(name, f"{summary}; default weight {weight:g}",
+                                       factory=lambda p, _f=fn: partial(_f, **p.model_dump()),
+                                       params=params, default_weight=weight)
     yield gaitstack.RewardTermSpec("imitation_tracking", "exp(-Phi), Phi the weighted joint-error potential",
                                    im.make_tracking, im.PotentialParams, default_weight=1.0)
     yield gaitstack.RewardTermSpec("imitation_shaping", "Phi(s) - gamma Phi(s'): potential-based progress reward",
