@@ -14,7 +14,6 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
-from gaitstack_primitives.env_params import LocomotionEnvParams
 from gaitstack_primitives.gait_library import find_primitive
 from gaitstack_primitives.locomotion_env import LocomotionEnv
 from gaitstack_primitives.policy_export import OnnxPolicy
@@ -30,20 +29,13 @@ def main() -> None:
     from stable_baselines3 import PPO
 
     prim = find_primitive(args.primitive, where="primitive")
-    meta, norm = prim.meta, prim.meta["normalizer"]
     model = PPO.load(prim.folder / "policy.zip", device="cpu")
     onnx = OnnxPolicy(prim.onnx_path)
-    act = meta["action"]
-    rm = meta["reward_machine"]
-    env = LocomotionEnv(LocomotionEnvParams(robot=meta["robot"], reward_machine=rm["name"] if rm else None,
-                                            kp=act["kp"][0], kd=act["kd"][0], action_scale=act["scale"],
-                                            heading_gain=(meta.get("heading") or {}).get("gain", 0.0)))
-    mean, std = np.array(norm["mean"]), np.sqrt(np.array(norm["var"]) + norm["epsilon"])
+    env = LocomotionEnv(prim.env_params())
     obs, _ = env.reset(seed=3)
     worst = 0.0
     for _ in range(args.steps):
-        x = np.clip((obs - mean) / std, -norm["clip"], norm["clip"]).astype(np.float32)
-        a, _ = model.predict(x, deterministic=True)
+        a, _ = model.predict(prim.normalize(obs), deterministic=True)
         worst = max(worst, float(np.max(np.abs(np.clip(a, -1, 1) - onnx(obs)[0]))))
         obs, _, term, trunc, _ = env.step(a)
         if term or trunc:
@@ -64,19 +56,12 @@ def path_gap(prim, model, seconds: float, vx: float) -> np.ndarray:
     from gaitstack import api
     from gaitstack_primitives.env_params import CommandParams
 
-    meta, norm = prim.meta, prim.meta["normalizer"]
-    act, rm = meta["action"], meta["reward_machine"]
-    env = LocomotionEnv(LocomotionEnvParams(robot=meta["robot"], reward_machine=rm["name"] if rm else None,
-                                            kp=act["kp"][0], kd=act["kd"][0], action_scale=act["scale"],
-                                            heading_gain=(meta.get("heading") or {}).get("gain", 0.0), init_noise=0.0,
-                                            commands=CommandParams(mode="fixed", fixed=(vx, 0.0, 0.0))))
-    mean, std = np.array(norm["mean"]), np.sqrt(np.array(norm["var"]) + norm["epsilon"])
+    env = LocomotionEnv(prim.env_params(init_noise=0.0, commands=CommandParams(mode="fixed", fixed=(vx, 0.0, 0.0))))
     obs, _ = env.reset(seed=0)
-    steps = int(round(seconds / env.batch.control_dt))
+    steps = round(seconds / env.batch.control_dt)
     torch_path = []
     for _ in range(steps):
-        a, _ = model.predict(np.clip((obs - mean) / std, -norm["clip"], norm["clip"]).astype(np.float32),
-                             deterministic=True)
+        a, _ = model.predict(prim.normalize(obs), deterministic=True)
         obs, _, term, _, _ = env.step(a)
         torch_path.append(env.batch.qpos[0, :3].copy())
         if term:
@@ -84,7 +69,7 @@ def path_gap(prim, model, seconds: float, vx: float) -> np.ndarray:
     manifest = f"""
 name = "onnx-path-{prim.name}"
 [robot]
-name = "{meta['robot']}"
+name = "{prim.meta['robot']}"
 [controller]
 name = "primitive"
 params = {{ name = "{prim.name}" }}

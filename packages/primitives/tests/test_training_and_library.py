@@ -159,22 +159,21 @@ def test_eval_scores_episodes_and_every_matching_automaton(trained, tmp_path):
 def test_onnx_primitive_in_a_fresh_run_walks_like_the_torch_policy_in_training(trained):
     """The torch policy in the training environment and the ONNX primitive in the gaitstack run loop,
     from the same start and under the same command, trace the same base path."""
-    from gaitstack_primitives.env_params import CommandParams, LocomotionEnvParams
+    from gaitstack_primitives.env_params import CommandParams
+    from gaitstack_primitives.gait_library import find_primitive
     from gaitstack_primitives.locomotion_env import LocomotionEnv
     from stable_baselines3 import PPO
 
     _, folder, _ = trained
-    meta = json.loads((folder / "primitive.json").read_text())
-    norm = meta["normalizer"]
+    prim = find_primitive(str(folder))
     model = PPO.load(folder / "policy.zip", device="cpu")
-    env = LocomotionEnv(LocomotionEnvParams(robot="aliengo", reward_machine="trot", kp=40.0, kd=1.0, action_scale=0.25,
-                                            heading_gain=1.0, init_noise=0.0, commands=CommandParams(mode="fixed", fixed=(0.5, 0.0, 0.0))))
+    # the training env as the primitive records it (robot, machine, PD, action range, heading hold)
+    env = LocomotionEnv(prim.env_params(init_noise=0.0, commands=CommandParams(mode="fixed", fixed=(0.5, 0.0, 0.0))))
+    assert (env.batch.p.action_scale, env.batch.p.kp, env.batch.p.heading_gain) == (0.25, 40.0, 1.0)
     obs, _ = env.reset(seed=0)
     xs = []
     for _ in range(50):
-        x = np.clip((obs - np.array(norm["mean"])) / np.sqrt(np.array(norm["var"]) + norm["epsilon"]),
-                    -norm["clip"], norm["clip"]).astype(np.float32)
-        action, _ = model.predict(x, deterministic=True)
+        action, _ = model.predict(prim.normalize(obs), deterministic=True)
         obs, _, term, _, _ = env.step(action)
         xs.append(env.batch.qpos[0, :3].copy())
         if term:

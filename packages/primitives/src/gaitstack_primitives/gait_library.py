@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from gaitstack.errors import GaitstackError
 
 PACKAGE_LIBRARY = Path(__file__).parent / "library"
@@ -54,6 +55,31 @@ class Primitive:
     @property
     def onnx_path(self) -> Path:
         return self.folder / "policy.onnx"
+
+    def env_params(self, **overrides: Any):
+        """``LocomotionEnvParams`` in which the policy acts as it did in training: robot, reward
+        machine, PD gains, action range, physics period and decimation, heading hold (the rest,
+        e.g. ``commands`` or ``init_noise``, from ``overrides`` or the defaults)."""
+        from gaitstack_primitives.env_params import LocomotionEnvParams
+
+        meta, act = self.meta, self.meta["action"]
+        rm, heading = meta.get("reward_machine"), meta.get("heading") or {}
+        values: dict[str, Any] = {
+            "robot": meta["robot"], "reward_machine": rm["name"] if rm else None, "kp": act["kp"][0],
+            "kd": act["kd"][0], "action_scale": act["scale"], "heading_gain": heading.get("gain", 0.0),
+            "heading_rate_limit": heading.get("rate_limit", 1.0), "physics_dt": meta["physics_dt"],
+            "decimation": round(meta["control_dt"] / meta["physics_dt"]),
+        }
+        if rm:
+            values["min_dwell"] = rm["min_dwell"]
+        return LocomotionEnvParams(**(values | overrides))
+
+    def normalize(self, obs: np.ndarray) -> np.ndarray:
+        """Raw observations (..., D) -> the normalised float32 input of the SB3 policy (the ONNX graph
+        does this itself)."""
+        norm = self.meta["normalizer"]
+        scaled = (obs - np.asarray(norm["mean"])) / np.sqrt(np.asarray(norm["var"]) + norm["epsilon"])
+        return np.clip(scaled, -norm["clip"], norm["clip"]).astype(np.float32)
 
 
 def find_primitive(name_or_path: str, where: str = "controller.params.name") -> Primitive:
