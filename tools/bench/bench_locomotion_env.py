@@ -49,7 +49,7 @@ def main() -> None:
 
             def env_block(actions, env=env):
                 for a in actions:
-                    _, _, term, trunc, _ = env.step(a[0].astype(np.float32))
+                    _, _, term, trunc, _ = env.step(a[0])
                     if term or trunc:
                         env.reset()
         else:
@@ -68,7 +68,7 @@ def main() -> None:
         # measured that drift, not the env's overhead
         ratios, env_rates, bare_rates = [], [], []
         for _ in range(args.rounds):
-            actions = rng.uniform(-0.2, 0.2, (args.steps, envs, 12))
+            actions = rng.uniform(-0.2, 0.2, (args.steps, envs, 12)).astype(np.float32)  # as SB3 sends them
             start = time.perf_counter()
             env_block(actions)
             t_env = time.perf_counter() - start
