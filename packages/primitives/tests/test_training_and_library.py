@@ -169,7 +169,7 @@ def test_onnx_primitive_in_a_fresh_run_walks_like_the_torch_policy_in_training(t
     model = PPO.load(folder / "policy.zip", device="cpu")
     # the training env as the primitive records it (robot, machine, PD, action range, heading hold)
     env = LocomotionEnv(prim.env_params(init_noise=0.0, commands=CommandParams(mode="fixed", fixed=(0.5, 0.0, 0.0))))
-    assert (env.batch.p.action_scale, env.batch.p.kp, env.batch.p.heading_gain) == (0.25, 40.0, 1.0)
+    assert (env.batch.p.action_scale, env.batch.p.heading_gain) == (0.25, 1.0) and np.allclose(env.batch.kp, 40.0)
     obs, _ = env.reset(seed=0)
     xs = []
     for _ in range(50):

@@ -96,12 +96,18 @@ def test_imitation_terms():
     p = ShapingParams(l_legs=1.0, l_arms=0.5, gamma=0.9)
     phi = joint_error_potential(q, q_ref, groups, p)
     assert np.allclose(phi, 0.01 + 0.04 + 0.5 * 0.09)
-    b = RewardBatch(q=q, q_ref=q_ref, q_next=np.zeros((1, 3)), q_ref_next=np.zeros((1, 3)), groups=groups)
     table = RewardTable.from_config({"imitation_tracking": {"params": {"l_arms": 0.5}},
                                      "imitation_shaping": {"params": {"l_arms": 0.5, "gamma": 0.9}}})
-    _, parts = table(b)
-    assert np.allclose(parts["imitation_tracking"], np.exp(-phi))
+    # one step from the error q onto the reference: tracking pays 1, shaping pays Phi(s) - gamma * 0
+    onto = RewardBatch(q=np.zeros((1, 3)), q_ref=q_ref, q_prev=q, q_ref_prev=q_ref, groups=groups)
+    _, parts = table(onto)
+    assert np.allclose(parts["imitation_tracking"], 1.0)
     assert np.allclose(parts["imitation_shaping"], phi)  # moving onto the reference is rewarded
+    # and off it: tracking exp(-Phi), shaping 0 - gamma Phi(s')
+    off = RewardBatch(q=q, q_ref=q_ref, q_prev=np.zeros((1, 3)), q_ref_prev=q_ref, groups=groups)
+    _, parts = table(off)
+    assert np.allclose(parts["imitation_tracking"], np.exp(-phi))
+    assert np.allclose(parts["imitation_shaping"], -0.9 * phi)
 
 
 def test_potential_based_shaping_leaves_the_optimal_policy_unchanged():

@@ -180,6 +180,11 @@ class RobotDescription:
         return np.array([i for i, j in enumerate(self.joint_names) if j in names])
 
     # -- per-joint values -----------------------------------------------------------------------
+    def per_joint(self, value: PerJoint, what: str) -> np.ndarray:
+        """(n,) values in robot.toml joint order from one value, a list of n, or a per-group table
+        (the forms robot.toml accepts); ``what`` names the setting in errors."""
+        return self._per_joint(value, what)
+
     def _per_joint(self, value: PerJoint, what: str) -> np.ndarray:
         n = self.n_joints
         if isinstance(value, (int, float)):

@@ -19,6 +19,12 @@ class CommandSchedule:
         if p.mode == "fixed":
             self.table[index] = np.asarray(p.fixed)
             return
+        if p.mode == "uniform":
+            segs = np.zeros((k, 5, 3))  # five segments of segment_s, each its own (vx, 0, yaw rate)
+            segs[:, :, 0] = rng.uniform(*p.vx_range, (k, 5))
+            segs[:, :, 2] = rng.uniform(*p.yaw_rate_range, (k, 5))
+            self.table[index] = segs
+            return
         vx = rng.uniform(*p.vx_range, k)
         vy = rng.uniform(*p.vy_range, k) * rng.choice([-1.0, 1.0], k)
         segs = np.zeros((k, 5, 3))  # standing, forward, lateral, diagonal, standing

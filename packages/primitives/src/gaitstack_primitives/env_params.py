@@ -26,13 +26,36 @@ class CommandParams(Params):
 
     ``cycle``: segments of ``segment_s`` through standing, forward, lateral, diagonal and back to
     standing, the speeds drawn per episode uniformly from ``vx_range`` / ``vy_range`` (signs
-    included). ``fixed``: ``fixed`` (vx, vy, yaw rate) all episode."""
+    included). ``uniform``: every segment draws vx from ``vx_range`` and the yaw rate from
+    ``yaw_rate_range`` (vy = 0; the humanoid's forward-speed and turn commands). ``fixed``:
+    ``fixed`` (vx, vy, yaw rate) all episode."""
 
-    mode: Literal["cycle", "fixed"] = Field("cycle", description="cycle or fixed")
+    mode: Literal["cycle", "uniform", "fixed"] = Field("cycle", description="cycle, uniform or fixed")
     segment_s: float = Field(4.0, gt=0, description="length of each command segment [s]")
     vx_range: tuple[float, float] = Field((0.3, 1.2), description="forward speed range [m/s]")
     vy_range: tuple[float, float] = Field((0.2, 0.5), description="lateral speed range [m/s] (either sign)")
+    yaw_rate_range: tuple[float, float] = Field((0.0, 0.0), description="uniform: yaw-rate range [rad/s]")
     fixed: tuple[float, float, float] = Field((1.0, 0.0, 0.0), description="fixed (vx, vy, yaw rate)")
+
+
+class ImitationParams(Params):
+    """Reference-motion settings (used only with ``reference``).
+
+    Residual actions: ``q_target = q_ref(t + dt) + action_scale * a`` when ``residual`` (the policy
+    corrects the reference instead of producing the whole pose). The phase clock advances at
+    ``rate = clip((vx_d / v_ref) ** cadence_exponent, *rate_range)`` cycles per reference cycle: a
+    slower command slows the cadence (human cadence grows roughly with the square root of speed,
+    stride length taking the rest), ``cadence_exponent = 0`` keeps the clip's own."""
+
+    residual: bool = Field(True, description="PD targets around the reference pose instead of the default pose")
+    reference_init: float = Field(0.9, ge=0, le=1, description="share of episodes started from the reference "
+                                  "state at a random phase (RSI); the rest start in the default pose at phase 0")
+    cadence_exponent: float = Field(0.5, ge=0, description="exponent of the command-to-cadence law")
+    rate_range: tuple[float, float] = Field((0.5, 1.5), description="bounds of the phase rate [-]")
+    contact_height: float = Field(0.03, gt=0, description="reference foot contact: sole within this of its "
+                                  "lowest over the cycle [m]")
+    max_joint_error: float | None = Field(None, gt=0, description="early termination when the RMS joint error "
+                                          "to the reference exceeds this [rad]; unset: off")
 
 
 class LocomotionEnvParams(Params):
@@ -53,13 +76,24 @@ class LocomotionEnvParams(Params):
                                 "heading error is then penalised by the yaw term but not observed)")
     heading_rate_limit: float = Field(1.0, gt=0, description="bound of the heading correction [rad/s]")
     gamma: float = Field(0.99, gt=0, le=1, description="discount of potential shaping (match PPO's)")
-    reference: str | None = Field(None, description="reference motion .npz (q (T, n) [rad], dt [s]) for "
-                                                    "imitation terms; adds the clip phase to the observation")
+    reference: str | None = Field(None, description="reference motion for the imitation terms: a "
+                                  "gaitstack-reference/1 .npz of `gaitstack retarget`, as a path, or a bare name "
+                                  "('walk') for the robot folder's references/<name>.npz; adds the clip phase to "
+                                  "the observation")
+    imitation: ImitationParams = Field(default_factory=lambda: ImitationParams(),
+                                       description="how the reference drives actions, starts and the phase clock")
+    observation: Literal["locomotion", "imitation"] = Field(
+        "locomotion", description="observation layout (gaitstack_primitives.observation): 'locomotion' (the "
+        "quadrupeds') or 'imitation' (the humanoid method's: commands, q, qdot, previous action, base angular "
+        "velocity, base quaternion, phase)")
     physics_dt: float = Field(0.005, gt=0, description="physics step [s]")
     decimation: int = Field(4, ge=1, description="physics steps per action (control period = physics_dt x this)")
     action_scale: float = Field(0.5, gt=0, description="q_target = q_default + action_scale * a [rad], a in [-1, 1]")
-    kp: float | None = Field(None, gt=0, description="PD stiffness [N m/rad]; default robot.toml's")
-    kd: float | None = Field(None, ge=0, description="PD damping [N m s/rad]; default robot.toml's")
+    kp: float | list[float] | dict[str, list[float]] | None = Field(
+        None, description="PD stiffness [N m/rad]: one value, one per joint, or per joint group as in robot.toml; "
+        "default robot.toml's")
+    kd: float | list[float] | dict[str, list[float]] | None = Field(
+        None, description="PD damping [N m s/rad], same forms; default robot.toml's")
     episode_s: float = Field(20.0, gt=0, description="episode length before truncation [s]")
     commands: CommandParams = Field(default_factory=CommandParams, description="velocity commands")
     hip_joints: list[str] = Field(["hip_joint"], description="suffixes of the hip (abduction) joint names")

@@ -65,8 +65,8 @@ class Primitive:
         meta, act = self.meta, self.meta["action"]
         rm, heading = meta.get("reward_machine"), meta.get("heading") or {}
         values: dict[str, Any] = {
-            "robot": meta["robot"], "reward_machine": rm["name"] if rm else None, "kp": act["kp"][0],
-            "kd": act["kd"][0], "action_scale": act["scale"], "heading_gain": heading.get("gain", 0.0),
+            "robot": meta["robot"], "reward_machine": rm["name"] if rm else None, "kp": list(act["kp"]),
+            "kd": list(act["kd"]), "action_scale": act["scale"], "heading_gain": heading.get("gain", 0.0),
             "heading_rate_limit": heading.get("rate_limit", 1.0), "physics_dt": meta["physics_dt"],
             "decimation": round(meta["control_dt"] / meta["physics_dt"]),
         }

@@ -31,8 +31,10 @@ from gaitstack_rewards.reward_table import RewardTable
 
 from gaitstack_primitives.commands import CommandSchedule
 from gaitstack_primitives.env_params import LocomotionEnvParams
+from gaitstack_primitives.reference_motion import ReferenceMotion
 from gaitstack_primitives.observation import (
     ObservationSpec,
+    build_imitation_observation,
     build_observation,
     observed_command,
     quat_to_rotation,
@@ -70,8 +72,10 @@ class LocomotionBatch:
         ix = world.indices
         self.ix, self.n = ix, robot.n_joints
         self.q_default = robot.pose("default")
-        kp = np.full(self.n, params.kp) if params.kp is not None else robot.kp
-        kd = np.full(self.n, params.kd) if params.kd is not None else robot.kd
+        kp = robot.per_joint(params.kp, "env.kp") if params.kp is not None else robot.kp
+        kd = robot.per_joint(params.kd, "env.kd") if params.kd is not None else robot.kd
+        if np.any(kd < 0):
+            raise GaitstackError("the environment's PD needs kd >= 0 on every joint", where="env.kd")
         if np.any(kp <= 0):
             raise GaitstackError("the environment's PD needs kp > 0 on every joint", where="env.kp")
         # gains are constant: set them once; then ctrl = q_target (see gaitstack.sim.command_applier)
@@ -82,9 +86,13 @@ class LocomotionBatch:
         self.machine = load_machine(params.reward_machine, robot) if params.reward_machine else None
         self.vrm = (VectorRewardMachine(self.machine, num_envs, min_dwell=params.min_dwell, mode=params.machine_mode,
                                         bonus=params.machine_bonus, gamma=params.gamma) if self.machine else None)
+        self.control_dt = params.physics_dt * params.decimation
         self.reference = self._load_reference(params.reference) if params.reference else None
+        if params.observation == "imitation" and self.reference is None:
+            raise GaitstackError("the 'imitation' observation carries the reference phase and needs a reference",
+                                 where="env.observation", fix="Set env.reference, or use the 'locomotion' layout")
         self.obs_spec = ObservationSpec(self.n, len(self.machine.states) if self.machine else 0,
-                                        self.reference is not None)
+                                        self.reference is not None, params.observation)
         ngeom = self.model.ngeom
         self.foot_of_geom = np.full(ngeom, -1)
         self.foot_of_geom[ix.foot_geoms] = np.arange(len(ix.foot_geoms))
@@ -93,7 +101,6 @@ class LocomotionBatch:
         self.forbidden_geom[ix.foot_geoms] = False
         self.hip_index = np.array([i for i, name in enumerate(robot.joint_names)
                                    if any(name.endswith(s) for s in params.hip_joints)], dtype=int)
-        self.control_dt = params.physics_dt * params.decimation
         self.max_steps = int(round(params.episode_s / self.control_dt))
         self.commands = CommandSchedule(params.commands, num_envs)
         self.rng = np.random.default_rng(seed)
@@ -116,21 +123,28 @@ class LocomotionBatch:
         self.heading = np.zeros(B)  # commanded heading psi_d [rad]
         self.yaw_error = np.zeros(B)  # psi_d - psi after the last step [rad]
         self.command = np.zeros((B, 3))
+        self.phase_s = np.zeros(B)  # time into the reference cycle [s]
+        self.q_prev = np.zeros((B, n))  # joint positions before the last step (imitation shaping)
 
     # -- helpers -----------------------------------------------------------------------------
-    def _load_reference(self, path: str) -> dict[str, np.ndarray]:
+    def _load_reference(self, value: str) -> ReferenceMotion:
+        """The reference named by ``env.reference``: a path, or a bare name for the robot folder's
+        ``references/<name>.npz``."""
         from pathlib import Path
 
-        file = Path(path)
-        if not file.is_file():
-            raise GaitstackError(f"reference motion '{path}' not found", where="env.reference")
-        with np.load(file) as z:
-            q = np.asarray(z["q"], dtype=float)
-            dt = float(z["dt"])
-        if q.ndim != 2 or q.shape[1] != self.n:
-            raise GaitstackError(f"reference q has shape {q.shape}, expected (T, {self.n}) for robot "
-                                 f"'{self.robot.name}'", where="env.reference")
-        return {"q": q, "dt": dt}
+        path = Path(value)
+        if path.suffix == "" and len(path.parts) == 1:
+            folder = self.robot.folder / "references"
+            path = folder / f"{value}.npz"
+            if not path.is_file():
+                have = sorted(f.stem for f in folder.glob("*.npz")) if folder.is_dir() else []
+                raise GaitstackError(f"robot '{self.robot.name}' has no reference motion '{value}'",
+                                     where="env.reference", choices=have,
+                                     fix=f"Name one of them, or a .npz path made by `gaitstack retarget`")
+        ix = self.ix
+        return ReferenceMotion.from_file(path, self.model, self.robot.name, list(self.robot.joint_names),
+                                         ix.joint_qpos, ix.base_qpos, ix.foot_sites, self.control_dt,
+                                         self.p.imitation.contact_height)
 
     def _gather(self, i: int, d: mujoco.MjData) -> None:
         """Copy one environment's state into the batch arrays (reset path)."""
@@ -169,17 +183,27 @@ class LocomotionBatch:
         return z - np.array([self.world.ground_height(float(x), float(y)) for x, y in xy])
 
     def _phase(self) -> np.ndarray:
-        ref = self.reference
-        period = len(ref["q"]) * ref["dt"]
-        return 2 * math.pi * ((self.steps * self.control_dt) % period) / period
+        return self.reference.phase_angle(self.phase_s)
 
-    def _ref_q(self, offset: int = 0) -> np.ndarray:
-        ref = self.reference
-        k = ((self.steps + offset) * self.control_dt / ref["dt"]).astype(int) % len(ref["q"])
-        return ref["q"][k]
+    def _phase_rate(self) -> np.ndarray:
+        """(B,) reference cycles per cycle period: the cadence law of ImitationParams."""
+        im, ref = self.p.imitation, self.reference
+        if im.cadence_exponent == 0.0 or ref.speed < 0.05:
+            return np.ones(self.num_envs)
+        ratio = np.maximum(self.command[:, 0], 0.0) / ref.speed
+        return np.clip(ratio**im.cadence_exponent, *im.rate_range)
+
+    def _ref_index(self, ahead_s: float | np.ndarray = 0.0) -> np.ndarray:
+        return self.reference.index(self.phase_s + ahead_s)
 
     def observe(self, rot: np.ndarray | None = None) -> np.ndarray:
         ix = self.ix
+        if self.obs_spec.layout == "imitation":
+            return build_imitation_observation(
+                self.qpos[:, ix.joint_qpos], self.q_default, self.qvel[:, ix.joint_dof],
+                self.qvel[:, ix.base_dof + 3 : ix.base_dof + 6], self.qpos[:, ix.base_qpos + 3 : ix.base_qpos + 7],
+                self.a1, observed_command(self.command, self.yaw_error, self.p.heading_gain,
+                                          self.p.heading_rate_limit), self._phase())
         if rot is None:
             rot = quat_to_rotation(self.qpos[:, ix.base_qpos + 3 : ix.base_qpos + 7])
         return build_observation(
@@ -196,12 +220,19 @@ class LocomotionBatch:
         mask = np.ones(self.num_envs, bool) if mask is None else np.asarray(mask, bool)
         index = np.flatnonzero(mask)
         ix = self.ix
-        for i in index:
+        ref = self.reference
+        if ref is not None:
+            rsi = self.rng.random(len(index)) < self.p.imitation.reference_init
+            self.phase_s[index] = np.where(rsi, self.rng.uniform(0.0, ref.period_s, len(index)), 0.0)
+        for j, i in enumerate(index):
             d = self.datas[i]
             mujoco.mj_resetData(self.model, d)
             d.qpos[:] = self.world.initial_qpos
+            if ref is not None and rsi[j]:
+                self._reference_state(d, int(ref.index(self.phase_s[i : i + 1])[0]))
             d.qpos[ix.joint_qpos] += self.rng.normal(0.0, self.p.init_noise, self.n)
-            d.ctrl[ix.actuators] = self.q_default
+            d.ctrl[ix.actuators] = d.qpos[ix.joint_qpos] if ref is not None and self.p.imitation.residual \
+                else self.q_default
             mujoco.mj_forward(self.model, d)
             self._gather(i, d)
         self.feet_prev[index] = self.feet[index]
@@ -216,12 +247,31 @@ class LocomotionBatch:
             self.vrm.reset(mask)
         return self.observe()
 
+    def _reference_state(self, d: mujoco.MjData, k: int) -> None:
+        """Put one environment in the reference's state at sample k (reference state initialisation):
+        joints and their velocities, pelvis height, orientation and velocity, at the world origin."""
+        ref, ix = self.reference, self.ix
+        ground = self.world.ground_height(float(d.qpos[ix.base_qpos]), float(d.qpos[ix.base_qpos + 1]))
+        d.qpos[ix.base_qpos + 2] = ground + ref.root_height[k]
+        d.qpos[ix.base_qpos + 3 : ix.base_qpos + 7] = ref.root_quat[k]
+        d.qpos[ix.joint_qpos] = ref.q[k]
+        d.qvel[ix.base_dof : ix.base_dof + 3] = ref.root_lin_vel[k]  # heading frame = world at reset
+        d.qvel[ix.base_dof + 3 : ix.base_dof + 6] = ref.root_ang_vel[k]
+        d.qvel[ix.joint_dof] = ref.qd[k]
+
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         """Advance every environment one control period with actions (B, n); returns (obs (B, D),
         reward (B,), terminated (B,), truncated (B,), info) with info['terms'] the weighted reward
         terms (B,) each, info['foot_contact'] (B, f)."""
         a = np.clip(np.asarray(actions, dtype=float).reshape(self.num_envs, self.n), -1.0, 1.0)
-        target = self.q_default + self.p.action_scale * a
+        ref = self.reference
+        if ref is not None:
+            self.q_prev[:] = self.qpos[:, self.ix.joint_qpos]
+            k_prev = self._ref_index()
+            self.phase_s += self.control_dt * self._phase_rate()
+            k_now = self._ref_index()
+        base = ref.q[k_now] if ref is not None and self.p.imitation.residual else self.q_default
+        target = base + self.p.action_scale * a
         act, nsub, model = self.ix.actuators, self.p.decimation, self.model
         geoms = []
         for i, d in enumerate(self.datas):
@@ -250,8 +300,15 @@ class LocomotionBatch:
             q_init=np.broadcast_to(self.q_default, q.shape), qd=self.qvel[:, ix.joint_dof], hip_index=self.hip_index,
             foot_contact=self.contact, foot_pos=self.feet, foot_vel=foot_vel, action=a, action_prev=self.a1,
             action_prev2=self.a2, forbidden_contact=forbidden, groups=self._groups())
-        if self.reference is not None:
-            batch.q_ref, batch.q_next, batch.q_ref_next = self._ref_q(-1), q, self._ref_q(0)
+        if ref is not None:
+            batch.q_ref, batch.q_prev, batch.q_ref_prev = ref.q[k_now], self.q_prev, ref.q[k_prev]
+            batch.contact_ref = ref.foot_contact[k_now]
+            rate = self._phase_rate()
+            batch.base_lin_vel_ref = ref.root_lin_vel[k_now] * rate[:, None]
+            if self.p.imitation.max_joint_error is not None:
+                rms = np.sqrt(np.mean((q - ref.q[k_now]) ** 2, axis=1))
+                forbidden = forbidden | (rms > self.p.imitation.max_joint_error)
+                batch.forbidden_contact = forbidden
         reward, terms = self.rewards(batch)
         if self.vrm is not None:
             machine_reward, _ = self.vrm.step(self.contact)
@@ -271,5 +328,12 @@ class LocomotionBatch:
 
     def _groups(self) -> dict[str, np.ndarray]:
         if not hasattr(self, "_group_cols"):
-            self._group_cols = {g: self.robot.group_indices(g) for g in self.robot.config.joint_groups}
+            cols = {g: self.robot.group_indices(g) for g in self.robot.config.joint_groups}
+            # the imitation potential weighs "legs", "arms" and "waist": unions of the robot's
+            # per-side groups named <side>_leg / <side>_arm where the robot has no such group itself
+            for union, suffix in (("legs", "_leg"), ("arms", "_arm")):
+                members = [c for g, c in cols.items() if g.endswith(suffix)]
+                if union not in cols and members:
+                    cols[union] = np.concatenate(members)
+            self._group_cols = cols
         return self._group_cols

@@ -21,6 +21,19 @@ block                       size       scale    meaning
 
 The last two blocks exist only with a reward machine / a reference motion.
 
+The ``imitation`` layout (the humanoid method's observation, no linear velocity or height, which a
+real humanoid does not measure directly):
+
+==========================  =========  =======  ==================================================
+``command``                 2          2, 0.25  (vx, yaw rate) as the policy sees it
+``joint_pos``               n          1        q - q_default [rad]
+``joint_vel``               n          0.05     qdot [rad/s]
+``last_action``             n          1        a_{t-1}
+``base_ang_vel``            3          0.25     body-frame angular velocity [rad/s]
+``base_quat``               4          1        base orientation (w, x, y, z), w >= 0
+``phase``                   2          1        sin, cos of the reference phase
+==========================  =========  =======  ==================================================
+
 Heading hold (``heading_gain`` k > 0): the yaw-rate slot of ``command`` carries the commanded rate
 plus a heading correction, ``omega_obs = omega_d + clip(k * e_psi, -L, L)`` with
 ``e_psi = wrap(psi_d - psi)`` [rad] the error to the commanded heading (psi_d integrates omega_d)
@@ -46,10 +59,14 @@ class ObservationSpec:
     n_joints: int
     machine_states: int = 0  # U, 0 without a machine
     phase: bool = False
+    layout: str = "locomotion"  # or "imitation"
 
     @property
     def blocks(self) -> dict[str, int]:
         n = self.n_joints
+        if self.layout == "imitation":
+            return {"command": 2, "joint_pos": n, "joint_vel": n, "last_action": n, "base_ang_vel": 3,
+                    "base_quat": 4, "phase": 2}
         out = {"joint_pos": n, "joint_vel": n, "base_height": 1, "gravity": 3, "base_lin_vel": 3,
                "base_ang_vel": 3, "last_action": n, "last_action2": n, "command": 3}
         if self.machine_states:
@@ -103,4 +120,16 @@ def build_observation(spec: ObservationSpec, q: np.ndarray, q_default: np.ndarra
         parts.append(machine)
     if spec.phase:
         parts += [np.stack([np.sin(phase), np.cos(phase)], -1)]
+    return np.concatenate(parts, axis=1).astype(np.float32)
+
+
+def build_imitation_observation(q: np.ndarray, q_default: np.ndarray, qd: np.ndarray, ang_vel_body: np.ndarray,
+                                quat: np.ndarray, last_action: np.ndarray, command: np.ndarray,
+                                phase: np.ndarray) -> np.ndarray:
+    """(B, 3n + 11) float32 in the ``imitation`` layout. Shapes: q, qd, last_action (B, n);
+    ang_vel_body (B, 3) [rad/s]; quat (B, 4) (w, x, y, z); command (B, 3) (vx, vy, yaw rate), of
+    which vx and the yaw rate are observed; phase (B,) [rad]."""
+    quat = quat * np.where(quat[:, :1] < 0, -1.0, 1.0)
+    parts = [command[:, [0, 2]] * COMMAND_SCALE[[0, 2]], q - q_default, JOINT_VEL_SCALE * qd, last_action,
+             ANG_VEL_SCALE * ang_vel_body, quat, np.stack([np.sin(phase), np.cos(phase)], -1)]
     return np.concatenate(parts, axis=1).astype(np.float32)

@@ -6,9 +6,11 @@ re-implements PPO) on :class:`~.sb3_vec_env.LocomotionVecEnv` with SB3's ``VecNo
 critic MLPs ``net_arch`` (default 256-128-32) with LeakyReLU; seeded; TensorBoard logs in
 ``<out>/tb`` (SB3's rollout/train scalars plus ``reward/<term>`` per reward term and ``episode/fell``).
 
-Checkpoints, atomically, every ``checkpoint_every`` samples: the files go to ``checkpoint.tmp/``,
-which then replaces ``checkpoint/`` by renames (a kill at any moment leaves a complete
-``checkpoint/`` or ``checkpoint.old/``). Running the same command again resumes from it.
+Checkpoints, atomically and without pickle (:mod:`.training_state`), every ``checkpoint_every``
+samples, after the PPO update that crossed the mark: into ``<out>/checkpoint/``, or into
+``state_dir`` when the manifest names one (a small folder meant to be committed, so that a training
+that outlives one machine continues on another from a fresh clone). Running the same command again
+resumes from it.
 
 Result: ``<library>/<name>/`` (see :mod:`.gait_library`), ``learning_curve.csv`` / ``.png``.
 """
@@ -16,7 +18,6 @@ Result: ``<library>/<name>/`` (see :mod:`.gait_library`), ``learning_curve.csv``
 from __future__ import annotations
 
 import json
-import os
 import shutil
 import time
 from pathlib import Path
@@ -30,6 +31,7 @@ from pydantic import Field
 
 from gaitstack_primitives.env_params import LocomotionEnvParams
 from gaitstack_primitives.learning_curve_csv import read_learning_curve, write_learning_curve
+from gaitstack_primitives.training_state import find_training_state, load_training_state, save_training_state
 
 
 def _primitive_start(name: str) -> tuple[Path, dict[str, Any]]:
@@ -92,34 +94,15 @@ class TrainPrimitiveParams(Params):
     gait: str = Field("", description="label of the gait (defaults to the reward machine's name)")
     library: str | None = Field(None, description="gait-library folder to write the primitive into "
                                                   "(default <out>/library)")
+    state_dir: str | None = Field(None, description="folder of the resumable training state (pickle-free, a few "
+                                  "MB; relative to the working directory), instead of <out>/checkpoint: commit it "
+                                  "and `gaitstack train` continues the run on any machine")
     init_from: str | None = Field(None, description="fine-tune: start from this gait-library primitive (name or "
                                   "folder: its policy.zip, vecnormalize.pkl and learning curve) when --out holds "
                                   "no checkpoint; the budget counts the primitive's samples too")
 
 
 ACTIVATIONS = {"leaky_relu": "LeakyReLU", "elu": "ELU", "tanh": "Tanh", "relu": "ReLU"}
-
-
-def _save_checkpoint(folder: Path, model, vecnorm, state: dict) -> None:
-    tmp, old = folder.with_name(folder.name + ".tmp"), folder.with_name(folder.name + ".old")
-    shutil.rmtree(tmp, ignore_errors=True)
-    tmp.mkdir(parents=True)
-    model.save(tmp / "policy.zip")
-    vecnorm.save(str(tmp / "vecnormalize.pkl"))
-    (tmp / "state.json").write_text(json.dumps(state))
-    shutil.rmtree(old, ignore_errors=True)
-    if folder.exists():
-        os.replace(folder, old)
-    os.replace(tmp, folder)
-    shutil.rmtree(old, ignore_errors=True)
-
-
-def _checkpoint_folder(out: Path) -> Path | None:
-    for name in ("checkpoint", "checkpoint.old"):
-        folder = out / name
-        if (folder / "state.json").is_file() and (folder / "policy.zip").is_file():
-            return folder
-    return None
 
 
 class TrainPrimitive(Job):
@@ -147,12 +130,14 @@ class TrainPrimitive(Job):
         total = context.budget or p.total_timesteps
         torch.set_num_threads(p.ppo.torch_threads)
         venv = LocomotionVecEnv(env_params, p.ppo.n_envs, seed)
-        ckpt = _checkpoint_folder(out) if context.resume else None
+        state_dir = Path(p.state_dir) if p.state_dir else out / "checkpoint"
+        if not context.resume:
+            for suffix in ("", ".old", ".tmp"):
+                shutil.rmtree(state_dir.with_name(state_dir.name + suffix), ignore_errors=True)
+        ckpt = find_training_state(state_dir)
         state: dict[str, Any] = {"curve": [], "wall_s": 0.0}
         start_from = None
-        if ckpt is not None:
-            start_from, state = ckpt, json.loads((ckpt / "state.json").read_text())
-        elif p.init_from:
+        if ckpt is None and p.init_from:
             start_from, state = _primitive_start(p.init_from)
         if start_from is not None:
             vecnorm = VecNormalize.load(str(start_from / "vecnormalize.pkl"), venv)
@@ -161,7 +146,8 @@ class TrainPrimitive(Job):
             # a different budget extends (or ends) the run: training continues to the new total, and a
             # total already reached just exports the checkpoint
         else:
-            shutil.rmtree(out / "tb", ignore_errors=True)
+            if ckpt is None:
+                shutil.rmtree(out / "tb", ignore_errors=True)
             vecnorm = VecNormalize(venv, norm_obs=p.ppo.normalize_obs, norm_reward=p.ppo.normalize_reward,
                                    clip_obs=p.ppo.clip_obs, gamma=p.ppo.gamma)
             arch = list(p.ppo.net_arch)
@@ -173,6 +159,12 @@ class TrainPrimitive(Job):
                 tensorboard_log=str(out / "tb"),
                 policy_kwargs={"net_arch": {"pi": arch, "vf": arch}, "log_std_init": p.ppo.log_std_init,
                                "activation_fn": getattr(torch.nn, ACTIVATIONS[p.ppo.activation])})
+            if ckpt is not None:
+                state = load_training_state(ckpt, model, vecnorm, venv.batch.rng)
+                start_from = ckpt
+                # a different budget extends (or ends) the run: training continues to the new total,
+                # and a total already reached just exports the checkpoint
+        state = {k: state[k] for k in ("curve", "wall_s", "total") if k in state}
         state["total"] = total
         start_steps = int(model.num_timesteps)
         start = time.perf_counter()
@@ -180,7 +172,7 @@ class TrainPrimitive(Job):
 
         def save() -> None:
             state["wall_s"] = wall_before + time.perf_counter() - start
-            _save_checkpoint(out / "checkpoint", model, vecnorm, state)
+            save_training_state(state_dir, model, vecnorm, venv.batch.rng, state)
 
         callback = TrainingCallback(venv, out, total, p.checkpoint_every, state, save,
                                     progress=context.progress, title=f"train {manifest.name}",

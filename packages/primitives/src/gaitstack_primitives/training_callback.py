@@ -41,6 +41,11 @@ class TrainingCallback(BaseCallback):
             self.task = self.bar.add_task(self.title, total=self.total, completed=self.num_timesteps, status="")
 
     def _on_rollout_start(self) -> None:
+        # here the previous rollout's update and its curve row are done: the state saved now resumes
+        # exactly after them (saving mid-rollout would lose that rollout on resume)
+        if self.num_timesteps >= self._next:
+            self._next = (self.num_timesteps // self.every + 1) * self.every
+            self.save()
         if self.max_log_std is not None:
             import torch
 
@@ -54,9 +59,6 @@ class TrainingCallback(BaseCallback):
                     self._terms.setdefault(k, []).append(v)
                 self._returns.append(info["episode"]["r"])
                 self._lengths.append(info["episode"]["l"])
-        if self.num_timesteps >= self._next:
-            self._next += self.every
-            self.save()
         return True
 
     def _on_rollout_end(self) -> None:

@@ -6,7 +6,8 @@ Joint-error potential over joint groups (columns given in ``batch.groups``)::
 
 * ``imitation_tracking``: exp(-Phi(s))
 * ``imitation_shaping``: potential-based shaping with psi = -Phi (progress toward the reference is
-  rewarded): F = gamma psi(s') - psi(s) = Phi(s) - gamma Phi(s'). Being potential based (Ng, Harada
+  rewarded): F = gamma psi(s') - psi(s) = Phi(s) - gamma Phi(s'), s the state one control step
+  earlier (``q_prev`` against ``q_ref_prev``), s' the current one (``q`` against ``q_ref``). Being potential based (Ng, Harada
   and Russell 1999), it leaves the optimal policy unchanged.
 * ``leg_distance``: -(max(0, d_min - |y_left - y_right|))^2, feet kept at least d_min apart sideways [m]
 * ``gait_phase``: share of feet whose contact matches the reference's
@@ -68,10 +69,10 @@ def make_tracking(p: PotentialParams):
 def make_shaping(p: ShapingParams):
     def imitation_shaping(b: RewardBatch) -> np.ndarray:
         groups = b.need("groups", "imitation_shaping")
-        phi_now = joint_error_potential(b.need("q", "imitation_shaping"), b.need("q_ref", "imitation_shaping"), groups, p)
-        phi_next = joint_error_potential(b.need("q_next", "imitation_shaping"), b.need("q_ref_next", "imitation_shaping"),
+        phi_prev = joint_error_potential(b.need("q_prev", "imitation_shaping"), b.need("q_ref_prev", "imitation_shaping"),
                                          groups, p)
-        return phi_now - p.gamma * phi_next
+        phi_now = joint_error_potential(b.need("q", "imitation_shaping"), b.need("q_ref", "imitation_shaping"), groups, p)
+        return phi_prev - p.gamma * phi_now
 
     return imitation_shaping
 

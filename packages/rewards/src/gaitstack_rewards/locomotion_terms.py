@@ -4,6 +4,7 @@
 term                       value (B,)                                        default weight
 =========================  ================================================  ==============
 ``lin_vel_xy_tracking``    exp(-c |v_d,xy - v_xy|^2), c = 0.8 s^2/m^2         10
+``ang_vel_z_tracking``     exp(-c (omega_d - omega_z)^2), c = 4 s^2/rad^2      0 (humanoid set)
 ``yaw``                    yaw_error^2                                       -10
 ``ang_vel_z``              omega_z^2                                         -0.1
 ``ang_vel_xy``             |omega_xy|^2                                      -0.001
@@ -44,6 +45,16 @@ def lin_vel_xy_tracking(b: RewardBatch, scale: float = 0.8) -> np.ndarray:
     """exp(-scale |v_d,xy - v_xy|^2) (B,), velocities in the body frame [m/s], scale [s^2/m^2]."""
     err = b.need("command", "lin_vel_xy_tracking")[:, :2] - b.need("base_lin_vel", "lin_vel_xy_tracking")[:, :2]
     return np.exp(-scale * _sq(err))
+
+
+class YawTrackingScaleParams(Params):
+    scale: float = Field(4.0, gt=0, description="kernel sharpness c of exp(-c (omega_d - omega_z)^2) [s^2/rad^2]")
+
+
+def ang_vel_z_tracking(b: RewardBatch, scale: float = 4.0) -> np.ndarray:
+    """exp(-scale (omega_d - omega_z)^2) (B,): yaw-rate command tracking [rad/s], scale [s^2/rad^2]."""
+    err = b.need("command", "ang_vel_z_tracking")[:, 2] - b.need("base_ang_vel", "ang_vel_z_tracking")[:, 2]
+    return np.exp(-scale * err * err)
 
 
 def yaw(b: RewardBatch) -> np.ndarray:
@@ -102,6 +113,8 @@ def terminal(b: RewardBatch) -> np.ndarray:
 LOCOMOTION_TERMS = {
     "lin_vel_xy_tracking": (lin_vel_xy_tracking, 10.0, "exp(-scale |v_d,xy - v_xy|^2), scale 0.8 s^2/m^2 by default",
                             TrackingScaleParams),
+    "ang_vel_z_tracking": (ang_vel_z_tracking, 0.0, "exp(-scale (omega_d - omega_z)^2), scale 4 s^2/rad^2 by "
+                           "default", YawTrackingScaleParams),
     "yaw": (yaw, -10.0, "yaw_error^2 [rad^2]", NoParams),
     "ang_vel_z": (ang_vel_z, -0.1, "omega_z^2 [rad^2/s^2]", NoParams),
     "ang_vel_xy": (ang_vel_xy, -0.001, "|omega_xy|^2 [rad^2/s^2]", NoParams),

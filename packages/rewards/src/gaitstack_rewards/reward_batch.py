@@ -19,8 +19,8 @@ body (or heading) frame, ``foot_pos`` / ``foot_vel`` in world.
 ``foot_vel``          (B, f, 3)     [m/s]
 ``action``            (B, n)        a_t; ``action_prev`` a_{t-1}; ``action_prev2`` a_{t-2}
 ``forbidden_contact`` (B,)          bool: a calf or the body touches anything
-``q_ref``             (B, n)        reference joint positions (imitation) [rad]
-``q_ref_next``        (B, n)        reference at the next step, with ``q_next`` the state's
+``q_ref``             (B, n)        reference joint positions at the same time as ``q`` (imitation) [rad]
+``q_prev``            (B, n)        joint positions one control step earlier, ``q_ref_prev`` its reference
 ``contact_ref``       (B, f)        reference contact flags
 ``base_lin_vel_ref``  (B, 3)        reference base velocity [m/s]
 ====================  ============  ==============================================
@@ -55,8 +55,8 @@ class RewardBatch:
     action_prev2: np.ndarray | None = None
     forbidden_contact: np.ndarray | None = None
     q_ref: np.ndarray | None = None
-    q_next: np.ndarray | None = None
-    q_ref_next: np.ndarray | None = None
+    q_prev: np.ndarray | None = None
+    q_ref_prev: np.ndarray | None = None
     contact_ref: np.ndarray | None = None
     base_lin_vel_ref: np.ndarray | None = None
     groups: dict[str, np.ndarray] | None = None  # joint-group name -> columns (imitation potentials)

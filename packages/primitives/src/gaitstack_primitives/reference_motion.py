@@ -1,0 +1,174 @@
+"""A retargeted reference motion, made cyclic and resampled once on the control grid.
+
+Input: a ``gaitstack-reference/1`` ``.npz`` as ``gaitstack retarget`` writes it (documented in
+gaitstack-retarget's ``reference_file.py``; read here from its arrays, so this package does not
+depend on the retargeter). The clip is treated as one gait cycle of period
+``P = (T - 1) / fps`` [s] whose last frame should repeat the first. Retargeted clips do not close
+exactly (IK branches, cropped ends: up to 0.5 rad on a shoulder), so the seam error
+``delta = q[T-1] - q[0]`` is spread over the cycle:
+
+    q_cyc[k] = q[k] - delta * k / (T - 1)          (T, n)
+
+which makes ``q_cyc`` periodic and changes no joint's velocity by more than ``|delta| / P``.
+
+Resampling: K = round(P / control_dt) samples at t_k = k control_dt by linear interpolation (the
+environment then indexes arrays instead of interpolating per step: 1.7x env throughput in the
+prototype, shared/notes/humanoid.md). Velocities are central differences on the cyclic grid.
+
+Contacts are recomputed on the robot, not taken from the source clip's flags (those are empty for
+the run clip): forward kinematics of the robot at each sample, a foot is in contact when its sole
+site is within ``contact_height`` of the lowest the site gets over the cycle.
+
+Arrays (K samples, n joints in robot.toml order, f feet):
+
+=====================  ========  ==================================================
+``q``                  (K, n)    joint positions [rad]
+``qd``                 (K, n)    joint velocities [rad/s]
+``root_height``        (K,)      pelvis height above the floor [m]
+``root_quat``          (K, 4)    pelvis orientation (w, x, y, z) with the cycle's mean heading removed
+``root_lin_vel``       (K, 3)    pelvis velocity in the reference's heading frame [m/s]
+``root_ang_vel``       (K, 3)    pelvis angular velocity, body frame [rad/s]
+``foot_contact``       (K, f)    bool
+=====================  ========  ==================================================
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+from gaitstack.errors import GaitstackError
+
+FORMAT = "gaitstack-reference/1"
+
+
+def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product of (..., 4) quaternions (w, x, y, z)."""
+    aw, ax, ay, az = np.moveaxis(a, -1, 0)
+    bw, bx, by, bz = np.moveaxis(b, -1, 0)
+    return np.stack([aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
+                     aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw], -1)
+
+
+def _quat_conj(a: np.ndarray) -> np.ndarray:
+    return a * np.array([1.0, -1.0, -1.0, -1.0])
+
+
+def _slerp_grid(quat: np.ndarray, t_src: np.ndarray, t_dst: np.ndarray) -> np.ndarray:
+    """Normalised linear interpolation (nlerp, sign-aligned) of (T, 4) quaternions at t_dst: close to
+    slerp for the small per-frame rotations of a 30 Hz clip."""
+    q = quat.copy()
+    for k in range(1, len(q)):
+        if np.dot(q[k], q[k - 1]) < 0:
+            q[k] = -q[k]
+    out = np.stack([np.interp(t_dst, t_src, q[:, i]) for i in range(4)], -1)
+    return out / np.linalg.norm(out, axis=1, keepdims=True)
+
+
+def _yaw_quat(yaw: np.ndarray | float) -> np.ndarray:
+    yaw = np.asarray(yaw, float)
+    return np.stack([np.cos(yaw / 2), np.zeros_like(yaw), np.zeros_like(yaw), np.sin(yaw / 2)], -1)
+
+
+@dataclass(frozen=True)
+class ReferenceMotion:
+    """One gait cycle of a reference on the control grid (see the module docstring)."""
+
+    path: str
+    robot: str
+    control_dt: float  # [s]
+    period_s: float  # [s]
+    speed: float  # mean forward speed of the clip's pelvis [m/s]
+    q: np.ndarray
+    qd: np.ndarray
+    root_height: np.ndarray
+    root_quat: np.ndarray
+    root_lin_vel: np.ndarray
+    root_ang_vel: np.ndarray
+    foot_contact: np.ndarray
+    seam_error: float  # max |delta| spread over the cycle [rad]
+
+    @property
+    def samples(self) -> int:
+        return len(self.q)
+
+    @classmethod
+    def from_file(cls, path: str | Path, model: mujoco.MjModel, robot: str, joint_names: list[str],
+                  joint_qpos: np.ndarray, base_qpos: int, foot_sites: np.ndarray, control_dt: float,
+                  contact_height: float = 0.03, where: str = "env.reference") -> ReferenceMotion:
+        """Load, close the cycle, resample on ``control_dt`` and recompute contacts on ``model``.
+        ``joint_qpos`` (n,) and ``foot_sites`` (f,) index the model; errors name ``where``."""
+        file = Path(path)
+        if not file.is_file():
+            raise GaitstackError(f"reference motion '{path}' not found", where=where,
+                                 fix="Make one with `gaitstack retarget CLIP --robot ROBOT --out FILE.npz`")
+        try:
+            z = np.load(file, allow_pickle=False)
+        except Exception as exc:
+            raise GaitstackError(f"'{path}' is not an .npz reference: {exc}", where=where) from None
+        with z:
+            if "format" not in z.files or str(z["format"]) != FORMAT:
+                raise GaitstackError(f"'{path}' is not a {FORMAT} file (arrays: {sorted(z.files)})", where=where,
+                                     fix="Make it with `gaitstack retarget`")
+            ref_robot = str(z["robot"])
+            if ref_robot != robot:
+                raise GaitstackError(f"reference '{file.name}' was made for robot '{ref_robot}', the environment's "
+                                     f"robot is '{robot}'", where=where,
+                                     fix=f"Retarget the clip onto '{robot}' (`gaitstack retarget CLIP --robot "
+                                         f"{robot}`)")
+            names = [str(s) for s in z["joint_names"]]
+            if names != list(joint_names):
+                raise GaitstackError(f"reference joints {names} differ from robot '{robot}''s {list(joint_names)}",
+                                     where=where, fix="Retarget the clip again with this robot's robot.toml")
+            fps, q, root_pos, root_quat = float(z["fps"]), np.asarray(z["q"], float), z["root_pos"], z["root_quat"]
+        T = len(q)
+        if T < 3 or not np.all(np.isfinite(q)):
+            raise GaitstackError(f"reference has {T} frames or non-finite joint values", where=where)
+        period = (T - 1) / fps
+        delta = q[-1] - q[0]
+        q_cyc = q - delta[None, :] * (np.arange(T) / (T - 1))[:, None]  # (T, n)
+        # heading of the cycle: direction of travel of the pelvis, removed from orientation and velocity
+        travel = root_pos[-1, :2] - root_pos[0, :2]
+        heading = float(np.arctan2(travel[1], travel[0])) if np.linalg.norm(travel) > 0.05 else 0.0
+        speed = float(np.linalg.norm(travel) / period)
+        K = max(2, int(round(period / control_dt)))
+        t_src = np.arange(T) / fps
+        t_dst = np.arange(K) * (period / K)
+        q_k = np.stack([np.interp(t_dst, t_src, q_cyc[:, j]) for j in range(q.shape[1])], -1)  # (K, n)
+        step = period / K
+        qd_k = (np.roll(q_k, -1, 0) - np.roll(q_k, 1, 0)) / (2 * step)
+        height = np.interp(t_dst, t_src, root_pos[:, 2])
+        quat = _quat_mul(_yaw_quat(-heading), _slerp_grid(root_quat, t_src, t_dst))  # (K, 4)
+        c, s = np.cos(-heading), np.sin(-heading)
+        xy = root_pos[:, :2] @ np.array([[c, s], [-s, c]])  # rotated into the heading frame
+        pos = np.stack([np.interp(t_dst, t_src, xy[:, 0]), np.interp(t_dst, t_src, xy[:, 1]), height], -1)
+        vel = np.gradient(pos, step, axis=0)
+        rel = _quat_mul(_quat_conj(quat), np.roll(quat, -1, 0))  # body-frame increment (K, 4)
+        rel[-1] = rel[-2]
+        rel *= np.sign(rel[:, :1] + 1e-12)
+        ang = 2.0 * rel[:, 1:] / step  # small-angle rotation vector rate, body frame [rad/s]
+        contact = cls._contacts(model, q_k, height, quat, joint_qpos, base_qpos, foot_sites, contact_height)
+        return cls(str(file), robot, control_dt, period, speed, q_k, qd_k, height, quat, vel, ang, contact,
+                   float(np.abs(delta).max()))
+
+    @staticmethod
+    def _contacts(model, q, height, quat, joint_qpos, base_qpos, foot_sites, contact_height) -> np.ndarray:
+        data = mujoco.MjData(model)
+        z = np.zeros((len(q), len(foot_sites)))
+        for k in range(len(q)):
+            data.qpos[base_qpos : base_qpos + 3] = (0.0, 0.0, height[k])
+            data.qpos[base_qpos + 3 : base_qpos + 7] = quat[k]
+            data.qpos[joint_qpos] = q[k]
+            mujoco.mj_kinematics(model, data)
+            z[k] = data.site_xpos[foot_sites, 2]
+        return z <= z.min(axis=0, keepdims=True) + contact_height
+
+    def index(self, phase_s: np.ndarray) -> np.ndarray:
+        """Sample index (B,) of cycle times phase_s (B,) [s] (wrapped into [0, P))."""
+        return (np.floor(np.mod(phase_s, self.period_s) / self.period_s * self.samples).astype(int)) % self.samples
+
+    def phase_angle(self, phase_s: np.ndarray) -> np.ndarray:
+        """Cycle phase (B,) in [0, 2 pi) [rad]."""
+        return 2.0 * np.pi * np.mod(phase_s, self.period_s) / self.period_s

@@ -1,0 +1,195 @@
+"""Humanoid imitation in the locomotion environment: the reference on the control grid, reference
+state initialisation, the phase clock (wraps, restarts, follows the command), the method's
+observation, check_env, and clear errors for a reference or robot that do not match."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from gaitstack.errors import GaitstackError
+from gaitstack_primitives.env_params import LocomotionEnvParams
+from gaitstack_primitives.locomotion_batch import LocomotionBatch
+from gaitstack_primitives.locomotion_env import LocomotionEnv
+from gymnasium.utils.env_checker import check_env
+
+WALK = dict(robot="humanoid22", reference="walk", observation="imitation", physics_dt=0.002, decimation=10,
+            action_scale=0.3, episode_s=10.0, init_noise=0.0,
+            rewards={"imitation_tracking": {"weight": 1.0, "params": {"l_legs": 2.0}}},
+            commands={"mode": "fixed", "fixed": (0.96, 0.0, 0.0)})
+
+
+def _params(**kw) -> LocomotionEnvParams:
+    return LocomotionEnvParams.model_validate(WALK | kw)
+
+
+def test_reference_is_cyclic_on_the_control_grid_with_contacts_from_the_robot():
+    batch = LocomotionBatch(_params(), 1)
+    ref = batch.reference
+    assert ref.samples == round(ref.period_s / 0.02)
+    assert ref.speed == pytest.approx(0.96, abs=0.05)  # the DeepMimic walk, ~1 m/s
+    # closing the cycle: the step over the seam is no larger than the largest step inside it
+    steps = np.abs(np.diff(ref.q, axis=0)).max()
+    assert np.abs(ref.q[0] - ref.q[-1]).max() <= steps + 1e-9
+    # a walk: each foot is in stance for 50-70 % of the cycle, never both in the air
+    share = ref.foot_contact.mean(axis=0)
+    assert np.all((share > 0.45) & (share < 0.75)) and ref.foot_contact.any(axis=1).all()
+
+
+def test_reference_state_initialisation_starts_on_the_reference():
+    batch = LocomotionBatch(_params(imitation={"reference_init": 1.0}), 4, seed=3)
+    batch.reset()
+    k = batch._ref_index()
+    q = batch.qpos[:, batch.ix.joint_qpos]
+    assert np.allclose(q, batch.reference.q[k], atol=1e-9)
+    assert np.allclose(batch.qpos[:, batch.ix.base_qpos + 2], batch.reference.root_height[k])
+    assert len(set(np.round(batch.phase_s, 6))) == 4  # random phases
+
+
+def test_phase_wraps_and_restarts_and_follows_the_command():
+    batch = LocomotionBatch(_params(imitation={"reference_init": 0.0}, episode_s=100.0), 2, seed=0)
+    batch.reset()
+    assert np.all(batch.phase_s == 0.0)
+    ref = batch.reference
+    steps = int(round(1.5 * ref.period_s / batch.control_dt))
+    angles = []
+    for _ in range(steps):
+        batch.step(np.zeros((2, batch.n)))
+        angles.append(batch._phase()[0])
+    angles = np.array(angles)
+    # at the clip's own speed the clock runs at rate 1 and wraps once in 1.5 cycles
+    rate = batch._phase_rate()[0]
+    assert rate == pytest.approx((0.96 / ref.speed) ** 0.5, rel=1e-6)
+    assert np.sum(np.diff(angles) < 0) == 1
+    assert np.all((angles >= 0) & (angles < 2 * np.pi))
+    batch.reset(np.array([True, False]))
+    assert batch.phase_s[0] == 0.0 and batch.phase_s[1] > 0.0
+    # a slower command slows the cadence (square-root law, clipped to rate_range)
+    batch.command[:] = (0.24, 0.0, 0.0)
+    assert batch._phase_rate()[0] == pytest.approx(max(0.5, (0.24 / ref.speed) ** 0.5))
+
+
+def test_residual_action_zero_targets_the_reference():
+    batch = LocomotionBatch(_params(), 1)
+    batch.reset()
+    batch.step(np.zeros((1, batch.n)))
+    k = batch._ref_index()
+    assert np.allclose(batch.datas[0].ctrl[batch.ix.actuators], batch.reference.q[k])
+
+
+@pytest.mark.filterwarnings("ignore:.*observation space (minimum|maximum) value is:UserWarning")
+def test_imitation_env_passes_check_env_with_the_methods_observation():
+    env = LocomotionEnv(_params())
+    check_env(env, skip_render_check=True)
+    obs, _ = env.reset(seed=0)
+    n = 22
+    assert obs.shape == (2 + 3 * n + 3 + 4 + 2,) and env.action_space.shape == (n,)
+    blocks = env.batch.obs_spec.blocks
+    assert list(blocks) == ["command", "joint_pos", "joint_vel", "last_action", "base_ang_vel", "base_quat", "phase"]
+    quat = obs[2 + 3 * n + 3 : 2 + 3 * n + 7]
+    assert np.linalg.norm(quat) == pytest.approx(1.0, abs=1e-5) and quat[0] >= 0
+
+
+def test_reference_for_another_robot_is_refused_naming_both(tmp_path: Path):
+    src = Path(LocomotionBatch(_params(), 1).reference.path)
+    with np.load(src) as z:
+        arrays = {k: z[k] for k in z.files}
+    arrays["robot"] = np.array("g1")
+    other = tmp_path / "g1-walk.npz"
+    np.savez(other, **arrays)
+    with pytest.raises(GaitstackError) as err:
+        LocomotionBatch(_params(reference=str(other)), 1)
+    assert "'g1'" in str(err.value) and "'humanoid22'" in str(err.value)
+
+
+def test_unknown_reference_name_lists_the_robots_references():
+    with pytest.raises(GaitstackError) as err:
+        LocomotionBatch(_params(reference="wlak"), 1)
+    assert "walk" in str(err.value)
+
+
+IMITATION_TRAIN = """\
+name = "train-humanoid-tiny"
+seed = 0
+[robot]
+name = "humanoid22"
+[controller]
+name = "primitive"
+params = {{ name = "humanoid22-tiny" }}
+[task]
+name = "train-primitive"
+[task.params]
+total_timesteps = {total}
+checkpoint_every = 8192
+state_dir = "{state}"
+library = "{library}"
+[task.params.env]
+reference = "walk"
+observation = "imitation"
+physics_dt = 0.002
+decimation = 10
+action_scale = 0.3
+episode_s = 4.0
+init_noise = 0.02
+commands = {{ mode = "uniform", segment_s = 2.0, vx_range = [0.5, 1.0], yaw_rate_range = [-0.3, 0.3] }}
+kp = {{ left_leg = [150, 150, 150, 200, 60, 40], right_leg = [150, 150, 150, 200, 60, 40], waist = [200, 200], left_arm = [40, 40, 20, 20], right_arm = [40, 40, 20, 20] }}
+kd = {{ left_leg = [2, 2, 2, 4, 2, 2], right_leg = [2, 2, 2, 4, 2, 2], waist = [5, 5], left_arm = [1, 1, 1, 1], right_arm = [1, 1, 1, 1] }}
+[task.params.env.rewards]
+imitation_tracking = {{ weight = 0.5, params = {{ l_legs = 2.0, l_arms = 0.5, l_waist = 1.0 }} }}
+imitation_shaping = {{ weight = 0.5, params = {{ l_legs = 2.0, l_arms = 0.5, l_waist = 1.0, gamma = 0.99 }} }}
+base_stability = {{ weight = 0.1, params = {{ sigma = 0.3 }} }}
+terminal = -5.0
+[task.params.ppo]
+n_envs = 16
+n_steps = 64
+batch_size = 512
+n_epochs = 5
+net_arch = [128, 128]
+activation = "elu"
+"""
+
+
+@pytest.fixture(scope="module")
+def imitation_run(tmp_path_factory):
+    from gaitstack import api
+
+    pytest.importorskip("stable_baselines3")
+    out = tmp_path_factory.mktemp("imitation")
+    text = IMITATION_TRAIN.format(total=98304, state=out / "state", library=out / "library")
+    metrics = api.run_job(api.loads_manifest(text), out=out / "run")
+    return out, metrics
+
+
+@pytest.mark.slow
+def test_tiny_imitation_training_raises_the_imitation_reward(imitation_run):
+    out, metrics = imitation_run
+    rows = [line.split(",") for line in (out / "library/humanoid22-tiny/learning_curve.csv").read_text().splitlines()]
+    header, rows = rows[0], rows[1:]
+    length = np.array([float(r[header.index("ep_length_s")]) for r in rows])
+    tracking = np.array([float(r[header.index("term/imitation_tracking")]) for r in rows])  # per episode
+    per_step = tracking / (length / 0.02)
+    assert len(rows) >= 50
+    # the imitation term per step rises (0.18 -> 0.24 here) and episodes get longer (0.71 -> 0.82 s)
+    assert per_step[-10:].mean() > 1.2 * per_step[:10].mean(), (per_step[:10].mean(), per_step[-10:].mean())
+    assert length[-10:].mean() > 1.1 * length[:10].mean(), (length[:10].mean(), length[-10:].mean())
+    meta = (out / "library/humanoid22-tiny/primitive.json").read_text()
+    assert '"layout": "imitation"' in meta
+
+
+@pytest.mark.slow
+def test_resumed_imitation_training_continues_the_same_run(imitation_run):
+    from gaitstack import api
+
+    out, first = imitation_run
+    state = out / "state"
+    assert sorted(p.name for p in state.iterdir()) == ["normalizer.npz", "state.json", "tensors.safetensors"]
+    before = (state / "state.json").read_text()
+    text = IMITATION_TRAIN.format(total=106496, state=state, library=out / "library")
+    more = api.run_job(api.loads_manifest(text), out=out / "run-elsewhere")  # a new out folder: only state_dir
+    assert more["resumed_from"] == first["timesteps"] and more["timesteps"] >= 106496
+    import json
+
+    old_curve, new_curve = json.loads(before)["curve"], json.loads((state / "state.json").read_text())["curve"]
+    assert new_curve[: len(old_curve)] == old_curve and len(new_curve) > len(old_curve)
+    assert new_curve[len(old_curve)]["timesteps"] == old_curve[-1]["timesteps"] + 16 * 64
