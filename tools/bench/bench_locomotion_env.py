@@ -85,10 +85,9 @@ def main() -> None:
         print(f"| {label} | {envs} | {np.median(env_rates):.0f} | {np.median(bare_rates):.0f} | "
               f"{np.median(ratios):.2f} ({min(ratios):.2f}-{max(ratios):.2f}) |", flush=True)
 
+    from gaitstack_primitives.sb3_vec_env import LocomotionVecEnv
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
-
-    from gaitstack_primitives.sb3_vec_env import LocomotionVecEnv
 
     venv = VecNormalize(LocomotionVecEnv(params, 64, seed=0), gamma=0.99)
     model = PPO("MlpPolicy", venv, n_steps=48, batch_size=768, n_epochs=5, device="cpu", verbose=0, seed=0,

@@ -109,7 +109,7 @@ def main() -> None:
         print("ompl not installed: run with `uv run --group bench ...`", file=sys.stderr)
     stats = {name: {"ok": 0, "n": 0, "t": [], "ratio": [], "invalid": 0} for name in [*ours, *theirs]}
     n_queries = 0
-    for map_name, grid in maps:
+    for _map_name, grid in maps:
         inflated = grid.inflate(RADIUS)
         graph = grid_graph(inflated)
         for q, (s, g, ref) in enumerate(queries(inflated, graph, np.random.default_rng(7), args.queries)):

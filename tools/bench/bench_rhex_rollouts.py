@@ -58,7 +58,7 @@ def main() -> None:
         start = time.perf_counter()
         states = rollout_controls(w, batch, threads=1)
         rate = 20 / (time.perf_counter() - start)
-        rows.append((f"mujoco.rollout, open loop", f"{dt * 1e3:.0f} ms", rate, float(states[0, -1, 1])))
+        rows.append(("mujoco.rollout, open loop", f"{dt * 1e3:.0f} ms", rate, float(states[0, -1, 1])))
     data = world.make_data()
     start = time.perf_counter()
     mujoco.mj_step(world.model, data, 5000)

@@ -71,7 +71,7 @@ def main() -> None:
                 failed = [0]
                 trial_rng = np.random.default_rng(1000 + seed)
 
-                def cost(genes, _kind=cost_kind):
+                def cost(genes, _kind=cost_kind, trial_rng=trial_rng, failed=failed):
                     values = []
                     for _ in range(args.repeats):
                         result = runner.run(ClockGaitParams.from_genotype(genes), trial_rng)

@@ -48,7 +48,7 @@ def fake_plugins(monkeypatch):
 def test_not_loaded_until_first_use(fake_plugins):
     manager = PluginManager()
     assert not manager._loaded
-    manager.hook
+    _ = manager.hook  # first use loads
     assert manager._loaded
 
 
@@ -98,3 +98,35 @@ def test_import_gaitstack_loads_no_plugin():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
     assert out == ["False", "False"]
+
+
+def test_misspelt_hook_is_a_reported_plugin_failure(fake_plugins, monkeypatch):
+    typo = types.ModuleType("fake_typo_plugin")
+
+    @gaitstack.hookimpl
+    def gaitstack_controler():
+        yield gaitstack.ControllerSpec("never-seen", "typo", factory=lambda p: None)
+
+    typo.gaitstack_controler = gaitstack_controler
+    monkeypatch.setitem(sys.modules, "fake_typo_plugin", typo)
+    fake_plugins.append(fake_entry_point("typo", "fake_typo_plugin", "gaitstack-typo"))
+    manager = PluginManager()
+    infos = {i.name: i for i in manager.plugins()}
+    info = infos["gaitstack-typo:typo"]
+    assert info.status == "failed"
+    assert "unknown hook 'gaitstack_controler'" in info.error and "did you mean 'gaitstack_controllers'" in info.error
+    assert infos["gaitstack-good:good"].status == "loaded"  # the rest keeps working
+    assert manager.pending_hooks() == []
+    manager.check_pending()  # nothing pending is left registered
+    assert "never-seen" not in Registry(manager).specs("controllers")
+
+
+def test_registering_a_misspelt_hook_in_process_raises(fake_plugins):
+    class Typo:
+        @gaitstack.hookimpl
+        def gaitstack_terrain(self):
+            return []
+
+    manager = PluginManager()
+    with pytest.raises(ValueError, match="unknown hook 'gaitstack_terrain'.*did you mean 'gaitstack_terrains'"):
+        manager.register(Typo(), "typo")

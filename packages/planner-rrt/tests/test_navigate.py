@@ -59,7 +59,7 @@ def test_start_inside_an_obstacle_is_a_clear_error(tmp_path):
 
 def test_unknown_planner_is_a_manifest_error(tmp_path):
     text = manifest(room(tmp_path)).replace("duration = 40.0 }", 'duration = 40.0, planner = { name = "rrt-conect" } }')
-    with pytest.raises(GaitstackError, match="unknown planner 'rrt-conect'.*did you mean 'rrt-connect'"):
+    with pytest.raises(GaitstackError, match="unknown planner 'rrt-conect'.*Did you mean 'rrt-connect'"):
         api.loads_manifest(text)
 
 

@@ -57,7 +57,7 @@ def test_vec_env_resets_finished_environments_with_terminal_observation():
     venv = LocomotionVecEnv(params, 3, seed=0)
     obs = venv.reset()
     assert obs.shape == (3, venv.observation_space.shape[0])
-    for k in range(10):
+    for _ in range(10):
         obs, reward, done, infos = venv.step(np.zeros((3, 12)))
     assert done.all() and all(i["TimeLimit.truncated"] for i in infos)
     assert all("terminal_observation" in i and i["episode"]["l"] == 10 for i in infos)

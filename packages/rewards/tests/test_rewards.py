@@ -121,7 +121,7 @@ def test_potential_based_shaping_leaves_the_optimal_policy_unchanged():
         psi = rng.normal(scale=5.0, size=n_s)
         shaped = r + gamma * psi[None, None, :] - psi[:, None, None]
 
-        def greedy(reward):
+        def greedy(reward, p=p, gamma=gamma, n_s=n_s):
             v = np.zeros(n_s)
             for _ in range(2000):
                 q = np.einsum("sat,sat->sa", p, reward + gamma * v[None, None, :])

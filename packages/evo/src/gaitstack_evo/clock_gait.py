@@ -22,10 +22,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from gaitstack.controller import ControlContext, Controller
-from gaitstack.errors import GaitstackError
-from gaitstack.specs import Params
-from gaitstack.types import JointCommand, RobotState, VelocityCommand
+from gaitstack import ControlContext, Controller, GaitstackError, JointCommand, Params, RobotState, VelocityCommand
 from pydantic import Field
 
 GENES = ("period", "duty", "sweep", "offset", "kp", "kd", "smoothing", "trim")

@@ -15,7 +15,7 @@ library adds anything here.
 from __future__ import annotations
 
 import numpy as np
-from gaitstack.errors import GaitstackError
+from gaitstack import GaitstackError
 
 
 def sigmoid(x: np.ndarray) -> np.ndarray:

@@ -37,11 +37,16 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from gaitstack.controller import ControlContext, Controller
-from gaitstack.errors import GaitstackError
-from gaitstack.robot import RobotDescription
-from gaitstack.specs import Params
-from gaitstack.types import JointCommand, RobotState, VelocityCommand
+from gaitstack import (
+    ControlContext,
+    Controller,
+    GaitstackError,
+    JointCommand,
+    Params,
+    RobotDescription,
+    RobotState,
+    VelocityCommand,
+)
 from pydantic import Field
 
 from gaitstack_evo.bounds import Bounds

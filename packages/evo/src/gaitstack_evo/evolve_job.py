@@ -24,9 +24,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from gaitstack.job import Job, JobContext
-from gaitstack.robot import RobotDescription
-from gaitstack.specs import Params
+from gaitstack import Job, JobContext, Params, RobotDescription
 from pydantic import Field
 
 from gaitstack_evo.ctrnn_gait import CTRNNGaitParams, initial_genotypes, layout_for
@@ -92,7 +90,7 @@ class EvolveGait(Job):
         robot = RobotDescription.from_folder(robot_folder)
         controller_params = manifest.controller.params
         if not isinstance(controller_params, CTRNNGaitParams):
-            from gaitstack.errors import GaitstackError
+            from gaitstack import GaitstackError
 
             raise GaitstackError(f"evolve-gait evolves a ctrnn-oscillator, the manifest names "
                                  f"'{manifest.controller.spec.name}'", where="controller.name",

@@ -20,10 +20,8 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from typing import Any, Literal
 
-from gaitstack.errors import GaitstackError
-from gaitstack.specs import Params
+from gaitstack import GaitstackError, Params
 from pydantic import Field
-
 
 # Under `uv run`, Ray packages the working tree and rebuilds the uv environment for its workers
 # (slow, and it fails on a loaded machine); local workers already share this interpreter's

@@ -17,16 +17,7 @@ from typing import Literal
 
 import mujoco
 import numpy as np
-from gaitstack.controller import ControlContext
-from gaitstack.robot import RobotDescription
-from gaitstack.sim.command_applier import CommandApplier
-from gaitstack.sim.fall_detection import FallDetector
-from gaitstack.sim.state_reader import StateReader
-from gaitstack.specs import Params
-from gaitstack.types import VelocityCommand
-from gaitstack.world.builder import World, build_world
-from gaitstack.world.flat import FlatGround, FlatParams
-from gaitstack.world.heightfield import Heightfield, HeightfieldParams
+from gaitstack import Params, RobotDescription, World, build_world, component_ref, rollout
 from gaitstack_rewards.fitness import (
     distance_minus_deviation,
     distance_over_time,
@@ -36,6 +27,7 @@ from pydantic import Field
 
 from gaitstack_evo.ctrnn_gait import CTRNNGait, CTRNNGaitParams
 
+TerrainRef = component_ref("terrains")
 FITNESS = ("distance-minus-deviation", "distance-over-time", "orientation-penalized")
 
 
@@ -100,15 +92,12 @@ class EpisodeRunner:
     def world(self, ground: Ground) -> World:
         if ground not in self._worlds:
             robot = RobotDescription.from_folder(self.robot_folder)
-            if ground.waves is None:
-                terrain = [("flat", FlatGround(FlatParams(friction=ground.friction)))]
-            else:
+            terrain = [("flat", TerrainRef.of("flat", friction=ground.friction).build())]
+            if ground.waves is not None:
                 w = ground.waves
-                terrain = [("flat", FlatGround(FlatParams(friction=ground.friction))),
-                           ("heightfield", Heightfield(HeightfieldParams(
-                               mode="waves", amplitude=w.amplitude, wavelength_x=w.wavelength_x,
-                               wavelength_y=w.wavelength_y, size=(8.0, 8.0), center=(2.0, 0.0),
-                               friction=ground.friction)))]
+                terrain.append(("heightfield", TerrainRef.of(
+                    "heightfield", mode="waves", amplitude=w.amplitude, wavelength_x=w.wavelength_x,
+                    wavelength_y=w.wavelength_y, size=(8.0, 8.0), center=(2.0, 0.0), friction=ground.friction).build()))
             self._worlds[ground] = build_world(robot, terrain, physics_dt=self.episode.physics_dt)
         return self._worlds[ground]
 
@@ -120,27 +109,10 @@ class EpisodeRunner:
             adr = world.indices.base_qpos
             data.qpos[adr + 2] += world.ground_height(float(data.qpos[adr]), float(data.qpos[adr + 1]))
         mujoco.mj_forward(world.model, data)
-        reader, applier, falls = StateReader(world), CommandApplier(world), FallDetector(world)
         controller = CTRNNGait(self.controller.model_copy(update={"genotype": list(map(float, genes))}))
-        state = reader.read(data)
-        controller.reset(ControlContext(world.robot, world, e.physics_dt, e.control_dt), state)
-        nstep = max(int(round(e.control_dt / e.physics_dt)), 1)
-        ticks = int(round(e.duration / e.control_dt))
-        pos, vel, rpy = np.empty((ticks + 1, 3)), np.empty((ticks + 1, 3)), np.empty((ticks + 1, 3))
-        zero = VelocityCommand()
-        fell = False
-        k = 0
-        for k in range(ticks + 1):
-            pos[k], vel[k], rpy[k] = state.base_pos, state.base_lin_vel, state.rpy
-            if falls.fallen(state):
-                fell = True
-                break
-            if k == ticks:
-                break
-            applier.apply(data, controller.compute(state, zero))
-            mujoco.mj_step(world.model, data, nstep)
-            state = reader.read(data)
-        pos, vel, rpy = pos[: k + 1], vel[: k + 1], rpy[: k + 1]
+        result = rollout(world, controller, control_dt=e.control_dt, duration=e.duration, data=data)
+        rec, fell = result.recording, result.fell
+        pos, vel, rpy = rec.base_pos, rec.base_lin_vel, rec.rpy
         d = pos[-1] - pos[0]
         path = float(np.linalg.norm(np.diff(pos[:, :2], axis=0), axis=1).sum())
         if e.fitness == "distance-minus-deviation":
@@ -150,7 +122,7 @@ class EpisodeRunner:
         else:
             fit = orientation_penalized(pos, rpy, e.w_orientation, fell, e.fall_penalty)
         straight = float(d[0] / path) if path > 1e-6 else 0.0
-        return EpisodeResult(float(fit), float(d[0]), float(abs(d[1])), straight, fell, k * e.control_dt)
+        return EpisodeResult(float(fit), float(d[0]), float(abs(d[1])), straight, fell, (rec.n - 1) * e.control_dt)
 
 
 def friction_sweep() -> list[float]:

@@ -6,8 +6,7 @@ import time
 from typing import Any
 
 import numpy as np
-from gaitstack.errors import GaitstackError
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from gaitstack import component_ref
 from rich.progress import (
     BarColumn,
     MofNCompleteColumn,
@@ -19,27 +18,19 @@ from rich.progress import (
 
 from gaitstack_evo.bounds import Bounds
 
-
-class OptimizerRef(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-    name: str = Field("ga", description="registered optimiser: ga, cma-es, nelder-mead, random-search")
-    params: dict[str, Any] = Field(default_factory=dict, description="the optimiser's parameters")
+OptimizerRef = component_ref("optimizers")
+"""A registered optimiser (ga, cma-es, nelder-mead, random-search) and its params; resolved and
+validated with the manifest (phase 2)."""
 
 
 def build_optimizer(ref: OptimizerRef, bounds: Bounds, seed: int, where: str = "task.params.optimizer",
                     defaults: dict[str, Any] | None = None):
-    """The registered optimiser ``ref.name`` with validated params (``defaults`` fill unset keys)."""
-    from gaitstack.registry import get_registry
-
-    spec = get_registry().get("optimizers", ref.name, where=f"{where}.name")
-    try:
-        params = spec.params.model_validate({**(defaults or {}), **ref.params})
-    except ValidationError as exc:
-        err = exc.errors()[0]
-        loc = ".".join(str(p) for p in err["loc"])
-        raise GaitstackError(f"{err['msg']} (got {err.get('input')!r})", where=f"{where}.params.{loc}",
-                             choices=list(spec.params.model_fields)) from None
-    return spec.factory(params, bounds, np.random.default_rng(seed))
+    """The registered optimiser ``ref`` with validated params (``defaults`` fill keys the manifest
+    leaves unset, e.g. the tuner's start x0)."""
+    if defaults:
+        fields = ref.spec.params.model_fields
+        ref.resolve(where, defaults={k: v for k, v in defaults.items() if k in fields})
+    return ref.build(bounds, np.random.default_rng(seed))
 
 
 def fingerprint(manifest, budget: int) -> str:

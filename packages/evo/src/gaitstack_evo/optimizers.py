@@ -20,9 +20,8 @@ import queue
 import threading
 
 import numpy as np
-from gaitstack.specs import Params
+from gaitstack import Params
 from pydantic import Field
-from scipy.optimize import minimize
 
 from gaitstack_evo.bounds import Bounds
 
@@ -163,7 +162,7 @@ class NelderMead(_Base):
         if params.initial_simplex is not None:
             simplex = np.asarray(params.initial_simplex, dtype=float)
             if simplex.shape != (bounds.dim + 1, bounds.dim):
-                from gaitstack.errors import GaitstackError
+                from gaitstack import GaitstackError
 
                 raise GaitstackError(f"initial_simplex has shape {simplex.shape}, expected {(bounds.dim + 1, bounds.dim)}",
                                      where="initial_simplex")
@@ -205,6 +204,8 @@ class NelderMead(_Base):
             pass
 
     def _minimize(self) -> None:
+        from scipy.optimize import minimize  # here: scipy.optimize costs 0.3 s at import
+
         minimize(self._objective, self.simplex0[0], method="Nelder-Mead", bounds=list(zip(self.bounds.lower, self.bounds.upper)),
                  options={"initial_simplex": self.simplex0, "xatol": self.p.xatol, "fatol": self.p.fatol, "maxfev": 10**9})
 

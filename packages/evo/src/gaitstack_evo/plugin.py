@@ -49,7 +49,7 @@ def gaitstack_tasks():
 
 @gaitstack.hookimpl
 def gaitstack_cli(app):
-    from gaitstack.cli import add_job_command
+    from gaitstack import add_job_command
 
     add_job_command(app, "evolve", ("evolve-gait",), "Evolve a gait (task evolve-gait): progress, checkpoint "
                     "per generation, resume after a kill, result folder.")

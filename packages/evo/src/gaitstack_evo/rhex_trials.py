@@ -22,18 +22,24 @@ from enum import Enum
 
 import mujoco
 import numpy as np
-from gaitstack.controller import ControlContext
-from gaitstack.robot import RobotDescription
-from gaitstack.sim.command_applier import CommandApplier
-from gaitstack.sim.state_reader import StateReader
-from gaitstack.specs import Params
-from gaitstack.types import VelocityCommand
-from gaitstack.world.builder import build_world
-from gaitstack.world.flat import FlatGround, FlatParams
+from gaitstack import (
+    ControlContext,
+    Params,
+    RobotDescription,
+    RobotState,
+    Task,
+    VelocityCommand,
+    build_world,
+    component_ref,
+    rollout,
+    steps_per_tick,
+)
 from gaitstack_rewards.fitness import specific_resistance, speed_weighted_resistance
 from pydantic import Field
 
 from gaitstack_evo.clock_gait import ClockGait, ClockGaitParams
+
+TerrainRef = component_ref("terrains")
 
 
 class TrialState(Enum):
@@ -109,15 +115,68 @@ class TrialResult:
         return float(min(value, failed_cost))
 
 
+class CorridorTrial(Task):
+    """One attempt as a task of the core rollout: the state machine above picks the state each tick
+    and steers the gait along the corridor; ``outcome`` is (v_av [m/s], P_av [W]) when DONE, or the
+    abort reason. ``energy_after_step`` adds sum |tau qdot| dt over the experiment."""
+
+    def __init__(self, params: TrialParams, control_dt: float) -> None:
+        self.p, self.control_dt = params, control_dt
+        # the state machine ends every attempt: a state lasting longer than max_time aborts
+        self.duration = 2 * params.max_time + 2 * params.stall_time
+        self.outcome: tuple[float, float] | str | None = None
+
+    def reset(self, context: ControlContext, state: RobotState) -> None:
+        self.trial, _ = next_state(TrialState.HOME, Situation(0, 0, 0, 0, 0), self.p)
+        self.entered, self.x0 = state.t, float(state.base_pos[0])
+        self.history: list[tuple[float, float]] = []
+        self.energy, self.t_exp, self.x_exp = 0.0, 0.0, 0.0
+        self.outcome = None
+
+    def command(self, state: RobotState) -> VelocityCommand:
+        p, t = self.p, state.t
+        x, y = float(state.base_pos[0]) - self.x0, float(state.base_pos[1])
+        _, qx, qy, _ = state.base_quat
+        tilt = math.acos(max(-1.0, min(1.0, 1 - 2 * (qx * qx + qy * qy))))
+        self.history.append((t, x))
+        while self.history and t - self.history[0][0] > p.stall_time:
+            self.history.pop(0)
+        new, reason = next_state(self.trial, Situation(x, y, tilt, x - self.history[0][1], t - self.entered), p)
+        if new is TrialState.ABORT:
+            self.outcome = reason or "aborted"
+        elif new is not self.trial:
+            self.entered = t
+            if new is TrialState.EXPERIMENT:
+                self.energy, self.t_exp, self.x_exp = 0.0, t, x
+            if new is TrialState.DONE:
+                duration = t - self.t_exp
+                self.outcome = ((x - self.x_exp) / duration, self.energy / duration)
+            self.trial = new
+        return VelocityCommand(0.0, 0.0, -p.k_y * y - p.k_psi * float(state.rpy[2]))
+
+    def done(self, state: RobotState) -> bool:
+        return self.outcome is not None
+
+    def energy_after_step(self, world, data: mujoco.MjData) -> None:
+        if self.trial is TrialState.EXPERIMENT:
+            ix = world.indices
+            self.energy += float(np.abs(data.actuator_force[ix.actuators] * data.qvel[ix.joint_dof]).sum()) \
+                * self.control_dt
+
+    def evaluate(self, recording, fell, metrics):
+        return {"success": isinstance(self.outcome, tuple)}
+
+
 class RhexTrialRunner:
     def __init__(self, robot: RobotDescription, params: TrialParams | None = None, physics_dt: float = 0.001,
                  control_dt: float = 0.002) -> None:
         self.p = params or TrialParams()
         self.robot = robot
-        self.world = build_world(robot, [("flat", FlatGround(FlatParams(friction=self.p.friction)))], physics_dt=physics_dt)
+        ground = TerrainRef.of("flat", friction=self.p.friction).build()
+        self.world = build_world(robot, [("flat", ground)], physics_dt=physics_dt)
         self.mass = float(self.world.model.body_mass.sum())
         self.physics_dt, self.control_dt = physics_dt, control_dt
-        self.nstep = int(round(control_dt / physics_dt))
+        steps_per_tick(physics_dt, control_dt)  # a whole number of physics steps per tick, or a clear error
 
     def run(self, gait: ClockGaitParams, rng: np.random.Generator | None = None) -> TrialResult:
         """One trial, redone after an abort; each attempt starts with a small random heading error
@@ -136,43 +195,12 @@ class RhexTrialRunner:
 
     def _attempt(self, gait: ClockGaitParams, heading: float) -> tuple[float, float] | str:
         """HOME: a fresh simulation at the start (heading [rad]); then run-up and experiment."""
-        p, world = self.p, self.world
+        world = self.world
         data = world.make_data()
         adr = world.indices.base_qpos
         data.qpos[adr + 3 : adr + 7] = [math.cos(heading / 2), 0.0, 0.0, math.sin(heading / 2)]
         mujoco.mj_forward(world.model, data)
-        reader, applier = StateReader(world), CommandApplier(world)
-        controller = ClockGait(gait)
-        state = reader.read(data)
-        controller.reset(ControlContext(world.robot, world, self.physics_dt, self.control_dt), state)
-        trial, _ = next_state(TrialState.HOME, Situation(0, 0, 0, 0, 0), p)
-        entered = data.time
-        x0 = float(state.base_pos[0])
-        history: list[tuple[float, float]] = []
-        energy, t_exp, x_exp = 0.0, 0.0, 0.0
-        while True:
-            state = reader.read(data)
-            x, y = float(state.base_pos[0]) - x0, float(state.base_pos[1])
-            w, qx, qy, _ = state.base_quat
-            tilt = math.acos(max(-1.0, min(1.0, 1 - 2 * (qx * qx + qy * qy))))
-            history.append((data.time, x))
-            while history and data.time - history[0][0] > p.stall_time:
-                history.pop(0)
-            situation = Situation(x, y, tilt, x - history[0][1], data.time - entered)
-            new, reason = next_state(trial, situation, p)
-            if new is TrialState.ABORT:
-                return reason or "aborted"
-            if new is not trial:
-                entered = data.time
-                if new is TrialState.EXPERIMENT:
-                    energy, t_exp, x_exp = 0.0, data.time, x
-                if new is TrialState.DONE:
-                    duration = data.time - t_exp
-                    return (x - x_exp) / duration, energy / duration
-                trial = new
-            yaw = state.rpy[2]
-            command = VelocityCommand(0.0, 0.0, -p.k_y * y - p.k_psi * yaw)
-            applier.apply(data, controller.compute(state, command))
-            mujoco.mj_step(world.model, data, self.nstep)
-            if trial is TrialState.EXPERIMENT:
-                energy += float(np.abs(data.actuator_force[world.indices.actuators] * data.qvel[world.indices.joint_dof]).sum()) * self.control_dt
+        trial = CorridorTrial(self.p, self.control_dt)
+        rollout(world, ClockGait(gait), control_dt=self.control_dt, task=trial, detect_falls=False, data=data,
+                on_tick=lambda k, n, d: trial.energy_after_step(world, d))
+        return trial.outcome if trial.outcome is not None else "timed out"

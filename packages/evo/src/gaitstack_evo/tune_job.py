@@ -24,10 +24,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
-from gaitstack.errors import GaitstackError
-from gaitstack.job import Job, JobContext
-from gaitstack.robot import RobotDescription
-from gaitstack.specs import Params
+from gaitstack import GaitstackError, Job, JobContext, Params, RobotDescription
 from pydantic import Field
 
 from gaitstack_evo.bounds import Bounds
@@ -109,9 +106,7 @@ class TuneGait(Job):
         hand = genes_of(gait)
         bounds.check(hand, "controller.params (the hand-tuned gait)")
         seed, budget = manifest.model.seed, context.budget or p.budget
-        spec_fields = self._optimizer_fields(p.optimizer.name)
-        defaults = {"x0": hand.tolist()} if "x0" in spec_fields else {}
-        optimizer = build_optimizer(p.optimizer, bounds, seed, defaults=defaults)
+        optimizer = build_optimizer(p.optimizer, bounds, seed, defaults={"x0": hand.tolist()})
         extra = {k: v for k, v in gait.model_dump().items() if k not in GENES}
         evaluator = TrialEvaluator(str(manifest.robot.spec.folder), p.trial, p.cost, p.repeats, seed, extra)
         log = EvaluationLog.load_or_new(out / "checkpoint.json", fingerprint(manifest, budget), context.resume)
@@ -150,12 +145,6 @@ class TuneGait(Job):
         }
         self._write(out, manifest, gait, np.asarray(result.best_x), log, metrics)
         return metrics
-
-    @staticmethod
-    def _optimizer_fields(name: str) -> set[str]:
-        from gaitstack.registry import get_registry
-
-        return set(get_registry().get("optimizers", name, where="task.params.optimizer.name").params.model_fields)
 
     def _write(self, out: Path, manifest, gait: ClockGaitParams, best: np.ndarray, log: EvaluationLog,
                metrics: dict) -> None:

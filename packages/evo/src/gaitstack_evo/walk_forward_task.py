@@ -6,10 +6,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from gaitstack.sim.recorder import Recording
-from gaitstack.specs import Params
-from gaitstack.task import Task
-from gaitstack.types import RobotState, VelocityCommand
+from gaitstack import Params, Recording, RobotState, Task, VelocityCommand
 from pydantic import Field
 
 

@@ -10,7 +10,7 @@ import json
 import sys
 import tomllib
 from pathlib import Path
-from typing import Annotated, Any, Optional
+from typing import Annotated, Any
 
 import typer
 from rich.console import Console
@@ -29,7 +29,8 @@ err_console = Console(stderr=True)
 EXIT_USER_ERROR = 2
 
 
-def _parse_set(values: list[str] | None) -> dict[str, Any]:
+def parse_overrides(values: list[str] | None) -> dict[str, Any]:
+    """``--set KEY=VALUE`` options as an overrides dict (values parsed as TOML, else strings)."""
     overrides: dict[str, Any] = {}
     for item in values or []:
         if "=" not in item:
@@ -54,7 +55,7 @@ def run(
     """Run a manifest and write its run folder."""
     from gaitstack import api
 
-    overrides = _parse_set(set_)
+    overrides = parse_overrides(set_)
     if video is not None:
         overrides["run.video"] = video
     loaded = api.load_manifest(manifest, overrides)
@@ -88,15 +89,15 @@ def add_job_command(app_: typer.Typer, command: str, tasks: tuple[str, ...], sum
 
     def job_command(
         manifest: Annotated[Path, typer.Argument(help="manifest TOML file")],
-        budget: Annotated[Optional[int], typer.Option("--budget", min=1, help="evaluations / samples for a quick run (default: the manifest's full budget)")] = None,
-        out: Annotated[Optional[Path], typer.Option("--out", help="result folder (default runs/<name>/); a checkpoint there is resumed")] = None,
+        budget: Annotated[int | None, typer.Option("--budget", min=1, help="evaluations / samples for a quick run (default: the manifest's full budget)")] = None,
+        out: Annotated[Path | None, typer.Option("--out", help="result folder (default runs/<name>/); a checkpoint there is resumed")] = None,
         fresh: Annotated[bool, typer.Option("--fresh", help="ignore a checkpoint and start over")] = False,
-        set_: Annotated[Optional[list[str]], typer.Option("--set", help="override a key: --set task.params.budget=50")] = None,
+        set_: Annotated[list[str] | None, typer.Option("--set", help="override a key: --set task.params.budget=50")] = None,
         quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar")] = False,
     ) -> None:
         from gaitstack import api
 
-        metrics = api.run_job(manifest, out=out, budget=budget, resume=not fresh, overrides=_parse_set(set_),
+        metrics = api.run_job(manifest, out=out, budget=budget, resume=not fresh, overrides=parse_overrides(set_),
                               progress=not quiet, expect=tasks)
         print_job_metrics(metrics)
 

@@ -3,6 +3,11 @@
 Registration hooks are named ``gaitstack_<plural noun>()`` and yield (or return an iterable of)
 spec records from :mod:`gaitstack.specs`. Lifecycle hooks are few and called with keywords.
 A plugin is a module of ``@gaitstack.hookimpl`` functions named in the ``gaitstack`` entry-point group.
+
+Each registration hook's docstring holds a complete example plugin that runs as written (the core's
+tests execute every one, register it and build what it registers). A ``@gaitstack.hookimpl`` whose
+name matches no hook here (``gaitstack_controler``) fails that plugin's registration: ``gaitstack
+plugins`` lists it as failed, with the nearest hook name.
 """
 
 from __future__ import annotations
@@ -43,10 +48,12 @@ def gaitstack_robots() -> Iterable[RobotSpec]:
     Example plugin::
 
         from pathlib import Path
+
         import gaitstack
 
         @gaitstack.hookimpl
         def gaitstack_robots():
+            # the folder holds my-dog.xml (MJCF), robot.toml and README.md
             yield gaitstack.RobotSpec("my-dog", "My 12-DoF dog", Path(__file__).parent / "my-dog")
     """
 
@@ -58,11 +65,23 @@ def gaitstack_terrains() -> Iterable[TerrainSpec]:
     Example plugin::
 
         import gaitstack
-        from gaitstack.world.terrain import Terrain
+        from pydantic import Field
+
+        class PillarParams(gaitstack.Params):
+            x: float = Field(2.0, description="position along x [m]")
+
+        class Pillar(gaitstack.Terrain):
+            name = "pillar"
+
+            def __init__(self, params: PillarParams):
+                self.p = params
+
+            def add_to(self, spec, rng, prefix):
+                gaitstack.add_static_box(spec, f"{prefix}pillar", (self.p.x, 0.0, 0.5), (0.1, 0.1, 0.5), mu=1.0)
 
         @gaitstack.hookimpl
         def gaitstack_terrains():
-            yield gaitstack.TerrainSpec("pillar", "A pillar at (2, 0)", factory=lambda p: Pillar())
+            yield gaitstack.TerrainSpec("pillar", "A pillar on the x axis", factory=Pillar, params=PillarParams)
     """
 
 
@@ -72,11 +91,20 @@ def gaitstack_controllers() -> Iterable[ControllerSpec]:
 
     Example plugin::
 
+        import numpy as np
+
         import gaitstack
+
+        class Limp(gaitstack.Controller):
+            # No stiffness, no torque: the robot collapses.
+
+            def compute(self, state, command):
+                zeros = np.zeros_like(state.q)
+                return gaitstack.JointCommand(state.q, zeros, zeros, zeros, zeros)
 
         @gaitstack.hookimpl
         def gaitstack_controllers():
-            yield gaitstack.ControllerSpec("limp", "Zero torque", factory=lambda p: Limp(), params=LimpParams)
+            yield gaitstack.ControllerSpec("limp", "Zero torque", factory=lambda p: Limp())
     """
 
 
@@ -87,10 +115,26 @@ def gaitstack_tasks() -> Iterable[TaskSpec]:
     Example plugin::
 
         import gaitstack
+        from pydantic import Field
+
+        class HoldParams(gaitstack.Params):
+            duration: float = Field(2.0, gt=0, description="[s]")
+
+        class Hold(gaitstack.Task):
+            # Zero command; success if the robot is still up.
+
+            def __init__(self, params: HoldParams):
+                self.duration = params.duration
+
+            def command(self, state):
+                return gaitstack.VelocityCommand()
+
+            def evaluate(self, recording, fell, metrics):
+                return {"success": not fell}
 
         @gaitstack.hookimpl
         def gaitstack_tasks():
-            yield gaitstack.TaskSpec("jump", "Jump once", factory=lambda p: Jump(p), params=JumpParams)
+            yield gaitstack.TaskSpec("hold", "Stand still", factory=Hold, params=HoldParams)
     """
 
 
@@ -101,11 +145,15 @@ def gaitstack_gaits() -> Iterable[GaitSpec]:
     Example plugin::
 
         import gaitstack
-        from gaitstack_mpc.gait_table import GaitTable
+        from gaitstack_mpc.gait_table import GaitTable  # the gait type convex-mpc reads (gaitstack-mpc)
+
+        AMBLE = GaitTable(name="amble", description="4-beat amble", stance_duration=(0.3, 0.3, 0.3, 0.3),
+                          duty_factor=(0.75, 0.75, 0.75, 0.75), init_phase_full_cycle=(0.0, 0.5, 0.25, 0.75),
+                          initial_leg_state=("stance", "stance", "stance", "stance"))
 
         @gaitstack.hookimpl
         def gaitstack_gaits():
-            yield gaitstack.GaitSpec("amble", "4-beat amble", factory=lambda p: GaitTable.from_file(AMBLE))
+            yield gaitstack.GaitSpec("amble", AMBLE.description, factory=lambda p: AMBLE)
     """
 
 
@@ -116,10 +164,16 @@ def gaitstack_planners() -> Iterable[PlannerSpec]:
     Example plugin::
 
         import gaitstack
+        from gaitstack_planner_rrt.rrt_connect import RRTConnect  # the planner types (gaitstack-planner-rrt)
+        from gaitstack_planner_rrt.rrt_params import RRTParams
+
+        class CoarseParams(RRTParams):
+            step_length: float = 20.0  # twice the default extension step [cells]
 
         @gaitstack.hookimpl
         def gaitstack_planners():
-            yield gaitstack.PlannerSpec("prm", "Probabilistic roadmap", factory=PRM, params=PRMParams)
+            yield gaitstack.PlannerSpec("rrt-connect-coarse", "RRT-Connect, long steps", factory=RRTConnect,
+                                        params=CoarseParams)
     """
 
 
@@ -130,10 +184,14 @@ def gaitstack_followers() -> Iterable[FollowerSpec]:
     Example plugin::
 
         import gaitstack
+        from gaitstack_planner_rrt.dwa import DWA, DWAParams  # the follower types (gaitstack-planner-rrt)
+
+        class CautiousParams(DWAParams):
+            v_max: float = 0.25  # [m/s]
 
         @gaitstack.hookimpl
         def gaitstack_followers():
-            yield gaitstack.FollowerSpec("pure-pursuit", "Pure pursuit", factory=PurePursuit, params=PPParams)
+            yield gaitstack.FollowerSpec("dwa-cautious", "DWA at walking pace", factory=DWA, params=CautiousParams)
     """
 
 
@@ -144,10 +202,12 @@ def gaitstack_retargeters() -> Iterable[RetargeterSpec]:
     Example plugin::
 
         import gaitstack
+        from gaitstack_retarget.retargeters import JointMapParams, joint_map_retargeter  # (gaitstack-retarget)
 
         @gaitstack.hookimpl
         def gaitstack_retargeters():
-            yield gaitstack.RetargeterSpec("copy", "Copy joint angles", factory=Copy, params=CopyParams)
+            yield gaitstack.RetargeterSpec("joint-map-copy", "The joint map under a second name",
+                                           factory=joint_map_retargeter, params=JointMapParams)
     """
 
 
@@ -161,7 +221,9 @@ def gaitstack_reward_terms() -> Iterable[RewardTermSpec]:
 
         @gaitstack.hookimpl
         def gaitstack_reward_terms():
-            yield gaitstack.RewardTermSpec("alive", "1 per step", factory=lambda p: lambda b: b.ones(), default_weight=1.0)
+            # factory(params) -> term(batch) -> (B,) values, batch a gaitstack_rewards RewardBatch
+            yield gaitstack.RewardTermSpec("alive", "1 per step", factory=lambda p: lambda b: b.ones(),
+                                           default_weight=1.0)
     """
 
 
@@ -172,11 +234,16 @@ def gaitstack_reward_machines() -> Iterable[RewardMachineSpec]:
     Example plugin::
 
         import gaitstack
-        from gaitstack_reward_machines.reward_machine import RewardMachine
+        from gaitstack_reward_machines.reward_machine import MachineFile, RewardMachine  # (gaitstack-reward-machines)
+
+        HOP = {"name": "hop", "propositions": ["L", "R"], "states": ["down", "up"], "initial": "down",
+               "transitions": [{"from": "down", "to": "up", "when": "not L and not R", "reward": 1.0},
+                               {"from": "up", "to": "down", "when": "L and R", "reward": 1.0}]}
 
         @gaitstack.hookimpl
         def gaitstack_reward_machines():
-            yield gaitstack.RewardMachineSpec("amble", "4-beat", factory=lambda p: RewardMachine.from_file(AMBLE))
+            yield gaitstack.RewardMachineSpec("hop", "Both feet leave and land together",
+                                              factory=lambda p: RewardMachine.from_spec(MachineFile.model_validate(HOP)))
     """
 
 
@@ -186,11 +253,34 @@ def gaitstack_optimizers() -> Iterable[OptimizerSpec]:
 
     Example plugin::
 
+        import numpy as np
+
         import gaitstack
+        from pydantic import Field
+
+        class HillParams(gaitstack.Params):
+            step: float = Field(0.1, gt=0, description="mutation std, fraction of each gene's range")
+
+        class HillClimber:
+            # (1+1) hill climbing: one candidate per ask, kept when it is better.
+
+            def __init__(self, params, bounds, rng):
+                self.p, self.bounds, self.rng = params, bounds, rng
+                self.best_x, self.best_cost, self.done = (bounds.lower + bounds.upper) / 2, np.inf, False
+
+            def ask(self):
+                span = self.bounds.upper - self.bounds.lower
+                x = self.best_x + self.rng.normal(0.0, self.p.step, span.shape) * span
+                return np.clip(x, self.bounds.lower, self.bounds.upper)[None, :]
+
+            def tell(self, xs, costs):
+                if costs[0] < self.best_cost:
+                    self.best_x, self.best_cost = np.array(xs[0]), float(costs[0])
 
         @gaitstack.hookimpl
         def gaitstack_optimizers():
-            yield gaitstack.OptimizerSpec("pso", "Particle swarm", factory=PSO, params=PSOParams)
+            # factory(params, bounds, rng) -> an ask/tell optimiser (gaitstack-evo calls it)
+            yield gaitstack.OptimizerSpec("hill", "(1+1) hill climber", factory=HillClimber, params=HillParams)
     """
 
 

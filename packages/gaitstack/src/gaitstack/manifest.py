@@ -32,7 +32,9 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, create_model
 
+from gaitstack.component_refs import ComponentRef, resolve_component_refs
 from gaitstack.errors import ManifestError
+from gaitstack.params_errors import params_error
 from gaitstack.registry import Registry, get_registry
 from gaitstack.specs import Params
 
@@ -41,13 +43,6 @@ SECTION_KINDS = {"robot": "robots", "controller": "controllers", "task": "tasks"
 
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")
-
-
-class ComponentRef(_Strict):
-    """A registered component by name, with its parameters."""
-
-    name: str = Field(..., description="registered component name")
-    params: dict[str, Any] = Field(default_factory=dict, description="the component's parameters")
 
 
 class WorldSection(_Strict):
@@ -109,45 +104,9 @@ class Manifest:
         return self.model.run
 
 
-def _location(loc: tuple) -> str:
-    return ".".join(str(p) for p in loc)
-
-
 def _raise_validation(exc: ValidationError, prefix: str, model: type[BaseModel], source: str) -> None:
     """Turn pydantic's first error into a ManifestError with where / what / choices."""
-    err = exc.errors()[0]
-    loc = tuple(err["loc"])
-    where = _location((prefix, *loc) if prefix else loc) if loc or prefix else "manifest"
-    kind = err["type"]
-    if kind == "extra_forbidden":
-        key = str(loc[-1])
-        parent = _submodel(model, loc[:-1])
-        fields = list(parent.model_fields) if parent is not None else None
-        raise ManifestError(
-            f"unknown key {key!r}", where=f"{source}: {where}", choices=fields, got=key,
-            fix="Remove it or correct its spelling",
-        ) from None
-    if kind == "missing":
-        raise ManifestError(f"required key {str(loc[-1])!r} is missing", where=f"{source}: {where}") from None
-    got = err.get("input")
-    shown = repr(got) if not isinstance(got, dict) else "a table"
-    raise ManifestError(f"{err['msg']} (got {shown})", where=f"{source}: {where}") from None
-
-
-def _submodel(model: type[BaseModel], loc: tuple) -> type[BaseModel] | None:
-    current: Any = model
-    for part in loc:
-        if isinstance(part, int):
-            continue
-        if not (isinstance(current, type) and issubclass(current, BaseModel)) or part not in current.model_fields:
-            return None
-        annotation = current.model_fields[part].annotation
-        args = getattr(annotation, "__args__", ())
-        candidates = [annotation, *args]
-        current = next((c for c in candidates if isinstance(c, type) and issubclass(c, BaseModel)), None)
-        if current is None:
-            return None
-    return current if isinstance(current, type) and issubclass(current, BaseModel) else None
+    raise params_error(exc, prefix, model, source) from None
 
 
 def parse_toml(text: str, source: str = "manifest") -> dict[str, Any]:
@@ -176,6 +135,7 @@ def validate_manifest(
         except ValidationError as exc:
             _raise_validation(exc, f"{where}.params", spec.params, source)
             raise
+        resolve_component_refs(params, f"{source}: {where}.params", registry)
         return ResolvedComponent(where, spec, params)
 
     from gaitstack.errors import RegistryError
@@ -232,7 +192,7 @@ def manifest_json_schema(registry: Registry | None = None) -> dict[str, Any]:
             return ComponentRef
         from typing import Annotated, Union
 
-        return Annotated[Union[tuple(members)], Field(discriminator="name")]
+        return Annotated[Union[tuple(members)], Field(discriminator="name")]  # noqa: UP007 (a runtime union of a tuple)
 
     robot_t, terrain_t = union("robots", "Robot"), union("terrains", "Terrain")
     controller_t, task_t = union("controllers", "Controller"), union("tasks", "Task")

@@ -49,7 +49,7 @@ def plot_footfalls(rec: Recording, path: Path) -> None:
     nf = len(rec.foot_names)
     fig, ax = plt.subplots(figsize=(9, 0.5 + 0.45 * nf))
     dt = float(np.median(np.diff(rec.t))) if rec.n > 1 else 0.0
-    for i, name in enumerate(rec.foot_names):
+    for i in range(len(rec.foot_names)):
         contact = rec.foot_contact[:, i].astype(np.int8)
         edges = np.flatnonzero(np.diff(np.concatenate([[0], contact, [0]])))
         spans = [(rec.t[s], (rec.t[min(e, rec.n) - 1] - rec.t[s]) + dt) for s, e in zip(edges[::2], edges[1::2])]

@@ -116,10 +116,41 @@ class PluginManager:
         except Exception as exc:  # invalid hookimpl signatures and the like
             self._infos[name] = PluginInfo(name, dist, version, "failed", error=_one_line(exc))
             return
+        unknown = self.pending_hooks(name)
+        if unknown:  # a misspelt hook would otherwise be silently never called (pluggy's check_pending)
+            self._pm.unregister(plugin, name=name)
+            known = sorted(n for n in dir(hookspecs) if n.startswith("gaitstack_"))
+            from gaitstack.errors import nearest
+
+            parts = []
+            for hook in unknown:
+                hint = nearest(hook, known)
+                parts.append(f"'{hook}'" + (f" (did you mean '{hint}'?)" if hint else ""))
+            self._infos[name] = PluginInfo(name, dist, version, "failed",
+                                           error=f"unknown hook {', '.join(parts)}: no such gaitstack hook; "
+                                                 f"hooks are {', '.join(known)}")
+            return
         hooks = sorted(impl.name for impl in self._pm.get_hookcallers(plugin) or [])
         self._infos[name] = PluginInfo(name, dist, version, "loaded", hooks=hooks)
         self._providers[name] = dist
         self._generation += 1
+
+    def pending_hooks(self, name: str | None = None) -> list[str]:
+        """Hook implementations that match no hook specification (of plugin ``name``, or of any):
+        pluggy's ``check_pending``, as a list instead of an exception."""
+        out = []
+        for hook_name, caller in vars(self._pm.hook).items():
+            if not isinstance(caller, pluggy.HookCaller) or caller.spec is not None:
+                continue
+            if any((name is None or impl.plugin_name == name) and not impl.optionalhook
+                   for impl in caller.get_hookimpls()):
+                out.append(hook_name)
+        return sorted(out)
+
+    def check_pending(self) -> None:
+        """Raise (pluggy's PluginValidationError) if any registered plugin implements an unknown hook."""
+        self.load()
+        self._pm.check_pending()
 
     # -- for tests and embedding ----------------------------------------------------------------
     def register(self, plugin: ModuleType | object, name: str, distribution: str = "local") -> str:

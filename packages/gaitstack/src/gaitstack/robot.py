@@ -219,7 +219,7 @@ class RobotDescription:
     def _check_lengths(self) -> None:
         for pose in self.config.poses:
             self.pose(pose)
-        self.kp, self.kd, self.torque_limits
+        _ = self.kp, self.kd, self.torque_limits  # validate their lengths now
         if len(set(self.joint_names)) != self.n_joints:
             raise RobotModelError("a joint appears twice in joint_groups", where=str(self.folder / "robot.toml"))
 

@@ -22,20 +22,23 @@ import time
 from typing import Any, Literal
 
 import numpy as np
-from gaitstack.controller import ControlContext, Controller
-from gaitstack.errors import GaitstackError
-from gaitstack.registry import get_registry
-from gaitstack.specs import Params
-from gaitstack.types import JointCommand, RobotState, VelocityCommand
+from gaitstack import (
+    ControlContext,
+    Controller,
+    GaitstackError,
+    JointCommand,
+    Params,
+    RobotState,
+    VelocityCommand,
+    get_registry,
+)
 from pydantic import Field, field_validator
 
 from gaitstack_mpc.foothold_planner import plan_foothold
 from gaitstack_mpc.gait_generator import GaitGenerator, LegState
 from gaitstack_mpc.gait_table import GaitTable
 from gaitstack_mpc.ground_plane import GroundPlane
-from gaitstack_mpc.leg_dynamics import LegDynamics
 from gaitstack_mpc.mpc_problem import MPCInstance, MPCWeights
-from gaitstack_mpc.qp_solvers import SOLVERS
 from gaitstack_mpc.srb_dynamics import GRAVITY, N_STATE, yaw_rotation
 from gaitstack_mpc.swing_trajectory import swing_point
 
@@ -87,7 +90,7 @@ class ConvexMPCParams(Params):
     def _registered(cls, v: str) -> str:
         gaits = get_registry().specs("gaits")
         if v not in gaits:
-            from gaitstack.errors import nearest
+            from gaitstack import nearest
 
             hint = nearest(v, gaits)
             raise ValueError(f"unknown gait '{v}'; registered: {', '.join(sorted(gaits))}"
@@ -105,6 +108,9 @@ class ConvexMPC(Controller):
     # -- set-up ---------------------------------------------------------------------------------
     def reset(self, context: ControlContext, state: RobotState) -> None:
         robot = context.robot
+        from gaitstack_mpc.leg_dynamics import LegDynamics  # Pinocchio and OSQP load with the first
+        from gaitstack_mpc.qp_solvers import SOLVERS  # controller, not with the plugin (CLI start-up)
+
         self.dyn = LegDynamics(robot)
         n = self.dyn.n_feet
         if self.gait_table.n_legs != n:
@@ -220,7 +226,7 @@ class ConvexMPC(Controller):
         self._agree += (self.gait.desired_state == LegState.STANCE) == state.foot_contact
         self._ticks += 1
         swing = legs == LegState.SWING
-        started = swing & ~((self.prev_state == LegState.SWING))
+        started = swing & ~(self.prev_state == LegState.SWING)
         self.liftoff[started] = state.foot_pos[started]
         self.prev_state = legs.copy()
         self._advance_reference(state, command)

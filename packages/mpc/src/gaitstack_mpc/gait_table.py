@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
-from gaitstack.errors import GaitstackError
+from gaitstack import GaitstackError
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 GAIT_DIR = Path(__file__).parent / "gaits"

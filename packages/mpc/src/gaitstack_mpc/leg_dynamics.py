@@ -17,9 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
-from gaitstack.pinocchio_model import build_pinocchio_model, mujoco_to_pinocchio_q
-from gaitstack.robot import RobotDescription
-from gaitstack.types import RobotState, quat_to_matrix
+from gaitstack import RobotDescription, RobotState, build_pinocchio_model, mujoco_to_pinocchio_q, quat_to_matrix
 
 
 class LegDynamics:

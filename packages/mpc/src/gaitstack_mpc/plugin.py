@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import gaitstack
-from gaitstack.specs import NoParams
+from gaitstack import NoParams
 
 from gaitstack_mpc.convex_mpc_controller import ConvexMPC, ConvexMPCParams
 from gaitstack_mpc.gait_table import GaitTable, builtin_gait_files

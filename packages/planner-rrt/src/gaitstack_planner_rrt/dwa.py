@@ -18,7 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from gaitstack.specs import Params
+from gaitstack import Params
 from pydantic import Field
 
 from gaitstack_planner_rrt.occupancy_grid import InflatedGrid

@@ -14,21 +14,15 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from gaitstack.registry import get_registry
-from gaitstack.specs import Params
-from gaitstack.task import Task
-from gaitstack.types import Path as GaitPath
-from gaitstack.types import RobotState, VelocityCommand
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from gaitstack import Params, RobotState, Task, VelocityCommand, component_ref
+from gaitstack import Path as GaitPath
+from pydantic import Field
 
 from gaitstack_planner_rrt.occupancy_map_terrain import MapFile, scaled_map
 from gaitstack_planner_rrt.planning_result import PlanningError
 
-
-class ComponentChoice(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-    name: str
-    params: dict[str, Any] = Field(default_factory=dict)
+PlannerRef = component_ref("planners")
+FollowerRef = component_ref("followers")
 
 
 class NavigateParams(Params):
@@ -40,38 +34,23 @@ class NavigateParams(Params):
     path_margin: float = Field(0.2, ge=0, description="extra inflation for the global planner only [m]: the path "
                                "keeps this clearance, so the follower is not pinned against the inflated edge")
     unknown_is_obstacle: bool = Field(True, description="unknown cells block the planner")
-    planner: ComponentChoice = Field(default_factory=lambda: ComponentChoice(name="rrt-connect"),
-                                     description="registered planner and its params")
-    follower: ComponentChoice = Field(default_factory=lambda: ComponentChoice(name="dwa"),
-                                      description="registered follower and its params")
+    planner: PlannerRef = Field(default_factory=lambda: PlannerRef.of("rrt-connect"),
+                                description="registered planner and its params")
+    follower: FollowerRef = Field(default_factory=lambda: FollowerRef.of("dwa"),
+                                  description="registered follower and its params")
     duration: float = Field(60.0, gt=0, description="time limit [s]")
     stand_time: float = Field(1.0, ge=0, description="zero command before moving [s]")
     replan_after: int = Field(5, ge=1, description="blocked follower steps in a row before re-planning")
     seed: int = Field(0, ge=0, description="planner RNG seed")
 
-    @model_validator(mode="after")
-    def _components(self) -> NavigateParams:
-        for kind, choice in (("planners", self.planner), ("followers", self.follower)):
-            specs = get_registry().specs(kind)
-            if choice.name not in specs:
-                from gaitstack.errors import nearest
-
-                hint = nearest(choice.name, specs)
-                raise ValueError(f"unknown {kind[:-1]} '{choice.name}'; registered: {', '.join(sorted(specs))}"
-                                 + (f"; did you mean '{hint}'?" if hint else ""))
-            specs[choice.name].params.model_validate(choice.params)
-        return self
 
 
 class Navigate(Task):
     def __init__(self, params: NavigateParams) -> None:
         self.params = params
         self.duration = params.duration
-        registry = get_registry()
-        planner_spec = registry.get("planners", params.planner.name)
-        follower_spec = registry.get("followers", params.follower.name)
-        self.planner = planner_spec.factory(planner_spec.params.model_validate(params.planner.params))
-        self.follower = follower_spec.factory(follower_spec.params.model_validate(params.follower.params))
+        self.planner = params.planner.build()
+        self.follower = params.follower.build()
         grid = scaled_map(params.map, params.scale)
         self.grid = grid.inflate(params.robot_radius, params.unknown_is_obstacle)
         self.plan_grid = grid.inflate(params.robot_radius + params.path_margin, params.unknown_is_obstacle)

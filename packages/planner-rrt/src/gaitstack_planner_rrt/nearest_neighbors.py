@@ -8,14 +8,13 @@ Rebuilding costs O(n log n) every ``rebuild_every`` nodes, a query O(log n + reb
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 
 class NearestNeighbors:
     def __init__(self, dim: int = 2, capacity: int = 1024, rebuild_every: int = 64) -> None:
         self.points = np.zeros((capacity, dim))
         self.n = 0
-        self._tree: cKDTree | None = None
+        self._tree = None  # scipy.spatial.cKDTree, built on first query
         self._in_tree = 0
         self._rebuild_every = rebuild_every
 
@@ -25,6 +24,8 @@ class NearestNeighbors:
         self.points[self.n] = point
         self.n += 1
         if self.n - self._in_tree >= self._rebuild_every:
+            from scipy.spatial import cKDTree  # here: scipy.spatial costs 0.5 s at import
+
             self._tree = cKDTree(self.points[: self.n])
             self._in_tree = self.n
         return self.n - 1

@@ -13,8 +13,7 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
-from gaitstack.errors import GaitstackError
-from scipy.ndimage import distance_transform_edt
+from gaitstack import GaitstackError
 
 FREE, OCCUPIED, UNKNOWN = 0, 100, -1
 
@@ -84,6 +83,8 @@ class OccupancyGrid:
         elif not obstacles.any():
             distance = np.full(obstacles.shape, np.inf)
         else:
+            from scipy.ndimage import distance_transform_edt  # here: scipy.ndimage costs 0.4 s at import
+
             distance = distance_transform_edt(~obstacles) * self.resolution  # [m] to the nearest obstacle centre
         return InflatedGrid(self, obstacles | (distance <= radius), distance, radius)
 

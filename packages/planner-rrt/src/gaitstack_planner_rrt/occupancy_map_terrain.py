@@ -14,8 +14,7 @@ from typing import Annotated
 
 import mujoco
 import numpy as np
-from gaitstack.specs import Params
-from gaitstack.world.terrain import Terrain, add_static_box
+from gaitstack import Params, Terrain, add_static_box
 from pydantic import AfterValidator, Field
 
 from gaitstack_planner_rrt.occupancy_grid import OccupancyGrid

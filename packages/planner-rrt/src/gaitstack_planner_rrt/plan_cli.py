@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import numpy as np
 import typer
-from gaitstack.errors import GaitstackError
+from gaitstack import GaitstackError
 
 
 def _point(text: str, option: str) -> np.ndarray:
@@ -32,7 +32,7 @@ def add_plan_command(app: typer.Typer) -> None:
         out: Annotated[Path | None, typer.Option(help="output folder (default plan-<planner>/)")] = None,
     ) -> None:
         """Plan a path on an occupancy map; writes path.json and plan.png."""
-        from gaitstack.registry import get_registry
+        from gaitstack import get_registry
 
         from gaitstack_planner_rrt.occupancy_map_terrain import scaled_map
         from gaitstack_planner_rrt.plan_plot import plot_plan

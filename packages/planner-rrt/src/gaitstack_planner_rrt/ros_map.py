@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import yaml
-from gaitstack.errors import GaitstackError
+from gaitstack import GaitstackError
 from PIL import Image
 
 from gaitstack_planner_rrt.occupancy_grid import OccupancyGrid

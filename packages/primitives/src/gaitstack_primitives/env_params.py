@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-from gaitstack.specs import Params
-from pydantic import BaseModel, ConfigDict, Field
+from gaitstack import Params, component_ref
+from pydantic import Field, field_validator
 
 # the issue's quadruped velocity-tracking set, with its weights (gaitstack-rewards' defaults)
 DEFAULT_REWARDS: dict[str, float] = {
@@ -15,10 +15,8 @@ DEFAULT_REWARDS: dict[str, float] = {
 }
 
 
-class TerrainRef(BaseModel):
-    model_config = ConfigDict(extra="forbid")
-    name: str = Field("flat", description="registered terrain")
-    params: dict[str, Any] = Field(default_factory=dict, description="its parameters")
+TerrainRef = component_ref("terrains")
+RewardMachineRef = component_ref("reward_machines")
 
 
 class CommandParams(Params):
@@ -60,11 +58,11 @@ class ImitationParams(Params):
 
 class LocomotionEnvParams(Params):
     robot: str = Field("aliengo", description="registered robot")
-    terrain: list[TerrainRef] = Field(default_factory=lambda: [TerrainRef()], description="terrain features")
+    terrain: list[TerrainRef] = Field(default_factory=lambda: [TerrainRef.of("flat")], description="terrain features")
     rewards: dict[str, float | dict[str, Any]] = Field(default_factory=lambda: dict(DEFAULT_REWARDS),
                                                       description="reward weight table (gaitstack-rewards terms)")
-    reward_machine: str | None = Field(None, description="registered reward machine teaching the contact pattern; "
-                                                          "unset or empty: none")
+    reward_machine: RewardMachineRef | None = Field(None, description="registered reward machine teaching the "
+                                                    "contact pattern (a name, or {name, params}); unset: none")
     machine_mode: Literal["bonus", "potential"] = Field("bonus", description="transition bonus or potential shaping")
     machine_bonus: float = Field(400.0, description="bonus b per paid transition [-]")
     min_dwell: int = Field(10, ge=0, description="steps in a machine state before a transition pays")
@@ -99,3 +97,8 @@ class LocomotionEnvParams(Params):
     hip_joints: list[str] = Field(["hip_joint"], description="suffixes of the hip (abduction) joint names")
     init_noise: float = Field(0.05, ge=0, description="std of the initial joint-position noise [rad]")
     terminate_on_fall: bool = Field(True, description="also end an episode on robot.toml's fall thresholds")
+
+    @field_validator("reward_machine", mode="before")
+    @classmethod
+    def _empty_is_none(cls, value: Any) -> Any:
+        return None if value == "" else value

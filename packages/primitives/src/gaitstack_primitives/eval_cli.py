@@ -18,10 +18,10 @@ def add_eval_command(app: typer.Typer) -> None:
         set_: Annotated[list[str] | None, typer.Option("--set", help="override a key")] = None,
     ) -> None:
         """Replay a primitive over several episodes: falls, |vx error|, lateral drift, automaton windows."""
-        from gaitstack.cli import _parse_set, console
+        from gaitstack import console, parse_overrides
 
         from gaitstack_primitives.primitive_eval import evaluate_manifest
 
-        summary = evaluate_manifest(manifest, episodes, out, video=video, overrides=_parse_set(set_))
+        summary = evaluate_manifest(manifest, episodes, out, video=video, overrides=parse_overrides(set_))
         for key, value in summary.items():
             console.print(f"{key}: {value:.4g}" if isinstance(value, float) else f"{key}: {value}")

@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from gaitstack.errors import GaitstackError
+from gaitstack import GaitstackError
 
 PACKAGE_LIBRARY = Path(__file__).parent / "library"
 

@@ -20,18 +20,21 @@ from typing import Any
 
 import mujoco
 import numpy as np
-from gaitstack.errors import GaitstackError
-from gaitstack.registry import get_registry
-from gaitstack.robot import RobotDescription
-from gaitstack.sim.command_applier import CommandApplier
-from gaitstack.types import JointCommand, quat_to_rpy, wrap_angle
-from gaitstack.world.builder import build_world
+from gaitstack import (
+    GaitstackError,
+    JointCommand,
+    PDServo,
+    RobotDescription,
+    build_world,
+    get_registry,
+    quat_to_rpy,
+    wrap_angle,
+)
 from gaitstack_rewards.reward_batch import RewardBatch
 from gaitstack_rewards.reward_table import RewardTable
 
 from gaitstack_primitives.commands import CommandSchedule
-from gaitstack_primitives.env_params import LocomotionEnvParams
-from gaitstack_primitives.reference_motion import ReferenceMotion
+from gaitstack_primitives.env_params import LocomotionEnvParams, RewardMachineRef
 from gaitstack_primitives.observation import (
     ObservationSpec,
     build_imitation_observation,
@@ -39,12 +42,16 @@ from gaitstack_primitives.observation import (
     observed_command,
     quat_to_rotation,
 )
+from gaitstack_primitives.reference_motion import ReferenceMotion
 
 
-def load_machine(name: str, robot: RobotDescription, where: str = "env.reward_machine"):
-    """The registered reward machine ``name``; its propositions must be the robot's feet."""
-    spec = get_registry().get("reward_machines", name, where=where)
-    machine = spec.factory(spec.params())
+def load_machine(ref, robot: RobotDescription, where: str = "env.reward_machine"):
+    """The registered reward machine ``ref`` (a name, or a resolved ComponentRef); its propositions
+    must be the robot's feet."""
+    if isinstance(ref, str):
+        ref = RewardMachineRef.of(ref)
+    machine = ref.resolve(where).build()
+    name = ref.name
     feet = list(robot.foot_names)
     if list(machine.propositions) != feet:
         raise GaitstackError(f"reward machine '{name}' is over propositions {list(machine.propositions)}, robot "
@@ -62,8 +69,7 @@ class LocomotionBatch:
         robot = RobotDescription.from_folder(registry.get("robots", params.robot, where="env.robot").folder)
         terrains = []
         for i, ref in enumerate(params.terrain):
-            spec = registry.get("terrains", ref.name, where=f"env.terrain[{i}].name")
-            terrains.append((ref.name, spec.factory(spec.params.model_validate(ref.params))))
+            terrains.append((ref.name, ref.resolve(f"env.terrain[{i}]").build()))
         self.world = world = build_world(robot, terrains, physics_dt=params.physics_dt, seed=seed)
         self.robot, self.model = robot, world.model
         self.flat = all(name == "flat" for name, _ in terrains)
@@ -79,7 +85,7 @@ class LocomotionBatch:
         if np.any(kp <= 0):
             raise GaitstackError("the environment's PD needs kp > 0 on every joint", where="env.kp")
         # gains are constant: set them once; then ctrl = q_target (see gaitstack.sim.command_applier)
-        CommandApplier(world).apply(self.datas[0], JointCommand(self.q_default, np.zeros(self.n), kp, kd,
+        PDServo(world).apply(self.datas[0], JointCommand(self.q_default, np.zeros(self.n), kp, kd,
                                                                 np.zeros(self.n)))
         self.kp, self.kd = kp, kd
         self.rewards = RewardTable.from_config(params.rewards, where="env.rewards")
@@ -140,7 +146,7 @@ class LocomotionBatch:
                 have = sorted(f.stem for f in folder.glob("*.npz")) if folder.is_dir() else []
                 raise GaitstackError(f"robot '{self.robot.name}' has no reference motion '{value}'",
                                      where="env.reference", choices=have,
-                                     fix=f"Name one of them, or a .npz path made by `gaitstack retarget`")
+                                     fix="Name one of them, or a .npz path made by `gaitstack retarget`")
         ix = self.ix
         return ReferenceMotion.from_file(path, self.model, self.robot.name, list(self.robot.joint_names),
                                          ix.joint_qpos, ix.base_qpos, ix.foot_sites, self.control_dt,

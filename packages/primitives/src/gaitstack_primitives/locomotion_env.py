@@ -16,7 +16,7 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
-from gaitstack.errors import GaitstackError
+from gaitstack import GaitstackError
 from pydantic import ValidationError
 
 from gaitstack_primitives.env_params import LocomotionEnvParams

@@ -48,7 +48,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 import numpy as np
-from gaitstack.types import wrap_angle
+from gaitstack import wrap_angle
 
 JOINT_VEL_SCALE, LIN_VEL_SCALE, ANG_VEL_SCALE = 0.05, 2.0, 0.25
 COMMAND_SCALE = np.array([2.0, 2.0, 0.25])

@@ -24,7 +24,7 @@ def gaitstack_tasks():
 
 @gaitstack.hookimpl
 def gaitstack_cli(app):
-    from gaitstack.cli import add_job_command
+    from gaitstack import add_job_command
 
     from gaitstack_primitives.eval_cli import add_eval_command
 

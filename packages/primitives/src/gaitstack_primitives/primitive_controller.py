@@ -13,10 +13,7 @@ starting at the robot's heading when the controller is reset.
 from __future__ import annotations
 
 import numpy as np
-from gaitstack.controller import ControlContext, Controller
-from gaitstack.errors import GaitstackError
-from gaitstack.specs import Params
-from gaitstack.types import JointCommand, RobotState, VelocityCommand
+from gaitstack import ControlContext, Controller, GaitstackError, JointCommand, Params, RobotState, VelocityCommand
 from pydantic import Field
 
 from gaitstack_primitives.gait_library import find_primitive

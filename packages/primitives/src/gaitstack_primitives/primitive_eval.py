@@ -14,17 +14,17 @@ import json
 from pathlib import Path
 from typing import Any
 
+import gaitstack
 import numpy as np
-from gaitstack import api
 
 from gaitstack_primitives.contact_windows import automaton_windows
 
 
 def _machines_for(robot) -> list:
-    from gaitstack.registry import get_registry
+    from gaitstack import get_registry
 
     out = []
-    for name, spec in get_registry().specs("reward_machines").items():
+    for spec in get_registry().specs("reward_machines").values():
         machine = spec.factory(spec.params())
         if list(machine.propositions) == list(robot.foot_names):
             out.append(machine)
@@ -33,7 +33,7 @@ def _machines_for(robot) -> list:
 
 def evaluate_manifest(manifest_path: Path, episodes: int = 20, out: Path | None = None, yaw_jitter: float = 0.1,
                       video: bool = False, overrides: dict[str, Any] | None = None) -> dict[str, Any]:
-    base = api.load_manifest(manifest_path, overrides)
+    base = gaitstack.load_manifest(manifest_path, overrides)
     out = out or Path("runs") / f"eval-{base.name}"
     out.mkdir(parents=True, exist_ok=True)
     rng = np.random.default_rng(base.model.seed)
@@ -42,9 +42,9 @@ def evaluate_manifest(manifest_path: Path, episodes: int = 20, out: Path | None 
     machines: list | None = None
     for k in range(episodes):
         yaw = float(rng.uniform(-yaw_jitter, yaw_jitter))
-        manifest = api.load_manifest(manifest_path, {**(overrides or {}), "robot.params.base_yaw": yaw,
+        manifest = gaitstack.load_manifest(manifest_path, {**(overrides or {}), "robot.params.base_yaw": yaw,
                                                      "run.video": video and k == 0})
-        stack = api.build(manifest)
+        stack = gaitstack.build(manifest)
         result = stack.run(out / "episode-0" if k == 0 else None, write=k == 0)
         m = result.metrics
         row = {"episode": k, "base_yaw": yaw, "fell": m["fell"], "vx_error": m["mean_abs_error"]["vx"],

@@ -39,7 +39,7 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
-from gaitstack.errors import GaitstackError
+from gaitstack import GaitstackError
 
 FORMAT = "gaitstack-reference/1"
 

@@ -24,9 +24,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
-from gaitstack.errors import GaitstackError
-from gaitstack.job import Job, JobContext
-from gaitstack.specs import Params
+from gaitstack import GaitstackError, Job, JobContext, Params
 from pydantic import Field
 
 from gaitstack_primitives.env_params import LocomotionEnvParams
@@ -212,10 +210,10 @@ class TrainPrimitive(Job):
         export_onnx(model, mean, var, vecnorm.clip_obs, vecnorm.epsilon, folder / "policy.onnx")
         machine = None
         if env_params.reward_machine:
-            machine = {"name": env_params.reward_machine, "min_dwell": env_params.min_dwell,
+            machine = {"name": env_params.reward_machine.name, "min_dwell": env_params.min_dwell,
                        "mode": env_params.machine_mode, "bonus": env_params.machine_bonus, "gamma": env_params.gamma}
         meta = {
-            "name": folder.name, "robot": batch.robot.name, "gait": self.p.gait or env_params.reward_machine or "free",
+            "name": folder.name, "robot": batch.robot.name, "gait": self.p.gait or (env_params.reward_machine.name if env_params.reward_machine else "free"),
             "reward_machine": machine, "observation": batch.obs_spec.as_dict(),
             "action": {"joint_names": list(batch.robot.joint_names), "q_default": batch.q_default.tolist(),
                        "scale": env_params.action_scale, "kp": batch.kp.tolist(), "kd": batch.kd.tolist()},

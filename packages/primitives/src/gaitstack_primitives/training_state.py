@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from gaitstack.errors import GaitstackError
+from gaitstack import GaitstackError
 
 FORMAT = "gaitstack-training-state/1"
 FILES = ("tensors.safetensors", "normalizer.npz", "state.json")

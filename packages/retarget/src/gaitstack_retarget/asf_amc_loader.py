@@ -16,7 +16,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from gaitstack.errors import GaitstackError
+from gaitstack import GaitstackError
 from scipy.spatial.transform import Rotation
 
 from gaitstack_retarget.deepmimic_loader import Y_UP_TO_Z_UP, _conjugate

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from gaitstack.errors import GaitstackError
+from gaitstack import GaitstackError
 
 from gaitstack_retarget.asf_amc_loader import load_asf_amc
 from gaitstack_retarget.bvh_loader import load_bvh

@@ -14,7 +14,7 @@ import json
 from pathlib import Path
 
 import numpy as np
-from gaitstack.errors import GaitstackError
+from gaitstack import GaitstackError
 from scipy.spatial.transform import Rotation
 
 from gaitstack_retarget.motion_clip import MotionClip, Skeleton, rotation_to_wxyz, wxyz_to_rotation

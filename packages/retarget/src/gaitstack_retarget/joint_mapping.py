@@ -11,8 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from gaitstack.errors import GaitstackError
-from gaitstack.robot import RobotDescription
+from gaitstack import GaitstackError, RobotDescription
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from gaitstack_retarget.motion_clip import MotionClip, wxyz_to_rotation

@@ -56,7 +56,7 @@ class KeypointIK:
         frame_ref = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
         joints_v = self.kin.v_index
         it = 0
-        for it in range(1, w.iterations + 1):
+        for it in range(1, w.iterations + 1):  # noqa: B007 (the count is reported after the loop)
             pin.forwardKinematics(model, data, q)
             pin.updateFramePlacements(model, data)
             pin.computeJointJacobians(model, data, q)

@@ -22,7 +22,7 @@ from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
-from gaitstack.errors import GaitstackError
+from gaitstack import GaitstackError
 from scipy.spatial.transform import Rotation
 
 from gaitstack_retarget.motion_clip import MotionClip, rotation_to_wxyz, wxyz_to_rotation

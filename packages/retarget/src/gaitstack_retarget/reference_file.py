@@ -27,7 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from gaitstack.errors import GaitstackError
+from gaitstack import GaitstackError
 
 from gaitstack_retarget.motion_clip import wxyz_to_rotation
 from gaitstack_retarget.retarget_pipeline import RetargetResult

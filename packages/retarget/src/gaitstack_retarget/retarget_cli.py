@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import typer
-from gaitstack.errors import GaitstackError
+from gaitstack import GaitstackError
 
 
 def add_retarget_command(app: typer.Typer) -> None:
@@ -25,8 +25,7 @@ def add_retarget_command(app: typer.Typer) -> None:
         """Retarget a human clip onto a robot; writes the .npz reference, a plot and optionally a video."""
         import json
 
-        from gaitstack.registry import get_registry
-        from gaitstack.robot import RobotDescription
+        from gaitstack import RobotDescription, get_registry
 
         from gaitstack_retarget.clip_loading import load_clip
         from gaitstack_retarget.preprocessing import clean_clip, stationary_crop
@@ -55,7 +54,6 @@ def add_retarget_command(app: typer.Typer) -> None:
         if video:
             import mujoco
 
-            from gaitstack_retarget.robot_kinematics import RobotKinematics
 
             model = mujoco.MjModel.from_xml_path(str(robot_desc.mjcf_path))
             qpos_adr = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, j)]

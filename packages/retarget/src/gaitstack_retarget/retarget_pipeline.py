@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
-from gaitstack.robot import RobotDescription
+from gaitstack import RobotDescription
 from scipy.spatial.transform import Rotation
 
 from gaitstack_retarget.joint_mapping import JointMapping, map_joints

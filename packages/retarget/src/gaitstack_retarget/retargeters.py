@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
+from gaitstack import Params, RobotDescription
 from pydantic import Field
 
-from gaitstack.robot import RobotDescription
-from gaitstack.specs import Params
-from gaitstack_retarget.motion_clip import MotionClip
-from gaitstack_retarget.retarget_pipeline import Method, RetargetResult, retarget
+if TYPE_CHECKING:  # the pipeline (scipy, Pinocchio) loads on first use, not with the plugin
+    from gaitstack_retarget.motion_clip import MotionClip
+    from gaitstack_retarget.retarget_pipeline import Method, RetargetResult
 
 
 class JointMapParams(Params):
@@ -25,6 +26,8 @@ class Retargeter:
         self.name, self.params = method, params
 
     def retarget(self, clip: MotionClip, robot: RobotDescription) -> RetargetResult:
+        from gaitstack_retarget.retarget_pipeline import retarget
+
         mapping = Path(self.params.mapping) if self.params.mapping else None
         return retarget(clip, robot, self.name, mapping_path=mapping, foot_lock=getattr(self.params, "foot_lock", False))
 

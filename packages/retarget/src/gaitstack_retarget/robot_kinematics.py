@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
-from gaitstack.errors import GaitstackError
-from gaitstack.pinocchio_model import build_pinocchio_model
-from gaitstack.robot import RobotDescription
+from gaitstack import GaitstackError, RobotDescription, build_pinocchio_model
 
 
 class RobotKinematics:

@@ -12,7 +12,7 @@ from typing import Any, Literal
 
 import gymnasium as gym
 import numpy as np
-from gaitstack.errors import GaitstackError
+from gaitstack import GaitstackError
 
 from gaitstack_reward_machines.reward_machine import RewardMachine, VectorRewardMachine
 

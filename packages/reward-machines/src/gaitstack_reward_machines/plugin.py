@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import gaitstack
-from gaitstack.specs import NoParams
+from gaitstack import NoParams
 
 from gaitstack_reward_machines.reward_machine import RewardMachine
 

@@ -18,7 +18,7 @@ Joint-error potential over joint groups (columns given in ``batch.groups``)::
 from __future__ import annotations
 
 import numpy as np
-from gaitstack.specs import Params
+from gaitstack import Params
 from pydantic import Field
 
 from gaitstack_rewards.reward_batch import RewardBatch

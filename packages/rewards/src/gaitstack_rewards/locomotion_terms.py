@@ -27,7 +27,7 @@ m/s of error, where exp(-0.8 e^2) is nearly flat (0.97 at e = 0.2 m/s).
 from __future__ import annotations
 
 import numpy as np
-from gaitstack.specs import NoParams, Params
+from gaitstack import NoParams, Params
 from pydantic import Field
 
 from gaitstack_rewards.reward_batch import RewardBatch

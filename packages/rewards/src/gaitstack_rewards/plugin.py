@@ -5,7 +5,7 @@ from __future__ import annotations
 from functools import partial
 
 import gaitstack
-from gaitstack.specs import NoParams
+from gaitstack import NoParams
 
 from gaitstack_rewards import imitation_terms as im
 from gaitstack_rewards.locomotion_terms import LOCOMOTION_TERMS

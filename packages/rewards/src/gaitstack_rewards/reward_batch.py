@@ -32,7 +32,7 @@ from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
-from gaitstack.errors import GaitstackError
+from gaitstack import GaitstackError
 
 
 @dataclass

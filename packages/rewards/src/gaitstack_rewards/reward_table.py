@@ -6,8 +6,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from gaitstack.errors import GaitstackError
-from gaitstack.registry import get_registry
+from gaitstack import GaitstackError, get_registry
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from gaitstack_rewards.reward_batch import RewardBatch
@@ -31,7 +30,7 @@ class RewardTable:
         terms, weights = {}, {}
         for name, entry in table.items():
             if name not in specs:
-                from gaitstack.errors import RegistryError
+                from gaitstack import RegistryError
 
                 raise RegistryError(f"unknown reward term '{name}'", where=f"{where}.{name}", choices=specs, got=name,
                                     fix="Run 'gaitstack components reward_terms' to list them")

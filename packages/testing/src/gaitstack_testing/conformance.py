@@ -20,12 +20,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from gaitstack.errors import GaitstackError
-from gaitstack.job import Job
-from gaitstack.manifest import validate_manifest
-from gaitstack.registry import get_registry
-from gaitstack.robot_check import check_robot_folder
-from gaitstack.stack import Stack
+from gaitstack import GaitstackError, Job, Stack, check_robot_folder, get_registry, validate_manifest
 
 
 @dataclass(frozen=True)

@@ -5,8 +5,7 @@ from __future__ import annotations
 import contextlib
 
 import pytest
-from gaitstack.plugin_manager import get_plugin_manager
-from gaitstack.registry import get_registry
+from gaitstack import get_plugin_manager, get_registry
 
 
 @pytest.fixture

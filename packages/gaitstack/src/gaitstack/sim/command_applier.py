@@ -16,6 +16,9 @@ from gaitstack.world.builder import World
 
 
 class CommandApplier:
+    """``apply(data, command)``: the JointCommand into the world's PD servo actuators (gains
+    rewritten only when they change). Public as ``gaitstack.PDServo``."""
+
     def __init__(self, world: World) -> None:
         self._model = world.model
         self._act = world.indices.actuators
@@ -55,3 +58,6 @@ class CommandApplier:
         ):
             self._check(command)
         data.ctrl[self._act] = (kp * command.q + kd * command.qd + command.tau_ff) / self._gain
+
+
+PDServo = CommandApplier

@@ -61,14 +61,16 @@ def run_loop(
     control_dt: float,
     detect_falls: bool = True,
     on_tick: Callable[[int, int, mujoco.MjData], None] | None = None,
+    data: mujoco.MjData | None = None,
 ) -> LoopResult:
     """Run ``task`` with ``controller`` on ``world`` for at most ``task.duration`` seconds.
 
     ``on_tick(k, n_ticks, data)`` is called after each tick's physics steps (progress, video).
+    ``data``: the start state (default ``world.make_data()``).
     """
     nstep = steps_per_tick(physics_dt, control_dt)
     model = world.model
-    data = world.make_data()
+    data = world.make_data() if data is None else data
     reader = StateReader(world)
     applier = CommandApplier(world)
     detector = FallDetector(world)

@@ -8,7 +8,6 @@ from typing import Literal
 import mujoco
 import numpy as np
 from pydantic import Field
-from scipy.ndimage import gaussian_filter
 
 from gaitstack.world.terrain import (
     TERRAIN_GEOM_DEFAULTS,
@@ -64,6 +63,8 @@ class Heightfield(Terrain):
                                + np.sin(2 * np.pi * ys / p.wavelength_y)[:, None]) + 2 * p.amplitude
         else:
             noise = rng.standard_normal((len(ys), len(xs)))
+            from scipy.ndimage import gaussian_filter  # here: scipy.ndimage costs 0.4 s at import
+
             smooth = gaussian_filter(noise, p.smoothing) if p.smoothing > 0 else noise
             std = smooth.std()
             h = smooth * (p.amplitude / std if std > 0 else 0.0)
