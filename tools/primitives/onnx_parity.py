@@ -5,6 +5,9 @@ gaitstack run (controller ``primitive``, task track-velocity), same start, same 
 
     uv run python tools/primitives/onnx_parity.py aliengo-trot-gated [--steps 500] [--path-s 2.0] [--vx 1.0]
 
+The torch weights come from the primitive's training state (pickle-free), by default
+``results/primitives/train-<name>/state`` (``--state DIR`` for another).
+
 The two paths are two simulations of a chaotic system whose actions differ by ~1e-6, so they part
 eventually; the figure is the largest base-position difference over the first ``--path-s`` seconds.
 """
@@ -12,11 +15,15 @@ eventually; the figure is the largest base-position difference over the first ``
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 import numpy as np
 from gaitstack_primitives.gait_library import find_primitive
 from gaitstack_primitives.locomotion_env import LocomotionEnv
 from gaitstack_primitives.policy_export import OnnxPolicy
+from gaitstack_primitives.train_job import model_from_state
+
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def main() -> None:
@@ -25,11 +32,11 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=500)
     parser.add_argument("--path-s", type=float, default=2.0, help="seconds of base path compared (0: skip)")
     parser.add_argument("--vx", type=float, default=1.0, help="forward command of the path comparison [m/s]")
+    parser.add_argument("--state", type=Path, default=None, help="training-state folder of the torch weights")
     args = parser.parse_args()
-    from stable_baselines3 import PPO
-
     prim = find_primitive(args.primitive, where="primitive")
-    model = PPO.load(prim.folder / "policy.zip", device="cpu")
+    state = args.state or ROOT / "results" / "primitives" / f"train-{prim.name}" / "state"
+    model = model_from_state(state, n_envs=1)[0]
     onnx = OnnxPolicy(prim.onnx_path)
     env = LocomotionEnv(prim.env_params())
     obs, _ = env.reset(seed=3)

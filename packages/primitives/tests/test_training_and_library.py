@@ -63,6 +63,16 @@ def eval_manifest(folder: Path, robot: str = "aliengo") -> str:
         """)
 
 
+def export_of_state(out: Path) -> tuple[Path, Path]:
+    """(state folder, the primitive exported from it): tests that extend the run export elsewhere."""
+    state = out / "run" / "checkpoint"
+    samples = json.loads((state / "state.json").read_text())["num_timesteps"]
+    for prim in sorted(out.glob("library*/aliengo-tiny")):
+        if json.loads((prim / "primitive.json").read_text())["training"]["timesteps"] == samples:
+            return state, prim
+    raise AssertionError("no export of the current state")
+
+
 @pytest.fixture(scope="module")
 def trained(tmp_path_factory):
     out = tmp_path_factory.mktemp("train")
@@ -81,8 +91,11 @@ def test_tiny_training_raises_the_mean_episode_return(trained):
     assert len(ret) >= 20
     first, last = np.mean(ret[:5]), np.mean(ret[-5:])
     assert last > first + 100, (first, last)
-    for name in ("policy.onnx", "policy.zip", "primitive.json", "train.toml", "learning_curve.png"):
+    for name in ("policy.onnx", "primitive.json", "train.toml", "learning_curve.png"):
         assert (folder / name).is_file()
+    assert not list(folder.glob("*.zip")) and not list(folder.glob("*.pkl"))  # no pickles in a primitive
+    state = trained[0] / "run" / "checkpoint"
+    assert sorted(p.name for p in state.iterdir()) == ["normalizer.npz", "state.json", "tensors.safetensors"]
     assert (trained[0] / "run" / "tb").is_dir()
     std = [float(r[header.index("action_std")]) for r in rows]
     assert max(std) <= 0.3 + 1e-6 < np.exp(-1.0)  # capped below log_std_init's 0.37 at every rollout
@@ -97,27 +110,32 @@ def test_resume_continues_from_the_checkpoint(trained):
 
 
 @pytest.mark.slow
-def test_fine_tune_starts_from_a_library_primitive(trained, tmp_path):
-    out, folder, first = trained
-    text = TRAIN.format(total=28672, library=tmp_path / "library").replace(
-        "checkpoint_every = 4096", f'checkpoint_every = 4096\ninit_from = "{folder}"')
+def test_fine_tune_starts_from_a_training_state(trained, tmp_path):
+    out, folder, _ = trained
+    run = out / "run"
+    start = json.loads((run / "checkpoint" / "state.json").read_text())["num_timesteps"]  # (another test may extend it)
+    text = TRAIN.format(total=start + 4096, library=tmp_path / "library").replace(
+        "checkpoint_every = 4096", f'checkpoint_every = 4096\ninit_from = "{run}"')
     more = api.run_job(api.loads_manifest(text), out=tmp_path / "run")
-    assert more["resumed_from"] == first["timesteps"] and more["timesteps"] >= 28672
+    assert more["resumed_from"] == start and more["timesteps"] >= start + 4096
     curve = (tmp_path / "library" / "aliengo-tiny" / "learning_curve.csv").read_text().splitlines()
     assert len(curve) - 1 > len((folder / "learning_curve.csv").read_text().splitlines()) - 1  # lineage kept
-    with pytest.raises(GaitstackError, match="no trained primitive 'nope'"):
-        api.run_job(api.loads_manifest(text.replace(f'init_from = "{folder}"', 'init_from = "nope"')),
+    with pytest.raises(GaitstackError, match="no training state in 'nope'"):
+        api.run_job(api.loads_manifest(text.replace(f'init_from = "{run}"', 'init_from = "nope"')),
                     out=tmp_path / "run2")
+    with pytest.raises(GaitstackError, match="no training state"):  # a library primitive is ONNX only
+        api.run_job(api.loads_manifest(text.replace(f'init_from = "{run}"', f'init_from = "{folder}"')),
+                    out=tmp_path / "run3")
 
 
 @pytest.mark.slow
 def test_onnx_export_matches_the_torch_policy(trained):
     from gaitstack_primitives.policy_export import OnnxPolicy
-    from stable_baselines3 import PPO
+    from gaitstack_primitives.train_job import model_from_state
 
-    _, folder, _ = trained
+    state, folder = export_of_state(trained[0])
     meta = json.loads((folder / "primitive.json").read_text())
-    model = PPO.load(folder / "policy.zip", device="cpu")
+    model = model_from_state(state, n_envs=1)[0]
     norm = meta["normalizer"]
     rng = np.random.default_rng(0)
     raw = rng.normal(0, 1, (256, meta["observation"]["size"])).astype(np.float32) * 2
@@ -162,11 +180,11 @@ def test_onnx_primitive_in_a_fresh_run_walks_like_the_torch_policy_in_training(t
     from gaitstack_primitives.env_params import CommandParams
     from gaitstack_primitives.gait_library import find_primitive
     from gaitstack_primitives.locomotion_env import LocomotionEnv
-    from stable_baselines3 import PPO
+    from gaitstack_primitives.train_job import model_from_state
 
-    _, folder, _ = trained
+    state, folder = export_of_state(trained[0])
     prim = find_primitive(str(folder))
-    model = PPO.load(folder / "policy.zip", device="cpu")
+    model = model_from_state(state, n_envs=1)[0]
     # the training env as the primitive records it (robot, machine, PD, action range, heading hold)
     env = LocomotionEnv(prim.env_params(init_noise=0.0, commands=CommandParams(mode="fixed", fixed=(0.5, 0.0, 0.0))))
     assert (env.batch.p.action_scale, env.batch.p.heading_gain) == (0.25, 1.0) and np.allclose(env.batch.kp, 40.0)
@@ -182,3 +200,17 @@ def test_onnx_primitive_in_a_fresh_run_walks_like_the_torch_policy_in_training(t
     run = api.run(api.loads_manifest(text), write=False)
     walked = run.recording.base_pos[1 : len(xs) + 1]
     assert np.max(np.abs(walked - np.array(xs)[: len(walked)])) < 0.01
+
+
+@pytest.mark.slow
+def test_primitives_add_promotes_only_onnx_and_json(trained, tmp_path):
+    from gaitstack_primitives.library_cli import add_primitive
+
+    out, folder, _ = trained
+    dest = add_primitive(out / "run" if (out / "run" / "library").is_dir() else folder, tmp_path / "lib")
+    assert sorted(p.name for p in dest.iterdir()) == ["policy.onnx", "primitive.json"]
+    with pytest.raises(GaitstackError, match="already holds 'aliengo-tiny'"):
+        add_primitive(folder, tmp_path / "lib")
+    assert add_primitive(folder, tmp_path / "lib", force=True) == dest
+    with pytest.raises(GaitstackError, match="no trained primitives"):
+        add_primitive(tmp_path, tmp_path / "lib")

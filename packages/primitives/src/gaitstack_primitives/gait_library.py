@@ -1,16 +1,18 @@
 """The gait library: a trained primitive is a folder that manifests load by name.
 
-Folder ``<library>/<name>/``::
+Folder ``<library>/<name>/`` (what running a primitive needs, nothing else: no optimiser state,
+no pickles)::
 
     primitive.json     robot, gait, reward machine, observation spec, action spec (joint names,
                        q_default, action scale, PD gains), control and physics periods, the
-                       observation normaliser, how it was trained, evaluation figures
+                       observation normaliser, how it was trained (manifest, command, lineage)
     policy.onnx        the deterministic policy: normalised observation -> action in [-1, 1]
                        (the normaliser is inside the graph: input is the raw observation)
-    policy.zip         the stable-baselines3 PPO model (resume, fine-tune)
-    vecnormalize.pkl   SB3's observation / reward normaliser
-    train.toml         the manifest that trained it (``gaitstack train train.toml`` reproduces it)
-    learning_curve.png, learning_curve.csv, eval.json
+
+A training run's own copy (``<out>/library/<name>/``) also holds ``train.toml`` and the learning
+curve; ``gaitstack primitives add RUN --library DIR`` promotes the two files above into a library.
+The torch weights, optimiser and normaliser of a training live in its training state
+(:mod:`.training_state`), from which a fine-tune (``init_from``) starts.
 
 Search order for a name: ``GAITSTACK_PRIMITIVE_PATH`` (folders separated by ``os.pathsep``), then
 the library shipped in this package.

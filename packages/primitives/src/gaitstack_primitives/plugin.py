@@ -27,7 +27,9 @@ def gaitstack_cli(app):
     from gaitstack import add_job_command
 
     from gaitstack_primitives.eval_cli import add_eval_command
+    from gaitstack_primitives.library_cli import add_library_commands
 
     add_job_command(app, "train", ("train-primitive",), "Train a gait primitive (task train-primitive): progress, "
                     "TensorBoard, atomic checkpoints, resume after a kill; writes it into the gait library.")
     add_eval_command(app)
+    add_library_commands(app)

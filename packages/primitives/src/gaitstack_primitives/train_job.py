@@ -28,23 +28,62 @@ from gaitstack import GaitstackError, Job, JobContext, Params
 from pydantic import Field
 
 from gaitstack_primitives.env_params import LocomotionEnvParams
-from gaitstack_primitives.learning_curve_csv import read_learning_curve, write_learning_curve
+from gaitstack_primitives.learning_curve_csv import write_learning_curve
 from gaitstack_primitives.training_state import find_training_state, load_training_state, save_training_state
 
 
-def _primitive_start(name: str) -> tuple[Path, dict[str, Any]]:
-    """The folder of the library primitive ``name`` to fine-tune from, and the lineage so far (its
-    learning curve and wall time) as the run's starting state."""
-    from gaitstack_primitives.gait_library import find_primitive
+def _init_state(value: str) -> Path:
+    """The training-state folder a fine-tune starts from: ``value`` itself, or its ``checkpoint/`` or
+    ``state/`` (a run folder, or a committed ``results/.../state``)."""
+    path = Path(value)
+    for candidate in (path, path / "checkpoint", path / "state"):
+        found = find_training_state(candidate)
+        if found is not None:
+            return found
+    raise GaitstackError(f"no training state in '{value}'", where="task.params.init_from",
+                         fix="Name a folder holding tensors.safetensors, normalizer.npz and state.json (a "
+                             "training's <out>/checkpoint, its state_dir, or a results/primitives/*/state folder); "
+                             "a library primitive holds only its ONNX policy and cannot be fine-tuned")
 
-    prim = find_primitive(name, where="task.params.init_from")
-    for file in ("policy.zip", "vecnormalize.pkl"):
-        if not (prim.folder / file).is_file():
-            raise GaitstackError(f"primitive folder '{prim.folder}' has no {file} to fine-tune from",
-                                 where="task.params.init_from", fix="Name a primitive written by `gaitstack train`")
-    csv_path = prim.folder / "learning_curve.csv"
-    curve = read_learning_curve(csv_path) if csv_path.is_file() else []
-    return prim.folder, {"curve": curve, "wall_s": float(prim.meta.get("training", {}).get("wall_s", 0.0))}
+
+def build_ppo(ppo: PPOParams, vecnorm, seed: int, tensorboard: Path | None = None):
+    """SB3's PPO with this job's settings (the same call for new runs, resumes and tools)."""
+    from stable_baselines3 import PPO
+
+    from gaitstack_primitives.torch_setup import import_torch
+
+    torch = import_torch()
+    arch = list(ppo.net_arch)
+    return PPO(
+        "MlpPolicy", vecnorm, n_steps=ppo.n_steps, batch_size=ppo.batch_size, n_epochs=ppo.n_epochs,
+        learning_rate=ppo.learning_rate, gamma=ppo.gamma, gae_lambda=ppo.gae_lambda, clip_range=ppo.clip_range,
+        ent_coef=ppo.ent_coef, vf_coef=ppo.vf_coef, max_grad_norm=ppo.max_grad_norm, target_kl=ppo.target_kl,
+        seed=seed, device="cpu", verbose=0, tensorboard_log=str(tensorboard) if tensorboard else None,
+        policy_kwargs={"net_arch": {"pi": arch, "vf": arch}, "log_std_init": ppo.log_std_init,
+                       "activation_fn": getattr(torch.nn, ACTIVATIONS[ppo.activation])})
+
+
+def model_from_state(folder: Path | str, n_envs: int | None = None):
+    """(model, vecnorm, venv) rebuilt from a training-state folder alone (its state.json records the
+    environment and the PPO settings): tools read a trained policy's torch weights this way."""
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from gaitstack_primitives.sb3_vec_env import LocomotionVecEnv
+
+    found = find_training_state(Path(folder))
+    if found is None:
+        raise GaitstackError(f"no training state in '{folder}'", where=str(folder))
+    meta = json.loads((found / "state.json").read_text())
+    if "env" not in meta or "ppo" not in meta:
+        raise GaitstackError(f"'{found}' does not record its environment and PPO settings", where=str(found))
+    ppo = PPOParams.model_validate(meta["ppo"])
+    venv = LocomotionVecEnv(LocomotionEnvParams.model_validate(meta["env"]), n_envs or ppo.n_envs, 0)
+    vecnorm = VecNormalize(venv, norm_obs=ppo.normalize_obs, norm_reward=ppo.normalize_reward, clip_obs=ppo.clip_obs,
+                           gamma=ppo.gamma)
+    model = build_ppo(ppo, vecnorm, 0)
+    load_training_state(found, model, vecnorm, venv.batch.rng)
+    vecnorm.training = False
+    return model, vecnorm, venv
 
 
 def _revive_constant_inputs(vecnorm, floor: float = 1e-6) -> None:
@@ -95,9 +134,10 @@ class TrainPrimitiveParams(Params):
     state_dir: str | None = Field(None, description="folder of the resumable training state (pickle-free, a few "
                                   "MB; relative to the working directory), instead of <out>/checkpoint: commit it "
                                   "and `gaitstack train` continues the run on any machine")
-    init_from: str | None = Field(None, description="fine-tune: start from this gait-library primitive (name or "
-                                  "folder: its policy.zip, vecnormalize.pkl and learning curve) when --out holds "
-                                  "no checkpoint; the budget counts the primitive's samples too")
+    init_from: str | None = Field(None, description="fine-tune: start from this training state (a folder of "
+                                  "tensors.safetensors, normalizer.npz, state.json, or a run folder holding one in "
+                                  "checkpoint/ or state/: weights, optimiser, normaliser, learning curve) when the "
+                                  "run has no state of its own; the budget counts its samples too")
 
 
 ACTIVATIONS = {"leaky_relu": "LeakyReLU", "elu": "ELU", "tanh": "Tanh", "relu": "ReLU"}
@@ -111,7 +151,6 @@ class TrainPrimitive(Job):
         from gaitstack_primitives.torch_setup import import_torch
 
         torch = import_torch()
-        from stable_baselines3 import PPO
         from stable_baselines3.common.vec_env import VecNormalize
 
         from gaitstack_primitives.sb3_vec_env import LocomotionVecEnv
@@ -133,40 +172,28 @@ class TrainPrimitive(Job):
             for suffix in ("", ".old", ".tmp"):
                 shutil.rmtree(state_dir.with_name(state_dir.name + suffix), ignore_errors=True)
         ckpt = find_training_state(state_dir)
+        init = _init_state(p.init_from) if ckpt is None and p.init_from else None
+        if ckpt is None:
+            shutil.rmtree(out / "tb", ignore_errors=True)
+        vecnorm = VecNormalize(venv, norm_obs=p.ppo.normalize_obs, norm_reward=p.ppo.normalize_reward,
+                               clip_obs=p.ppo.clip_obs, gamma=p.ppo.gamma)
+        model = build_ppo(p.ppo, vecnorm, seed, out / "tb")
         state: dict[str, Any] = {"curve": [], "wall_s": 0.0}
         start_from = None
-        if ckpt is None and p.init_from:
-            start_from, state = _primitive_start(p.init_from)
-        if start_from is not None:
-            vecnorm = VecNormalize.load(str(start_from / "vecnormalize.pkl"), venv)
-            model = PPO.load(start_from / "policy.zip", env=vecnorm, device="cpu")
+        # a different budget extends (or ends) a run: training continues to the new total, and a total
+        # already reached just exports the state
+        if ckpt is not None:
+            state, start_from = load_training_state(ckpt, model, vecnorm, venv.batch.rng), ckpt
+        elif init is not None:  # a fine-tune keeps the manifest's seed for its environments
+            state, start_from = load_training_state(init, model, vecnorm, np.random.default_rng(seed)), init
             _revive_constant_inputs(vecnorm)
-            # a different budget extends (or ends) the run: training continues to the new total, and a
-            # total already reached just exports the checkpoint
-        else:
-            if ckpt is None:
-                shutil.rmtree(out / "tb", ignore_errors=True)
-            vecnorm = VecNormalize(venv, norm_obs=p.ppo.normalize_obs, norm_reward=p.ppo.normalize_reward,
-                                   clip_obs=p.ppo.clip_obs, gamma=p.ppo.gamma)
-            arch = list(p.ppo.net_arch)
-            model = PPO(
-                "MlpPolicy", vecnorm, n_steps=p.ppo.n_steps, batch_size=p.ppo.batch_size, n_epochs=p.ppo.n_epochs,
-                learning_rate=p.ppo.learning_rate, gamma=p.ppo.gamma, gae_lambda=p.ppo.gae_lambda,
-                clip_range=p.ppo.clip_range, ent_coef=p.ppo.ent_coef, vf_coef=p.ppo.vf_coef,
-                max_grad_norm=p.ppo.max_grad_norm, target_kl=p.ppo.target_kl, seed=seed, device="cpu", verbose=0,
-                tensorboard_log=str(out / "tb"),
-                policy_kwargs={"net_arch": {"pi": arch, "vf": arch}, "log_std_init": p.ppo.log_std_init,
-                               "activation_fn": getattr(torch.nn, ACTIVATIONS[p.ppo.activation])})
-            if ckpt is not None:
-                state = load_training_state(ckpt, model, vecnorm, venv.batch.rng)
-                start_from = ckpt
-                # a different budget extends (or ends) the run: training continues to the new total,
-                # and a total already reached just exports the checkpoint
         state = {k: state[k] for k in ("curve", "wall_s", "total") if k in state}
         state["total"] = total
         start_steps = int(model.num_timesteps)
         start = time.perf_counter()
         wall_before = float(state.get("wall_s", 0.0))
+
+        state["env"], state["ppo"] = env_params.model_dump(mode="json"), p.ppo.model_dump(mode="json")
 
         def save() -> None:
             state["wall_s"] = wall_before + time.perf_counter() - start
@@ -202,8 +229,6 @@ class TrainPrimitive(Job):
 
         folder.mkdir(parents=True, exist_ok=True)
         batch = venv.batch
-        model.save(folder / "policy.zip")
-        vecnorm.save(str(folder / "vecnormalize.pkl"))
         rms = vecnorm.obs_rms
         mean = rms.mean if vecnorm.norm_obs else np.zeros(batch.obs_spec.size)
         var = rms.var if vecnorm.norm_obs else np.ones(batch.obs_spec.size) - vecnorm.epsilon

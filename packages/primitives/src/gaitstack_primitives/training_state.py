@@ -6,8 +6,9 @@ A folder::
                           (``optim.<param index>.<exp_avg|exp_avg_sq|step>``), torch's RNG state
     normalizer.npz        VecNormalize running statistics: obs mean/var/count, return mean/var/count,
                           the discounted returns of the running episodes
-    state.json            sample count, update count, the learning curve so far, wall time, the
-                          environment RNG's bit-generator state, Adam's param-group settings, format
+    learning_curve.csv.gz the learning curve so far, one row per rollout
+    state.json            sample count, update count, wall time, the environment RNG's bit-generator
+                          state, Adam's param-group settings, the environment and PPO settings, format
 
 SB3's own ``model.save`` zip and ``VecNormalize.save`` use (cloud)pickle, which runs code when a
 file someone handed over is loaded; safetensors and ``np.load(allow_pickle=False)`` do not. The
@@ -57,7 +58,10 @@ def save_training_state(folder: Path, model, vecnorm, batch_rng: np.random.Gener
     np.savez(tmp / "normalizer.npz", obs_mean=obs.mean, obs_var=obs.var, obs_count=np.array(obs.count),
              ret_mean=np.asarray(ret.mean), ret_var=np.asarray(ret.var), ret_count=np.array(ret.count),
              returns=np.asarray(vecnorm.returns))
-    meta = dict(state)
+    from gaitstack_primitives.learning_curve_csv import write_learning_curve
+
+    write_learning_curve(state.get("curve", []), tmp / "learning_curve.csv.gz")
+    meta = {k: v for k, v in state.items() if k != "curve"}
     meta.update({"format": FORMAT, "num_timesteps": int(model.num_timesteps), "n_updates": int(model._n_updates),
                  "param_groups": opt["param_groups"], "env_rng": batch_rng.bit_generator.state})
     (tmp / "state.json").write_text(json.dumps(meta, default=_json_default))
@@ -91,8 +95,13 @@ def load_training_state(folder: Path, model, vecnorm, batch_rng: np.random.Gener
     import torch
     from safetensors.torch import load_file
 
+    from gaitstack_primitives.learning_curve_csv import read_learning_curve
+
     folder = Path(folder)
     meta = json.loads((folder / "state.json").read_text())
+    curve_file = folder / "learning_curve.csv.gz"
+    if "curve" not in meta:  # states written before the curve moved out of state.json carry it inline
+        meta["curve"] = read_learning_curve(curve_file) if curve_file.is_file() else []
     if meta.get("format") != FORMAT:
         raise GaitstackError(f"'{folder}' holds training state format {meta.get('format')!r}, expected {FORMAT}",
                              where=str(folder), fix="Start over with --fresh, or resume with the gaitstack that wrote it")
