@@ -6,19 +6,10 @@ root="$(cd "$(dirname "$0")/../.." && pwd)"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
-# package dir | local packages it needs installed (itself first) | test-only extras from PyPI
-matrix=(
-  "packages/gaitstack|packages/gaitstack|pytest hypothesis"
-  "robots|robots packages/gaitstack|pytest hypothesis"
-  "packages/testing|packages/testing packages/gaitstack robots|pytest"
-  "packages/mpc|packages/mpc packages/gaitstack robots|pytest"
-  "packages/planner-rrt|packages/planner-rrt packages/gaitstack robots packages/mpc|pytest hypothesis"
-  "packages/retarget|packages/retarget packages/gaitstack robots|pytest"
-  "packages/rewards|packages/rewards packages/gaitstack|pytest"
-  "packages/reward-machines|packages/reward-machines packages/gaitstack|pytest"
-  "packages/evo|packages/evo packages/gaitstack packages/rewards robots|pytest"
-  "packages/primitives|packages/primitives packages/gaitstack packages/rewards packages/reward-machines robots|pytest"
-)
+# package dir | local packages it needs installed (itself first) | test-only requirements from PyPI,
+# derived from the workspace members' pyproject files (tools/ci/package_matrix.py)
+mapfile -t matrix < <(cd "$root" && uv run --frozen python tools/ci/package_matrix.py)
+[ "${#matrix[@]}" -gt 0 ] || { echo "empty package matrix (tools/ci/package_matrix.py failed)" >&2; exit 1; }
 
 for row in "${matrix[@]}"; do
   IFS='|' read -r pkg locals extras <<<"$row"

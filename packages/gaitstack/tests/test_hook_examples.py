@@ -16,7 +16,8 @@ from gaitstack.registry import KINDS, get_registry
 
 NEEDS = {"gaitstack_gaits": "gaitstack_mpc", "gaitstack_planners": "gaitstack_planner_rrt",
          "gaitstack_followers": "gaitstack_planner_rrt", "gaitstack_retargeters": "gaitstack_retarget",
-         "gaitstack_reward_machines": "gaitstack_reward_machines", "gaitstack_optimizers": None}
+         "gaitstack_reward_machines": "gaitstack_reward_machines", "gaitstack_optimizers": "gaitstack_evo",
+         "gaitstack_reward_terms": "gaitstack_rewards"}
 
 
 def example_of(hook: str) -> str:

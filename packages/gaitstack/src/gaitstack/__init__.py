@@ -37,7 +37,12 @@ from gaitstack.specs import (
     TerrainSpec,
 )
 
-__version__ = "0.1.0"
+try:  # one version source: the distribution's metadata (pyproject.toml)
+    from importlib.metadata import version as _version
+
+    __version__ = _version("gaitstack")
+except Exception:  # running from a source tree without an install
+    __version__ = "0+unknown"
 
 # The author API: what plugins (first- and third-party) import, all from ``gaitstack`` itself.
 # Loaded on first access, so ``import gaitstack`` stays light (no MuJoCo, no plugin); the rest of

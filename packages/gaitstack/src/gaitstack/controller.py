@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 import mujoco
+import numpy as np
 
 from gaitstack.robot import RobotDescription
 from gaitstack.types import JointCommand, RobotState, VelocityCommand
@@ -24,12 +25,22 @@ class ControlContext:
     world: the compiled world (model, terrain, ground height lookup)
     physics_dt: physics step [s]
     control_dt: control period [s]; ``compute`` is called once per period
+    seed: the manifest's seed; :meth:`rng` derives every component's generator from it
     """
 
     robot: RobotDescription
     world: World
     physics_dt: float
     control_dt: float
+    seed: int = 0
+
+    def rng(self, stream: str) -> np.random.Generator:
+        """An independent generator for one consumer (``"task"``, ``"planner"``, ``"controller"``,
+        a sensor's name), derived from the manifest seed: the same manifest and seed give the same
+        draws, and two streams never share one. ``SeedSequence([seed, crc32(stream)])``."""
+        import zlib
+
+        return np.random.default_rng(np.random.SeedSequence([self.seed, zlib.crc32(stream.encode())]))
 
     @property
     def model(self) -> mujoco.MjModel:

@@ -71,7 +71,7 @@ class ManifestModel(_Strict):
     world: WorldSection = Field(default_factory=WorldSection)
     controller: ComponentRef
     task: ComponentRef
-    run: RunSection = Field(default_factory=RunSection)
+    run: RunSection = Field(default_factory=lambda: RunSection())
 
 
 @dataclass(frozen=True)
@@ -184,7 +184,7 @@ def manifest_json_schema(registry: Registry | None = None) -> dict[str, Any]:
             member = create_model(
                 f"{label}_{name.replace('-', '_')}",
                 __config__=ConfigDict(extra="forbid", title=f"{label} '{name}' ({spec.provider})"),
-                name=(Literal[name], Field(..., description=spec.summary)),
+                name=(Literal[name], Field(..., description=spec.summary)),  # type: ignore[arg-type]
                 params=(params_model, ... if required else Field(default_factory=params_model)),
             )
             members.append(member)
@@ -210,7 +210,7 @@ def manifest_json_schema(registry: Registry | None = None) -> dict[str, Any]:
         world=(world, Field(default_factory=world)),
         controller=(controller_t, ...),
         task=(task_t, ...),
-        run=(RunSection, Field(default_factory=RunSection)),
+        run=(RunSection, Field(default_factory=lambda: RunSection())),
     )
     schema = schema_model.model_json_schema()
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"

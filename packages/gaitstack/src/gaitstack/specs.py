@@ -147,7 +147,7 @@ class RobotSpec:
         return RobotParams
 
 
-SPEC_TYPES: dict[str, type] = {
+SPEC_TYPES: dict[str, Any] = {
     "robots": RobotSpec,
     "terrains": TerrainSpec,
     "controllers": ControllerSpec,

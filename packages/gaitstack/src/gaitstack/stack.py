@@ -61,7 +61,8 @@ class Stack:
         robot = RobotDescription.from_folder(manifest.robot.spec.folder)
         terrains = [(r.spec.name, _build(r)) for r in manifest.terrains]
         world = build_world(
-            robot, terrains, physics_dt=run.physics_dt, seed=manifest.model.seed, robot_params=manifest.robot.params
+            robot, terrains, physics_dt=run.physics_dt, seed=manifest.model.seed,
+            robot_params=manifest.robot.params,  # type: ignore[arg-type]
         )
         controller = _build(manifest.controller)
         task = _build(manifest.task)
@@ -84,6 +85,7 @@ class Stack:
         if write and run.video:
             from gaitstack.video import VideoRecorder
 
+            assert run_dir is not None
             video = VideoRecorder(self.world.model, run_dir / "video.mp4", run.video_fps, *run.video_size)
         bar = _ProgressBar(manifest.name, self.task.duration) if progress else None
 
@@ -96,7 +98,7 @@ class Stack:
         try:
             loop = run_loop(
                 self.world, self.controller, self.task, physics_dt=run.physics_dt, control_dt=run.control_dt,
-                detect_falls=run.detect_falls, on_tick=on_tick if (video or bar) else None,
+                detect_falls=run.detect_falls, on_tick=on_tick if (video or bar) else None, seed=manifest.model.seed,
             )
         finally:
             if bar is not None:

@@ -52,5 +52,5 @@ class VideoRecorder:
             return None
         import imageio.v2 as imageio
 
-        imageio.mimwrite(self.path, self._frames, fps=self.fps, macro_block_size=1)
+        imageio.mimwrite(self.path, list(self._frames), fps=self.fps, macro_block_size=1)
         return self.path

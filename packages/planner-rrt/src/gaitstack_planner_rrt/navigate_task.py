@@ -41,7 +41,8 @@ class NavigateParams(Params):
     duration: float = Field(60.0, gt=0, description="time limit [s]")
     stand_time: float = Field(1.0, ge=0, description="zero command before moving [s]")
     replan_after: int = Field(5, ge=1, description="blocked follower steps in a row before re-planning")
-    seed: int = Field(0, ge=0, description="planner RNG seed")
+    seed: int | None = Field(None, ge=0, description="planner RNG seed; default: derived from the manifest's seed "
+                             "(ControlContext.rng('planner'))")
 
 
 
@@ -57,7 +58,8 @@ class Navigate(Task):
         self.goal = np.asarray(params.goal, dtype=float)
 
     def reset(self, context: Any, state: RobotState) -> None:
-        self._rng = np.random.default_rng(self.params.seed)
+        self._rng = (np.random.default_rng(self.params.seed) if self.params.seed is not None
+                     else context.rng("planner"))
         self._t0 = state.t
         self.start = state.base_pos[:2].copy()
         self.plans = []

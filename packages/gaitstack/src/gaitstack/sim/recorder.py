@@ -37,7 +37,7 @@ class Recording:
 
     def save(self, path: Path) -> None:
         """Write ``timeseries.npz``: every array, plus joint and foot names (no pickles)."""
-        payload = {k: v[: self.n] for k, v in self.arrays.items()}
+        payload: dict[str, Any] = {k: v[: self.n] for k, v in self.arrays.items()}
         for key, values in self.extra.items():
             try:
                 payload[f"extra/{key}"] = np.asarray(values, dtype=float)

@@ -62,11 +62,13 @@ def run_loop(
     detect_falls: bool = True,
     on_tick: Callable[[int, int, mujoco.MjData], None] | None = None,
     data: mujoco.MjData | None = None,
+    seed: int = 0,
 ) -> LoopResult:
     """Run ``task`` with ``controller`` on ``world`` for at most ``task.duration`` seconds.
 
     ``on_tick(k, n_ticks, data)`` is called after each tick's physics steps (progress, video).
-    ``data``: the start state (default ``world.make_data()``).
+    ``data``: the start state (default ``world.make_data()``). ``seed``: the manifest's, handed to the
+    components through :meth:`ControlContext.rng`.
     """
     nstep = steps_per_tick(physics_dt, control_dt)
     model = world.model
@@ -74,7 +76,7 @@ def run_loop(
     reader = StateReader(world)
     applier = CommandApplier(world)
     detector = FallDetector(world)
-    context = ControlContext(world.robot, world, physics_dt, control_dt)
+    context = ControlContext(world.robot, world, physics_dt, control_dt, seed)
     n_ticks = max(int(math.ceil(task.duration / control_dt - 1e-9)), 1)
     recorder = Recorder(n_ticks + 1, world.robot.joint_names, world.robot.foot_names, len(world.terrains))
     state = reader.read(data)

@@ -22,7 +22,8 @@ class StateReader:
         self._foot_of_geom = np.full(world.model.ngeom + 1, -1, dtype=np.intp)
         self._foot_of_geom[idx.foot_geoms] = np.arange(self._n_feet)
         self._n_terrain = len(world.terrains)
-        self._terrain_of_geom = np.append(world.terrain_of_geom, -1)  # (ngeom + 1,)
+        owner = world.terrain_of_geom if world.terrain_of_geom is not None else np.full(world.model.ngeom, -1)
+        self._terrain_of_geom = np.append(owner, -1)  # (ngeom + 1,)
         self._is_robot = np.zeros(world.model.ngeom + 1, dtype=bool)
         self._is_robot[idx.robot_geoms] = True
         self._foot_list = self._foot_of_geom.tolist()

@@ -50,7 +50,7 @@ class World:
     terrains: list[tuple[str, Terrain]]
     initial_qpos: np.ndarray
     spec: mujoco.MjSpec = field(repr=False)
-    terrain_of_geom: np.ndarray = field(default=None, repr=False)  # (ngeom,) terrain index or -1
+    terrain_of_geom: np.ndarray | None = field(default=None, repr=False)  # (ngeom,) terrain index or -1
 
     def ground_height(self, x: float, y: float) -> float:
         """Terrain surface height at (x, y) [m]: the highest feature there, 0 where none."""
