@@ -13,13 +13,19 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 PLUGIN_SOURCES = [p for p in (ROOT / "packages").glob("*/src") if p.parent.name != "gaitstack"] + [
-    ROOT / "robots" / "gaitstack_robots", ROOT / "tests" / "fixtures"]
+    ROOT / "robots" / "gaitstack_robots",
+    ROOT / "tests" / "fixtures",
+]
 
 
 def test_plugin_sources_import_only_from_gaitstack_itself():
     internal = re.compile(r"^\s*(from gaitstack\.[a-z_.]+ import|import gaitstack\.)", re.M)
-    offenders = [f"{f.relative_to(ROOT)}: {m.group(0).strip()}" for root in PLUGIN_SOURCES for f in root.rglob("*.py")
-                 for m in internal.finditer(f.read_text())]
+    offenders = [
+        f"{f.relative_to(ROOT)}: {m.group(0).strip()}"
+        for root in PLUGIN_SOURCES
+        for f in root.rglob("*.py")
+        for m in internal.finditer(f.read_text())
+    ]
     assert offenders == []
 
 
@@ -28,17 +34,26 @@ def test_every_name_of_the_author_api_resolves():
         assert getattr(gaitstack, name) is not None, name
 
 
-@pytest.mark.parametrize("line, banned", [("from gaitstack.sim.recorder import Recording", True),
-                                          ("from gaitstack.world.builder import build_world", True),
-                                          ("import gaitstack.cli", True),
-                                          ("from gaitstack import Recording, build_world", False)])
+@pytest.mark.parametrize(
+    "line, banned",
+    [
+        ("from gaitstack.sim.recorder import Recording", True),
+        ("from gaitstack.world.builder import build_world", True),
+        ("import gaitstack.cli", True),
+        ("from gaitstack import Recording, build_world", False),
+    ],
+)
 def test_lint_rule_rejects_an_internal_import_in_a_plugin(line, banned):
     ruff = shutil.which("ruff") or (str(Path(__import__("sys").executable).with_name("ruff")))
     if not Path(ruff).exists():
         pytest.skip("ruff is not installed (the workspace's dev group has it)")
-    out = subprocess.run([ruff, "check", "--select", "TID251", "--stdin-filename",
-                          "packages/evo/src/gaitstack_evo/new_module.py", "-"], input=line + "\n", text=True,
-                         capture_output=True, cwd=ROOT)
+    out = subprocess.run(
+        [ruff, "check", "--select", "TID251", "--stdin-filename", "packages/evo/src/gaitstack_evo/new_module.py", "-"],
+        input=line + "\n",
+        text=True,
+        capture_output=True,
+        cwd=ROOT,
+    )
     assert (out.returncode != 0) == banned, out.stdout
     if banned:
         assert "TID251" in out.stdout and "import the name from `gaitstack`" in out.stdout

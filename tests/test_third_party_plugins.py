@@ -26,7 +26,18 @@ def plugin_site(tmp_path_factory) -> Path:
     uv = shutil.which("uv")
     packages = [str(FIXTURES / "gaitstack-example-plugin"), str(FIXTURES / "gaitstack-broken-plugin")]
     if uv:
-        cmd = [uv, "pip", "install", "--quiet", "--no-deps", "--python", sys.executable, "--target", str(target), *packages]
+        cmd = [
+            uv,
+            "pip",
+            "install",
+            "--quiet",
+            "--no-deps",
+            "--python",
+            sys.executable,
+            "--target",
+            str(target),
+            *packages,
+        ]
     else:
         cmd = [sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--target", str(target), *packages]
     subprocess.run(cmd, check=True, capture_output=True, text=True)
@@ -66,7 +77,8 @@ def test_components_show_the_plugin_provider(plugin_site):
 
 def test_manifest_runs_with_plugin_components(plugin_site, tmp_path):
     manifest = tmp_path / "plugin.toml"
-    manifest.write_text(textwrap.dedent("""\
+    manifest.write_text(
+        textwrap.dedent("""\
         name = "plugin-run"
         [robot]
         name = "a1"
@@ -78,7 +90,8 @@ def test_manifest_runs_with_plugin_components(plugin_site, tmp_path):
         [task]
         name = "stand"
         params = { duration = 1.0 }
-        """))
+        """)
+    )
     out = gaitstack_cli(plugin_site, "run", str(manifest), "--out", str(tmp_path / "run"), "-q")
     assert out.returncode == 0, out.stderr
     metrics = json.loads((tmp_path / "run" / "metrics.json").read_text())
@@ -86,6 +99,11 @@ def test_manifest_runs_with_plugin_components(plugin_site, tmp_path):
 
 
 def test_disabling_the_plugin_makes_its_names_unknown(plugin_site, tmp_path):
-    out = gaitstack_cli(plugin_site, "components", "controllers", "--json",
-                        env_extra={"GAITSTACK_DISABLE_PLUGINS": "gaitstack-example-plugin"})
+    out = gaitstack_cli(
+        plugin_site,
+        "components",
+        "controllers",
+        "--json",
+        env_extra={"GAITSTACK_DISABLE_PLUGINS": "gaitstack-example-plugin"},
+    )
     assert "example-sway" not in {c["name"] for c in json.loads(out.stdout)["controllers"]}

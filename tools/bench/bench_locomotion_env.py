@@ -35,13 +35,19 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(1)
     params = LocomotionEnvParams(robot=args.robot, reward_machine="trot")
-    print(f"machine: {platform.machine()}, {platform.python_version()}, MuJoCo {mujoco.__version__}; robot "
-          f"{args.robot}, physics {params.physics_dt} s x decimation {params.decimation}")
+    print(
+        f"machine: {platform.machine()}, {platform.python_version()}, MuJoCo {mujoco.__version__}; robot "
+        f"{args.robot}, physics {params.physics_dt} s x decimation {params.decimation}"
+    )
     print("| form | envs | env steps/s | bare mj_step steps/s | env / bare, median (range) of the rounds |")
     print("|---|---|---|---|---|")
     rng = np.random.default_rng(0)
-    for label, envs in (("gymnasium env", 1), ("vectorised (LocomotionVecEnv batch)", 16),
-                        ("vectorised (LocomotionVecEnv batch)", 64), ("vectorised (LocomotionVecEnv batch)", 256)):
+    for label, envs in (
+        ("gymnasium env", 1),
+        ("vectorised (LocomotionVecEnv batch)", 16),
+        ("vectorised (LocomotionVecEnv batch)", 64),
+        ("vectorised (LocomotionVecEnv batch)", 256),
+    ):
         if envs == 1:
             env = LocomotionEnv(params)
             env.reset(seed=0)
@@ -63,6 +69,7 @@ def main() -> None:
                     done = term | trunc
                     if done.any():
                         batch.reset(done)
+
         # alternate env and bare blocks and take the median of the per-round ratios: the machine's
         # speed drifts by tens of percent over a minute, and a ratio of two blocks run far apart
         # measured that drift, not the env's overhead
@@ -82,23 +89,36 @@ def main() -> None:
             env_rates.append(n / t_env)
             bare_rates.append(n / t_bare)
             ratios.append(t_bare / t_env)
-        print(f"| {label} | {envs} | {np.median(env_rates):.0f} | {np.median(bare_rates):.0f} | "
-              f"{np.median(ratios):.2f} ({min(ratios):.2f}-{max(ratios):.2f}) |", flush=True)
+        print(
+            f"| {label} | {envs} | {np.median(env_rates):.0f} | {np.median(bare_rates):.0f} | "
+            f"{np.median(ratios):.2f} ({min(ratios):.2f}-{max(ratios):.2f}) |",
+            flush=True,
+        )
 
     from gaitstack_primitives.sb3_vec_env import LocomotionVecEnv
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
     venv = VecNormalize(LocomotionVecEnv(params, 64, seed=0), gamma=0.99)
-    model = PPO("MlpPolicy", venv, n_steps=48, batch_size=768, n_epochs=5, device="cpu", verbose=0, seed=0,
-                policy_kwargs={"net_arch": {"pi": [256, 128, 32], "vf": [256, 128, 32]},
-                               "activation_fn": torch.nn.LeakyReLU})
+    model = PPO(
+        "MlpPolicy",
+        venv,
+        n_steps=48,
+        batch_size=768,
+        n_epochs=5,
+        device="cpu",
+        verbose=0,
+        seed=0,
+        policy_kwargs={"net_arch": {"pi": [256, 128, 32], "vf": [256, 128, 32]}, "activation_fn": torch.nn.LeakyReLU},
+    )
     model.learn(3072)
     start = time.perf_counter()
     model.learn(args.ppo_samples, reset_num_timesteps=False)
     wall = time.perf_counter() - start
-    print(f"\nPPO end to end (64 envs x 48 steps, minibatch 768, 5 epochs, MLP 256-128-32): "
-          f"{args.ppo_samples / wall:.0f} samples/s ({args.ppo_samples} samples in {wall:.1f} s)")
+    print(
+        f"\nPPO end to end (64 envs x 48 steps, minibatch 768, 5 epochs, MLP 256-128-32): "
+        f"{args.ppo_samples / wall:.0f} samples/s ({args.ppo_samples} samples in {wall:.1f} s)"
+    )
 
 
 if __name__ == "__main__":

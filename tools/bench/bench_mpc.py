@@ -35,17 +35,24 @@ params = {{ duration = 20.0, stand_time = 1.0, command = [0.5, 0.0, 0.2] }}
 def main() -> None:
     print(f"machine: {platform.machine()}, Python {platform.python_version()}, 1 thread")
     print("workload: a1 trot, 20 s (1 s standing, then vx 0.5 m/s, yaw rate 0.2 rad/s), MPC every 10 ms\n")
-    print("| horizon | formulation | solves | median [ms] | p99 [ms] | max [ms] | OSQP iterations (median) | fell | real-time factor |")
+    print(
+        "| horizon | formulation | solves | median [ms] | p99 [ms] | max [ms] | OSQP iterations (median) | fell | real-time factor |"
+    )
     print("|---|---|---|---|---|---|---|---|---|")
     for horizon in (10, 16):
         for formulation in ("sparse", "condensed"):
-            stack = api.build(api.loads_manifest(textwrap.dedent(MANIFEST.format(horizon=horizon, formulation=formulation))))
+            stack = api.build(
+                api.loads_manifest(textwrap.dedent(MANIFEST.format(horizon=horizon, formulation=formulation)))
+            )
             result = stack.run(write=False)
             times = np.array(stack.controller.solve_times) * 1e3
             c = result.metrics["controller"]
-            print(f"| {horizon} | {formulation} | {len(times)} | {np.median(times):.2f} | {np.percentile(times, 99):.2f} | "
-                  f"{times.max():.2f} | {c['osqp_iterations_median']:.0f} | {result.metrics['fell']} | "
-                  f"{result.metrics['realtime_factor']:.2f} |", flush=True)
+            print(
+                f"| {horizon} | {formulation} | {len(times)} | {np.median(times):.2f} | {np.percentile(times, 99):.2f} | "
+                f"{times.max():.2f} | {c['osqp_iterations_median']:.0f} | {result.metrics['fell']} | "
+                f"{result.metrics['realtime_factor']:.2f} |",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

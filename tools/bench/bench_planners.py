@@ -100,8 +100,11 @@ def main() -> None:
             maps.append((rel.split("/")[0], load_map(shared / rel)))
     for k in range(5):
         maps.append((f"generated-{k}", random_rooms_map(np.random.default_rng(100 + k))))
-    ours = {"gaitstack rrt-connect": RRTConnect(), "gaitstack rrt": RRT(),
-            "gaitstack rrt-star (0.2 s)": RRTStar(RRTStarParams(time_budget=0.2))}
+    ours = {
+        "gaitstack rrt-connect": RRTConnect(),
+        "gaitstack rrt": RRT(),
+        "gaitstack rrt-star (0.2 s)": RRTStar(RRTStarParams(time_budget=0.2)),
+    }
     theirs = {}
     try:
         theirs = {"OMPL RRTConnect": ompl_planner("RRTConnect"), "OMPL RRT": ompl_planner("RRT")}
@@ -136,16 +139,22 @@ def main() -> None:
                 st["t"].append(first)
                 st["ratio"].append(float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum()) / ref)
                 st["invalid"] += not inflated.path_free(path, 0.5)
-    print(f"machine: {platform.machine()}, Python {platform.python_version()}; {len(maps)} maps "
-          f"({', '.join(m for m, _ in maps)}), {n_queries} queries, robot radius {RADIUS} m\n")
-    print("| planner | success | time to first path median / p95 [ms] | smoothed length / grid A* median / p95 | "
-          "paths colliding at the 0.5-cell check step |")
+    print(
+        f"machine: {platform.machine()}, Python {platform.python_version()}; {len(maps)} maps "
+        f"({', '.join(m for m, _ in maps)}), {n_queries} queries, robot radius {RADIUS} m\n"
+    )
+    print(
+        "| planner | success | time to first path median / p95 [ms] | smoothed length / grid A* median / p95 | "
+        "paths colliding at the 0.5-cell check step |"
+    )
     print("|---|---|---|---|---|")
     for name, st in stats.items():
         t = np.array(st["t"]) * 1e3
         ratio = np.array(st["ratio"])
-        print(f"| {name} | {st['ok']}/{st['n']} | {np.median(t):.2f} / {np.percentile(t, 95):.2f} | "
-              f"{np.median(ratio):.3f} / {np.percentile(ratio, 95):.3f} | {st['invalid']} |")
+        print(
+            f"| {name} | {st['ok']}/{st['n']} | {np.median(t):.2f} / {np.percentile(t, 95):.2f} | "
+            f"{np.median(ratio):.3f} / {np.percentile(ratio, 95):.3f} | {st['invalid']} |"
+        )
     # DWA step time on the TurtleBot3 map (or the first map), random free poses
     grid = maps[0][1].inflate(0.1)
     dwa = DWA()
@@ -160,9 +169,11 @@ def main() -> None:
         dwa.step(grid, np.array([xy[0], xy[1], rng.uniform(-np.pi, np.pi)]), 0.2, 0.0, np.array([xy, goal]))
         times.append(time.perf_counter() - start)
     t = np.array(times) * 1e3
-    print(f"\nDWA step on {maps[0][0]} ({dwa.params.v_samples} x {dwa.params.w_samples} samples, "
-          f"{dwa.params.horizon} s rollouts): median {np.median(t):.2f} ms, p95 {np.percentile(t, 95):.2f} ms, "
-          f"max {t.max():.2f} ms")
+    print(
+        f"\nDWA step on {maps[0][0]} ({dwa.params.v_samples} x {dwa.params.w_samples} samples, "
+        f"{dwa.params.horizon} s rollouts): median {np.median(t):.2f} ms, p95 {np.percentile(t, 95):.2f} ms, "
+        f"max {t.max():.2f} ms"
+    )
     sys.stdout.flush()
     os._exit(0)  # skip OMPL's nanobind leak report at interpreter exit
 

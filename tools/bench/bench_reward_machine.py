@@ -41,8 +41,10 @@ def main() -> None:
             rm.step(c)
             rm.observation()
         per_batch = (time.perf_counter() - start) / len(contacts)
-        print(f"| {batch} | {per_batch * 1e6:.1f} | {per_batch / batch * 1e6:.2f} | "
-              f"{100 * per_batch / batch / physics:.1f} % |")
+        print(
+            f"| {batch} | {per_batch * 1e6:.1f} | {per_batch / batch * 1e6:.2f} | "
+            f"{100 * per_batch / batch / physics:.1f} % |"
+        )
 
 
 if __name__ == "__main__":

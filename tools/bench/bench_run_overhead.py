@@ -74,7 +74,9 @@ def main() -> None:
         times["loop-10ms"].append(gaitstack_run(0.010, write=False)[0])
         times["folder-2ms"].append(gaitstack_run(0.002, write=True)[0])
     med = {k: statistics.median(v) for k, v in times.items()}
-    print(f"machine: {platform.processor() or platform.machine()}, {platform.python_version()}, mujoco {mujoco.__version__}")
+    print(
+        f"machine: {platform.processor() or platform.machine()}, {platform.python_version()}, mujoco {mujoco.__version__}"
+    )
     print(f"repeats: {args.repeats} (alternating); 10 s simulated at physics_dt = 1 ms\n")
     print("| variant | median wall [s] | ratio to bare mj_step |")
     print("|---|---|---|")

@@ -26,8 +26,10 @@ def main() -> None:
     sweeps, labels, trains = {}, [], set()
     for run in args.runs:
         metrics = json.loads((run / "metrics.json").read_text())
-        label = (f"{'closed' if metrics['closed_loop'] else 'open'} loop, trained on mu = "
-                 f"{', '.join(f'{m:g}' for m in metrics['train_frictions'])}")
+        label = (
+            f"{'closed' if metrics['closed_loop'] else 'open'} loop, trained on mu = "
+            f"{', '.join(f'{m:g}' for m in metrics['train_frictions'])}"
+        )
         sweeps[label] = json.loads((run / "sweep.json").read_text())
         labels.append(label)
         trains |= set(metrics["train_frictions"])

@@ -42,18 +42,28 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--length", type=float, default=8.0, help="experiment length [m]")
-    parser.add_argument("--repeats", type=int, default=1,
-                        help="trials per candidate (mean cost; a failed one costs failed_cost): noise-aware tuning")
+    parser.add_argument(
+        "--repeats",
+        type=int,
+        default=1,
+        help="trials per candidate (mean cost; a failed one costs failed_cost): noise-aware tuning",
+    )
     parser.add_argument("--only", default="", help="comma-separated optimiser:cost pairs, e.g. nelder-mead:v")
     args = parser.parse_args()
-    runner = RhexTrialRunner(RobotDescription.from_folder(robot_folder("rhex")), TrialParams(corridor_length=args.length))
+    runner = RhexTrialRunner(
+        RobotDescription.from_folder(robot_folder("rhex")), TrialParams(corridor_length=args.length)
+    )
     bounds = Bounds.of(LOWER, UPPER)
     hand = runner.run(ClockGaitParams.from_genotype(HAND_TUNED))
-    print(f"machine: {platform.machine()}, Python {platform.python_version()}; budget {args.budget} trials, "
-          f"{args.seeds} seed(s), {args.length} m experiments")
+    print(
+        f"machine: {platform.machine()}, Python {platform.python_version()}; budget {args.budget} trials, "
+        f"{args.seeds} seed(s), {args.length} m experiments"
+    )
     print(f"hand-tuned: speed {hand.speed:.3f} m/s, specific resistance {hand.specific_resistance:.3f}\n")
-    print("| optimiser | cost | seed | tuned speed [m/s] | speed / hand-tuned | tuned specific resistance | "
-          "SR / hand-tuned | re-runs completed | failed trials | wall time [s] |")
+    print(
+        "| optimiser | cost | seed | tuned speed [m/s] | speed / hand-tuned | tuned specific resistance | "
+        "SR / hand-tuned | re-runs completed | failed trials | wall time [s] |"
+    )
     print("|---|---|---|---|---|---|---|---|---|---|")
     only = {tuple(x.split(":")) for x in args.only.split(",") if x}
     for cost_kind in ("sr", "v"):
@@ -82,13 +92,18 @@ def main() -> None:
                 start = time.perf_counter()
                 best = optimize(opt, cost, max(args.budget // args.repeats, 1))
                 wall = time.perf_counter() - start
-                finals = [runner.run(ClockGaitParams.from_genotype(best.best_x), np.random.default_rng(99 + k))
-                          for k in range(3)]
+                finals = [
+                    runner.run(ClockGaitParams.from_genotype(best.best_x), np.random.default_rng(99 + k))
+                    for k in range(3)
+                ]
                 done = [f for f in finals if f.status == "done"]
                 final = done[0] if done else finals[0]
-                print(f"| {name} | {cost_kind} | {seed} | {final.speed:.3f} | {final.speed / hand.speed:.2f}x | "
-                      f"{final.specific_resistance:.3f} | {final.specific_resistance / hand.specific_resistance:.2f}x | "
-                      f"{len(done)}/3 | {failed[0]} | {wall:.0f} |", flush=True)
+                print(
+                    f"| {name} | {cost_kind} | {seed} | {final.speed:.3f} | {final.speed / hand.speed:.2f}x | "
+                    f"{final.specific_resistance:.3f} | {final.specific_resistance / hand.specific_resistance:.2f}x | "
+                    f"{len(done)}/3 | {failed[0]} | {wall:.0f} |",
+                    flush=True,
+                )
 
 
 if __name__ == "__main__":

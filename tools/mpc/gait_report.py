@@ -22,8 +22,10 @@ def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--out-root", default="runs/mpc-report")
     args = parser.parse_args()
-    print("| manifest | command (vx, vy, yaw rate) | fell | vx mean / max [m/s] | vy mean / max [m/s] | "
-          "yaw rate mean / max [rad/s] | lateral drift [m] | contact agreement | real-time factor |")
+    print(
+        "| manifest | command (vx, vy, yaw rate) | fell | vx mean / max [m/s] | vy mean / max [m/s] | "
+        "yaw rate mean / max [rad/s] | lateral drift [m] | contact agreement | real-time factor |"
+    )
     print("|---|---|---|---|---|---|---|---|---|")
     for path in sorted((ROOT / "integration/manifests").glob("mpc-*.toml")):
         manifest = api.load_manifest(path)
@@ -31,10 +33,12 @@ def main() -> None:
         m = result.metrics
         mean, mx = m["mean_abs_error"], m["max_abs_error"]
         cmd = manifest.task.params.command
-        print(f"| {path.name} | {tuple(cmd)} | {m['fell']} | {mean['vx']:.3f} / {mx['vx']:.3f} | "
-              f"{mean['vy']:.3f} / {mx['vy']:.3f} | {mean['yaw_rate']:.3f} / {mx['yaw_rate']:.3f} | "
-              f"{m['lateral_drift_m']:.3f} | {m['controller']['contact_agreement']:.3f} | {m['realtime_factor']:.2f} |",
-              flush=True)
+        print(
+            f"| {path.name} | {tuple(cmd)} | {m['fell']} | {mean['vx']:.3f} / {mx['vx']:.3f} | "
+            f"{mean['vy']:.3f} / {mx['vy']:.3f} | {mean['yaw_rate']:.3f} / {mx['yaw_rate']:.3f} | "
+            f"{m['lateral_drift_m']:.3f} | {m['controller']['contact_agreement']:.3f} | {m['realtime_factor']:.2f} |",
+            flush=True,
+        )
 
 
 if __name__ == "__main__":

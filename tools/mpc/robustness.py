@@ -34,8 +34,10 @@ def run(terrain: str, duration: float = 12.0, pushes: str = "", controller_extra
 
 def row(name: str, m: dict) -> str:
     ok = "survived" if not m["fell"] else f"**fell** ({m['fall_reason']})"
-    return (f"| {name} | {ok} | {m['distance_m']:.2f} | {m['mean_abs_error']['vx']:.3f} | "
-            f"{m['lateral_drift_m']:.3f} | {m['controller']['failures']} |")
+    return (
+        f"| {name} | {ok} | {m['distance_m']:.2f} | {m['mean_abs_error']['vx']:.3f} | "
+        f"{m['lateral_drift_m']:.3f} | {m['controller']['failures']} |"
+    )
 
 
 def main() -> None:
@@ -44,23 +46,34 @@ def main() -> None:
     print("|---|---|---|---|---|---|")
     largest = None
     for impulse in (5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 50.0):
-        m = run(flat, duration=8.0, pushes=f", pushes = [{{ time = 4.0, impulse = [0.0, {impulse}, 0.0], duration = 0.1 }}]")
+        m = run(
+            flat, duration=8.0, pushes=f", pushes = [{{ time = 4.0, impulse = [0.0, {impulse}, 0.0], duration = 0.1 }}]"
+        )
         print(row(f"lateral push {impulse:.0f} N s at t = 4 s", m), flush=True)
         if m["fell"]:
             break
         largest = impulse
-    slope_up = '[{ name = "flat" }, { name = "slope", params = { angle = 10.0, start_x = 1.0, length = 2.5, plateau = 2.0 } }]'
+    slope_up = (
+        '[{ name = "flat" }, { name = "slope", params = { angle = 10.0, start_x = 1.0, length = 2.5, plateau = 2.0 } }]'
+    )
     print(row("slope 10 deg up (2.5 m ramp)", run(slope_up, duration=14.0)), flush=True)
-    slope_down = ('[{ name = "flat" }, { name = "slope", params = { angle = 10.0, start_x = 1.0, length = 2.5, '
-                  'plateau = 2.0, direction = "down" } }]')
+    slope_down = (
+        '[{ name = "flat" }, { name = "slope", params = { angle = 10.0, start_x = 1.0, length = 2.5, '
+        'plateau = 2.0, direction = "down" } }]'
+    )
     print(row("slope 10 deg down (2.5 m ramp)", run(slope_down, duration=14.0)), flush=True)
     low_mu = '[{ name = "flat", params = { friction = 0.4 } }]'
     print(row("friction 0.4, MPC mu 0.6 (default)", run(low_mu)), flush=True)
     print(row("friction 0.4, MPC mu 0.35", run(low_mu, controller_extra=", mu = 0.35")), flush=True)
     for std in (0.005, 0.01):
-        rough = (f'[{{ name = "flat" }}, {{ name = "heightfield", params = {{ mode = "rough", center = [3.0, 0.0], '
-                 f'size = [10.0, 4.0], amplitude = {std}, resolution = 0.04 }} }}]')
-        print(row(f"rough ground, std {std * 100:.1f} cm (about {4 * std * 100:.0f} cm peak to valley)", run(rough)), flush=True)
+        rough = (
+            f'[{{ name = "flat" }}, {{ name = "heightfield", params = {{ mode = "rough", center = [3.0, 0.0], '
+            f"size = [10.0, 4.0], amplitude = {std}, resolution = 0.04 }} }}]"
+        )
+        print(
+            row(f"rough ground, std {std * 100:.1f} cm (about {4 * std * 100:.0f} cm peak to valley)", run(rough)),
+            flush=True,
+        )
     print(f"\nlargest lateral impulse survived: {largest} N s")
 
 

@@ -37,16 +37,35 @@ def main() -> None:
     prim = find_primitive(str(args.primitive))
     train = tomllib.loads((args.primitive / "train.toml").read_text())
     ppo = PPOParams.model_validate(train["task"]["params"].get("ppo", {}))
-    env_params = prim.env_params(**{k: v for k, v in train["task"]["params"].get("env", {}).items()
-                                    if k in ("rewards", "commands", "episode_s", "init_noise", "machine_mode",
-                                             "machine_bonus", "machine_gate", "gamma", "terrain")})
+    env_params = prim.env_params(
+        **{
+            k: v
+            for k, v in train["task"]["params"].get("env", {}).items()
+            if k
+            in (
+                "rewards",
+                "commands",
+                "episode_s",
+                "init_noise",
+                "machine_mode",
+                "machine_bonus",
+                "machine_gate",
+                "gamma",
+                "terrain",
+            )
+        }
+    )
     venv = LocomotionVecEnv(env_params, ppo.n_envs, 0)
     vecnorm = VecNormalize.load(str(args.primitive / "vecnormalize.pkl"), venv)
     model = PPO.load(args.primitive / "policy.zip", env=vecnorm, device="cpu")
     curve = read_learning_curve(args.primitive / "learning_curve.csv")
-    state = {"curve": curve, "wall_s": float(prim.meta.get("training", {}).get("wall_s", 0.0)),
-             "env": env_params.model_dump(mode="json"), "ppo": ppo.model_dump(mode="json"),
-             "converted_from": f"{prim.name}: policy.zip + vecnormalize.pkl (stable-baselines3)"}
+    state = {
+        "curve": curve,
+        "wall_s": float(prim.meta.get("training", {}).get("wall_s", 0.0)),
+        "env": env_params.model_dump(mode="json"),
+        "ppo": ppo.model_dump(mode="json"),
+        "converted_from": f"{prim.name}: policy.zip + vecnormalize.pkl (stable-baselines3)",
+    }
     save_training_state(args.state, model, vecnorm, venv.batch.rng, state)
     print(json.dumps({"state": str(args.state), "samples": int(model.num_timesteps), "curve_rows": len(curve)}))
 

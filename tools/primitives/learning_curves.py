@@ -29,8 +29,10 @@ def smooth(rows: list[dict], k: int = 20) -> list[dict]:
     out = []
     for i in range(0, len(rows), k):
         w = rows[i : i + k]
-        out.append({key: float(np.nanmean([r.get(key, np.nan) for r in w])) for key in w[-1]} | {
-            "timesteps": w[-1]["timesteps"]})
+        out.append(
+            {key: float(np.nanmean([r.get(key, np.nan) for r in w])) for key in w[-1]}
+            | {"timesteps": w[-1]["timesteps"]}
+        )
     return out
 
 
@@ -41,14 +43,17 @@ def main() -> None:
     parser.add_argument("--smooth", type=int, default=20, help="rollouts averaged per point")
     args = parser.parse_args()
     curves = {run.name.removeprefix("train-"): smooth(load(run), args.smooth) for run in args.runs}
-    plot_learning_curve(curves, args.out, title=f"PPO learning curves (aliengo), means of {args.smooth} rollouts",
-                        window=1)
+    plot_learning_curve(
+        curves, args.out, title=f"PPO learning curves (aliengo), means of {args.smooth} rollouts", window=1
+    )
     print("| run | samples | mean reward / step (last 5 %) | episode length [s] | share of falls |")
     print("|---|---|---|---|---|")
     for name, rows in curves.items():
-        tail = rows[-max(len(rows) // 20, 1):]
-        print(f"| {name} | {int(rows[-1]['timesteps'])} | {np.nanmean([r['mean_step_reward'] for r in tail]):.2f} | "
-              f"{np.nanmean([r['ep_length_s'] for r in tail]):.2f} | {np.nanmean([r['fell_share'] for r in tail]):.2f} |")
+        tail = rows[-max(len(rows) // 20, 1) :]
+        print(
+            f"| {name} | {int(rows[-1]['timesteps'])} | {np.nanmean([r['mean_step_reward'] for r in tail]):.2f} | "
+            f"{np.nanmean([r['ep_length_s'] for r in tail]):.2f} | {np.nanmean([r['fell_share'] for r in tail]):.2f} |"
+        )
 
 
 if __name__ == "__main__":

@@ -53,8 +53,10 @@ def main() -> None:
         dt = args.path_s / len(gap) if len(gap) else 1.0
         marks = [s for s in (1.0, 2.0, 5.0, 10.0) if s < args.path_s] + [args.path_s]
         text = ", ".join(f"{s:g} s: {np.max(gap[: max(1, int(round(s / dt)))]) * 1000:.2f} mm" for s in marks)
-        print(f"{prim.name}: base path, torch in the training env vs ONNX in a fresh gaitstack run at vx = {args.vx} "
-              f"m/s, max |dp| over the first {text}")
+        print(
+            f"{prim.name}: base path, torch in the training env vs ONNX in a fresh gaitstack run at vx = {args.vx} "
+            f"m/s, max |dp| over the first {text}"
+        )
 
 
 def path_gap(prim, model, seconds: float, vx: float) -> np.ndarray:
@@ -76,7 +78,7 @@ def path_gap(prim, model, seconds: float, vx: float) -> np.ndarray:
     manifest = f"""
 name = "onnx-path-{prim.name}"
 [robot]
-name = "{prim.meta['robot']}"
+name = "{prim.meta["robot"]}"
 [controller]
 name = "primitive"
 params = {{ name = "{prim.name}" }}

@@ -18,8 +18,12 @@ from gaitstack_retarget.preprocessing import clip_channels, detect_outliers, inj
 from gaitstack_retarget.retarget_pipeline import retarget
 from gaitstack_robots import robot_folder
 
-CLIPS = {"walk": "humanoid3d_walk.txt", "jog": "humanoid3d_jog.txt", "run": "humanoid3d_run.txt",
-         "crouched walk": "humanoid3d_stealthy_walk.txt"}
+CLIPS = {
+    "walk": "humanoid3d_walk.txt",
+    "jog": "humanoid3d_jog.txt",
+    "run": "humanoid3d_run.txt",
+    "crouched walk": "humanoid3d_stealthy_walk.txt",
+}
 SHARED = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "mocap" / "deepmimic"
 
 
@@ -29,19 +33,24 @@ def fmt(v, scale, digits=1):
 
 def main() -> None:
     robot = RobotDescription.from_folder(robot_folder("humanoid22"))
-    print("| clip | method | foot lock | limit violations | clipped (joint map) | RMS feet / hands / pelvis [cm] | "
-          "stance sliding [cm/s] | stance hovering [mm] | time per frame [ms] | max head height [m] |")
+    print(
+        "| clip | method | foot lock | limit violations | clipped (joint map) | RMS feet / hands / pelvis [cm] | "
+        "stance sliding [cm/s] | stance hovering [mm] | time per frame [ms] | max head height [m] |"
+    )
     print("|---|---|---|---|---|---|---|---|---|---|")
     for label, file in CLIPS.items():
         clip = load_deepmimic(SHARED / file)
         for method, lock in (("joint-map", False), ("ik", False), ("ik", True)):
             m = retarget(clip, robot, method, foot_lock=lock).metrics
             e = m["rms_keypoint_error_m"]
-            print(f"| {label} | {method} | {'yes' if lock else 'no'} | {m['joint_limit_violations']} | "
-                  f"{m['clipped_share_joint_map'] * 100:.1f} % | {e['feet'] * 100:.2f} / {e['hands'] * 100:.2f} / "
-                  f"{e['pelvis'] * 100:.2f} | {fmt(m['stance_sliding_m_per_s'], 100)} | "
-                  f"{fmt(m['stance_hovering_m'], 1000)} | {m['time_per_frame_s'] * 1e3:.2f} | "
-                  f"{m['max_head_height_m']:.2f} |", flush=True)
+            print(
+                f"| {label} | {method} | {'yes' if lock else 'no'} | {m['joint_limit_violations']} | "
+                f"{m['clipped_share_joint_map'] * 100:.1f} % | {e['feet'] * 100:.2f} / {e['hands'] * 100:.2f} / "
+                f"{e['pelvis'] * 100:.2f} | {fmt(m['stance_sliding_m_per_s'], 100)} | "
+                f"{fmt(m['stance_hovering_m'], 1000)} | {m['time_per_frame_s'] * 1e3:.2f} | "
+                f"{m['max_head_height_m']:.2f} |",
+                flush=True,
+            )
     print("\nOutlier correction: 10 spikes of +-0.6 rad in random joint-rotation channels per clip, 5 seeds")
     print("\n| clip | rule | recall (mean, min) | clean samples flagged (mean, max) |")
     print("|---|---|---|---|")

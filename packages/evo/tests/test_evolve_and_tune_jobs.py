@@ -22,8 +22,14 @@ from gaitstack_evo.gait_episode import EpisodeParams, EpisodeRunner, Ground
 from gaitstack_robots import robot_folder
 
 
-def evolve_manifest(budget: int = 40, executor: str = "serial", sensors: bool = False, popsize: int = 10,
-                    duration: float = 2.0, robot: str = "quadruped-ctrnn") -> str:
+def evolve_manifest(
+    budget: int = 40,
+    executor: str = "serial",
+    sensors: bool = False,
+    popsize: int = 10,
+    duration: float = 2.0,
+    robot: str = "quadruped-ctrnn",
+) -> str:
     joints = 'secondary_joint = "ankle", coupled_joint = ""' if robot == "biped" else ""
     return textwrap.dedent(f"""\
         name = "evolve-test"
@@ -32,7 +38,7 @@ def evolve_manifest(budget: int = 40, executor: str = "serial", sensors: bool = 
         name = "{robot}"
         [controller]
         name = "ctrnn-oscillator"
-        params = {{ sensors = {str(sensors).lower()}, offset_scale = 0.3 {', ' + joints if joints else ''} }}
+        params = {{ sensors = {str(sensors).lower()}, offset_scale = 0.3 {", " + joints if joints else ""} }}
         [task]
         name = "evolve-gait"
         [task.params]
@@ -47,8 +53,11 @@ def evolve_manifest(budget: int = 40, executor: str = "serial", sensors: bool = 
 
 
 def runner(sensors=False) -> EpisodeRunner:
-    return EpisodeRunner(str(robot_folder("quadruped-ctrnn")), CTRNNGaitParams(sensors=sensors, offset_scale=0.3),
-                         EpisodeParams(duration=1.0))
+    return EpisodeRunner(
+        str(robot_folder("quadruped-ctrnn")),
+        CTRNNGaitParams(sensors=sensors, offset_scale=0.3),
+        EpisodeParams(duration=1.0),
+    )
 
 
 def _fitness(item):
@@ -118,8 +127,9 @@ def test_evolution_improves_and_writes_the_result_folder(tmp_path):
     sweep = json.loads((tmp_path / "sweep.json").read_text())
     assert [s["friction"] for s in sweep] == [0.1, 0.5, 0.9, 0.5] and sweep[-1]["waves"]
     # the evolved gait on its training friction reproduces in the ordinary run loop (best.toml)
-    replay = api.run(api.load_manifest(tmp_path / "best.toml", {"task.params.duration": 2.0,
-                                                                "run.physics_dt": 0.002}), write=False)
+    replay = api.run(
+        api.load_manifest(tmp_path / "best.toml", {"task.params.duration": 2.0, "run.physics_dt": 0.002}), write=False
+    )
     train = next(s for s in sweep if s["friction"] == 0.5 and not s["waves"])
     assert replay.metrics["forward_m"] == pytest.approx(train["distance"], abs=0.05)
 

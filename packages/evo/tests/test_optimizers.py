@@ -14,12 +14,20 @@ def rosenbrock(x: np.ndarray) -> float:
 
 def make(name: str, dim: int, seed: int = 0, **params):
     spec = get_registry().get("optimizers", name)
-    return spec.factory(spec.params.model_validate(params), Bounds.of([-2.0] * dim, [2.0] * dim), np.random.default_rng(seed))
+    return spec.factory(
+        spec.params.model_validate(params), Bounds.of([-2.0] * dim, [2.0] * dim), np.random.default_rng(seed)
+    )
 
 
-@pytest.mark.parametrize("name,budget,tolerance", [
-    ("cma-es", 3000, 1e-6), ("nelder-mead", 2000, 1e-5), ("ga", 6000, 0.05), ("random-search", 4000, 1.0),
-])
+@pytest.mark.parametrize(
+    "name,budget,tolerance",
+    [
+        ("cma-es", 3000, 1e-6),
+        ("nelder-mead", 2000, 1e-5),
+        ("ga", 6000, 0.05),
+        ("random-search", 4000, 1.0),
+    ],
+)
 def test_each_optimiser_minimises_rosenbrock(name, budget, tolerance):
     opt = make(name, 2, popsize=40) if name in ("ga", "random-search") else make(name, 2)
     result = optimize(opt, rosenbrock, budget)

@@ -32,16 +32,19 @@ def test_genotype_length_is_checked():
 P = TrialParams(corridor_length=8.0, runup=1.0, corridor_half_width=0.5, stall_time=3.0, stall_progress=0.05)
 
 
-@pytest.mark.parametrize("state,situation,expected,reason", [
-    (TrialState.HOME, Situation(0, 0, 0, 0, 0), TrialState.RUNUP, None),
-    (TrialState.RUNUP, Situation(0.5, 0.1, 0.1, 0.4, 1.0), TrialState.RUNUP, None),
-    (TrialState.RUNUP, Situation(1.01, 0.1, 0.1, 0.4, 2.0), TrialState.EXPERIMENT, None),
-    (TrialState.EXPERIMENT, Situation(5.0, 0.6, 0.1, 0.4, 5.0), TrialState.ABORT, "left the corridor"),
-    (TrialState.EXPERIMENT, Situation(5.0, 0.0, 1.5, 0.4, 5.0), TrialState.ABORT, "flipped"),
-    (TrialState.EXPERIMENT, Situation(5.0, 0.0, 0.1, 0.01, 4.0), TrialState.ABORT, "stalled"),
-    (TrialState.EXPERIMENT, Situation(5.0, 0.0, 0.1, 0.01, 2.0), TrialState.EXPERIMENT, None),  # too early to call
-    (TrialState.EXPERIMENT, Situation(9.0, 0.0, 0.1, 0.4, 20.0), TrialState.DONE, None),
-])
+@pytest.mark.parametrize(
+    "state,situation,expected,reason",
+    [
+        (TrialState.HOME, Situation(0, 0, 0, 0, 0), TrialState.RUNUP, None),
+        (TrialState.RUNUP, Situation(0.5, 0.1, 0.1, 0.4, 1.0), TrialState.RUNUP, None),
+        (TrialState.RUNUP, Situation(1.01, 0.1, 0.1, 0.4, 2.0), TrialState.EXPERIMENT, None),
+        (TrialState.EXPERIMENT, Situation(5.0, 0.6, 0.1, 0.4, 5.0), TrialState.ABORT, "left the corridor"),
+        (TrialState.EXPERIMENT, Situation(5.0, 0.0, 1.5, 0.4, 5.0), TrialState.ABORT, "flipped"),
+        (TrialState.EXPERIMENT, Situation(5.0, 0.0, 0.1, 0.01, 4.0), TrialState.ABORT, "stalled"),
+        (TrialState.EXPERIMENT, Situation(5.0, 0.0, 0.1, 0.01, 2.0), TrialState.EXPERIMENT, None),  # too early to call
+        (TrialState.EXPERIMENT, Situation(9.0, 0.0, 0.1, 0.4, 20.0), TrialState.DONE, None),
+    ],
+)
 def test_trial_state_machine(state, situation, expected, reason):
     assert next_state(state, situation, P) == (expected, reason)
 

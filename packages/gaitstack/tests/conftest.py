@@ -32,7 +32,9 @@ def testbot_mjcf() -> str:
           <site name="{name}_foot" pos="0 0 -0.15"/>
         </body>
       </body>"""
-        motors += f'\n    <motor joint="{name}_hip" ctrlrange="-20 20"/>\n    <motor joint="{name}_knee" ctrlrange="-20 20"/>'
+        motors += (
+            f'\n    <motor joint="{name}_hip" ctrlrange="-20 20"/>\n    <motor joint="{name}_knee" ctrlrange="-20 20"/>'
+        )
     return textwrap.dedent(f"""\
     <mujoco model="testbot">
       <compiler angle="radian" autolimits="true"/>
@@ -110,8 +112,9 @@ def testbot(register_plugin, testbot_folder):
     return testbot_folder
 
 
-def manifest_text(controller: str = "pd-hold", task: str = "stand", duration: float = 1.0, terrain: str = "",
-                  extra: str = "") -> str:
+def manifest_text(
+    controller: str = "pd-hold", task: str = "stand", duration: float = 1.0, terrain: str = "", extra: str = ""
+) -> str:
     terrain = terrain or '[{ name = "flat" }]'
     return textwrap.dedent(f"""\
     name = "test"

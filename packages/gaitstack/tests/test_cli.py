@@ -32,7 +32,9 @@ def test_run_prints_run_folder(manifest_file, tmp_path, capsys):
 
 
 def test_run_set_override(manifest_file, tmp_path, capsys):
-    code, _, _ = run_cli(["run", str(manifest_file), "--out", str(tmp_path / "o"), "--set", "task.params.duration=0.2"], capsys)
+    code, _, _ = run_cli(
+        ["run", str(manifest_file), "--out", str(tmp_path / "o"), "--set", "task.params.duration=0.2"], capsys
+    )
     assert code == 0
     assert json.loads((tmp_path / "o" / "metrics.json").read_text())["duration_s"] == pytest.approx(0.2, abs=0.003)
 
@@ -95,7 +97,9 @@ def test_robot_file_that_does_not_compile_exits_2(register_plugin, testbot_folde
     broken.mkdir()
     for name in ("robot.toml", "README.md"):
         (broken / name).write_text((testbot_folder / name).read_text())
-    (broken / "testbot.xml").write_text("<mujoco><worldbody><body name='base'><joint type='ball'/><geom size='x'/></body></worldbody></mujoco>")
+    (broken / "testbot.xml").write_text(
+        "<mujoco><worldbody><body name='base'><joint type='ball'/><geom size='x'/></body></worldbody></mujoco>"
+    )
 
     class BrokenRobot:
         @gaitstack.hookimpl

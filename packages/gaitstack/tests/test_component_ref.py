@@ -37,8 +37,9 @@ class NestingPlugin:
     def gaitstack_tasks(self):
         from gaitstack.sim.rollout import ConstantCommand
 
-        yield gaitstack.TaskSpec("stand-with-ref", "test", factory=lambda p: ConstantCommand(p.duration),
-                                 params=TaskWithRef)
+        yield gaitstack.TaskSpec(
+            "stand-with-ref", "test", factory=lambda p: ConstantCommand(p.duration), params=TaskWithRef
+        )
 
 
 @pytest.fixture
@@ -60,8 +61,12 @@ params = {{ {task_params} }}
 
 
 def test_nested_references_resolve_at_any_depth(nesting):
-    m = loads_manifest(_manifest('name = "chain"\nparams = { inner = { name = "chain", params = { inner = '
-                                 '{ name = "wiggle", params = { amplitude = 0.3 } } } }, extras = ["flat"] }'))
+    m = loads_manifest(
+        _manifest(
+            'name = "chain"\nparams = { inner = { name = "chain", params = { inner = '
+            '{ name = "wiggle", params = { amplitude = 0.3 } } } }, extras = ["flat"] }'
+        )
+    )
     chain = m.controller.params
     inner = chain.inner
     assert inner.spec.name == "chain" and inner.validated_params.inner.build() == ("wiggle", 0.3)
@@ -70,12 +75,18 @@ def test_nested_references_resolve_at_any_depth(nesting):
     assert m.task.params.helper.build() == ("wiggle", 0.1)
 
 
-@pytest.mark.parametrize("controller, where, nearest", [
-    ('name = "chain"\nparams = { inner = "wigle" }', "controller.params.inner.name", "wiggle"),
-    ('name = "chain"\nparams = { inner = { name = "chain", params = { inner = "wigle" } } }',
-     "controller.params.inner.params.inner.name", "wiggle"),
-    ('name = "chain"\nparams = { extras = ["flat", "slpoe"] }', "controller.params.extras[1].name", "slope"),
-])
+@pytest.mark.parametrize(
+    "controller, where, nearest",
+    [
+        ('name = "chain"\nparams = { inner = "wigle" }', "controller.params.inner.name", "wiggle"),
+        (
+            'name = "chain"\nparams = { inner = { name = "chain", params = { inner = "wigle" } } }',
+            "controller.params.inner.params.inner.name",
+            "wiggle",
+        ),
+        ('name = "chain"\nparams = { extras = ["flat", "slpoe"] }', "controller.params.extras[1].name", "slope"),
+    ],
+)
 def test_unknown_nested_name_is_a_manifest_error_with_the_nearest(nesting, controller, where, nearest):
     with pytest.raises(ManifestError) as err:
         loads_manifest(_manifest(controller))
@@ -84,8 +95,12 @@ def test_unknown_nested_name_is_a_manifest_error_with_the_nearest(nesting, contr
 
 def test_bad_nested_param_says_where(nesting):
     with pytest.raises(ManifestError, match=r"controller\.params\.inner\.params\.amplitude: .*greater than 0"):
-        loads_manifest(_manifest('name = "chain"\nparams = { inner = { name = "wiggle", params = { amplitude = -1 } } }'))
-    with pytest.raises(ManifestError, match=r"controller\.params\.inner\.params\.amplitud: unknown key 'amplitud'.*'amplitude'"):
+        loads_manifest(
+            _manifest('name = "chain"\nparams = { inner = { name = "wiggle", params = { amplitude = -1 } } }')
+        )
+    with pytest.raises(
+        ManifestError, match=r"controller\.params\.inner\.params\.amplitud: unknown key 'amplitud'.*'amplitude'"
+    ):
         loads_manifest(_manifest('name = "chain"\nparams = { inner = { name = "wiggle", params = { amplitud = 1 } } }'))
 
 

@@ -14,10 +14,15 @@ import pytest
 from gaitstack import hookspecs
 from gaitstack.registry import KINDS, get_registry
 
-NEEDS = {"gaitstack_gaits": "gaitstack_mpc", "gaitstack_planners": "gaitstack_planner_rrt",
-         "gaitstack_followers": "gaitstack_planner_rrt", "gaitstack_retargeters": "gaitstack_retarget",
-         "gaitstack_reward_machines": "gaitstack_reward_machines", "gaitstack_optimizers": "gaitstack_evo",
-         "gaitstack_reward_terms": "gaitstack_rewards"}
+NEEDS = {
+    "gaitstack_gaits": "gaitstack_mpc",
+    "gaitstack_planners": "gaitstack_planner_rrt",
+    "gaitstack_followers": "gaitstack_planner_rrt",
+    "gaitstack_retargeters": "gaitstack_retarget",
+    "gaitstack_reward_machines": "gaitstack_reward_machines",
+    "gaitstack_optimizers": "gaitstack_evo",
+    "gaitstack_reward_terms": "gaitstack_rewards",
+}
 
 
 def example_of(hook: str) -> str:
@@ -41,7 +46,7 @@ def test_hook_docstring_example_runs_as_written(kind, register_plugin, tmp_path)
         register_plugin(module, f"example-{kind}", "example-dist")
         mine = {name: spec for name, spec in get_registry().specs(kind).items() if spec.provider == "example-dist"}
         assert len(mine) == 1, mine
-        (name, spec), = mine.items()
+        ((name, spec),) = mine.items()
         if kind == "robots":
             assert spec.folder == tmp_path / "my-dog"
             return

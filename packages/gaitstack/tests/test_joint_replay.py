@@ -21,7 +21,8 @@ def test_joint_replay_tracks_the_file(testbot, manifest_text, tmp_path, fmt):
     if fmt == "csv":
         np.savetxt(path, np.column_stack([t, q]), delimiter=",", header="t,FR_hip,FL_hip", comments="")
     text = manifest_text(controller="joint-replay", duration=2.0).replace(
-        'name = "joint-replay"', f'name = "joint-replay"\nparams = {{ file = "{path}" }}')
+        'name = "joint-replay"', f'name = "joint-replay"\nparams = {{ file = "{path}" }}'
+    )
     result = api.run(api.loads_manifest(text), write=False)
     rec = result.recording
     assert not result.fell
@@ -38,7 +39,8 @@ def test_joint_replay_tracks_the_file(testbot, manifest_text, tmp_path, fmt):
 
 def test_missing_trajectory_file_is_a_manifest_error(testbot, manifest_text, tmp_path):
     text = manifest_text(controller="joint-replay").replace(
-        'name = "joint-replay"', f'name = "joint-replay"\nparams = {{ file = "{tmp_path}/none.npz" }}')
+        'name = "joint-replay"', f'name = "joint-replay"\nparams = {{ file = "{tmp_path}/none.npz" }}'
+    )
     with pytest.raises(GaitstackError, match="controller.params.file.*does not exist"):
         api.loads_manifest(text)
 
@@ -46,6 +48,7 @@ def test_missing_trajectory_file_is_a_manifest_error(testbot, manifest_text, tmp
 def test_unknown_joint_in_file_is_named(testbot, manifest_text, tmp_path):
     np.savez(tmp_path / "bad.npz", joint_names=np.array(["FR_hipp"]), q=np.zeros((5, 1)), fps=10.0)
     text = manifest_text(controller="joint-replay").replace(
-        'name = "joint-replay"', f'name = "joint-replay"\nparams = {{ file = "{tmp_path}/bad.npz" }}')
+        'name = "joint-replay"', f'name = "joint-replay"\nparams = {{ file = "{tmp_path}/bad.npz" }}'
+    )
     with pytest.raises(GaitstackError, match="Did you mean 'FR_hip'"):
         api.run(api.loads_manifest(text), write=False)

@@ -91,13 +91,30 @@ def test_json_schema_covers_registered_components(testbot, manifest_text):
 
 
 PATHS = [
-    ("name",), ("seed",), ("robot",), ("robot", "name"), ("world",), ("world", "terrain"),
-    ("controller",), ("controller", "name"), ("controller", "params"), ("task",), ("task", "name"),
-    ("task", "params"), ("task", "params", "duration"), ("run",), ("run", "control_dt"),
+    ("name",),
+    ("seed",),
+    ("robot",),
+    ("robot", "name"),
+    ("world",),
+    ("world", "terrain"),
+    ("controller",),
+    ("controller", "name"),
+    ("controller", "params"),
+    ("task",),
+    ("task", "name"),
+    ("task", "params"),
+    ("task", "params", "duration"),
+    ("run",),
+    ("run", "control_dt"),
 ]
 VALUES = st.one_of(
-    st.none(), st.booleans(), st.integers(-10, 10), st.floats(allow_nan=True, allow_infinity=True),
-    st.text(max_size=8), st.lists(st.integers(), max_size=3), st.dictionaries(st.text(max_size=5), st.integers(), max_size=2),
+    st.none(),
+    st.booleans(),
+    st.integers(-10, 10),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.text(max_size=8),
+    st.lists(st.integers(), max_size=3),
+    st.dictionaries(st.text(max_size=5), st.integers(), max_size=2),
     st.sampled_from(["pd-hold", "stand", "flat", "testbot", "track-velocity", "stairs"]),
 )
 
@@ -121,7 +138,9 @@ def _mutate(raw: dict, path: tuple, action: str, value, key: str) -> dict:
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(
-    path=st.sampled_from(PATHS), action=st.sampled_from(["delete", "set", "add"]), value=VALUES,
+    path=st.sampled_from(PATHS),
+    action=st.sampled_from(["delete", "set", "add"]),
+    value=VALUES,
     key=st.text(min_size=1, max_size=6),
 )
 def test_mutated_manifests_never_crash(testbot, manifest_text, path, action, value, key):

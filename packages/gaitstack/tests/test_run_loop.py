@@ -27,8 +27,11 @@ def test_pd_servo_actuators_apply_the_joint_command_law(testbot_folder):
     n = robot.n_joints
     for kp_zero in (False, True):
         cmd = JointCommand(
-            q=rng.normal(size=n) * 0.3, qd=rng.normal(size=n), kp=np.zeros(n) if kp_zero else rng.uniform(5, 80, n),
-            kd=rng.uniform(0, 3, n), tau_ff=rng.normal(size=n) * 5,
+            q=rng.normal(size=n) * 0.3,
+            qd=rng.normal(size=n),
+            kp=np.zeros(n) if kp_zero else rng.uniform(5, 80, n),
+            kd=rng.uniform(0, 3, n),
+            tau_ff=rng.normal(size=n) * 5,
         )
         applier.apply(data, cmd)
         mujoco.mj_forward(world.model, data)
@@ -44,7 +47,15 @@ def test_pd_hold_stands_and_writes_run_folder(testbot, manifest_text, tmp_path):
     assert not m["fell"] and m["success"]
     assert m["drift_m"] < 0.05
     assert abs(m["final_base_height_m"] - m["nominal_base_height_m"]) < 0.03
-    for name in ("manifest.toml", "metrics.json", "timeseries.npz", "velocity.png", "base.png", "footfalls.png", "torques.png"):
+    for name in (
+        "manifest.toml",
+        "metrics.json",
+        "timeseries.npz",
+        "velocity.png",
+        "base.png",
+        "footfalls.png",
+        "torques.png",
+    ):
         assert (tmp_path / "run" / name).is_file(), name
     stored = json.loads((tmp_path / "run" / "metrics.json").read_text())
     for key in ("fell", "success", "duration_s", "distance_m", "mean_abs_error", "max_abs_error", "realtime_factor"):
@@ -78,7 +89,8 @@ def test_fall_is_detected_and_ends_the_run(testbot, manifest_text, register_plug
 
 def test_track_velocity_scores_a_standing_robot_as_not_tracking(testbot, manifest_text):
     text = manifest_text(task="track-velocity", duration=3.0).replace(
-        "params = { duration = 3.0 }", "params = { duration = 3.0, stand_time = 1.0, command = [0.3, 0.0, 0.0] }")
+        "params = { duration = 3.0 }", "params = { duration = 3.0, stand_time = 1.0, command = [0.3, 0.0, 0.0] }"
+    )
     result = api.run(api.loads_manifest(text), write=False)
     m = result.metrics
     assert not m["fell"]

@@ -7,7 +7,9 @@ import gaitstack
 import numpy as np
 from gaitstack import ControlContext
 
-ROUGH = '[{ name = "flat" }, { name = "heightfield", params = { mode = "rough", amplitude = 0.02, size = [2.0, 2.0] } }]'
+ROUGH = (
+    '[{ name = "flat" }, { name = "heightfield", params = { mode = "rough", amplitude = 0.02, size = [2.0, 2.0] } }]'
+)
 
 
 def _run(manifest_text, seed: int):
@@ -30,4 +32,6 @@ def test_context_streams_are_reproducible_and_independent():
     b = ControlContext(None, None, 0.001, 0.002, seed=7)
     assert np.array_equal(a.rng("task").random(4), b.rng("task").random(4))
     assert not np.array_equal(a.rng("task").random(4), a.rng("planner").random(4))
-    assert not np.array_equal(a.rng("task").random(4), ControlContext(None, None, 0.001, 0.002, seed=8).rng("task").random(4))
+    assert not np.array_equal(
+        a.rng("task").random(4), ControlContext(None, None, 0.001, 0.002, seed=8).rng("task").random(4)
+    )

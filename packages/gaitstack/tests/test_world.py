@@ -34,9 +34,24 @@ CASES = [
     ("stairs-up", Stairs(StairsParams(step_height=0.08, step_depth=0.3, count=4, start_x=1.0))),
     ("stairs-down", Stairs(StairsParams(step_height=0.1, step_depth=0.25, count=3, start_x=1.0, direction="down"))),
     ("box", BoxObstacle(BoxParams(position=(2.0, 0.5), size=(0.6, 0.4, 0.3), yaw=30))),
-    ("waves", Heightfield(HeightfieldParams(mode="waves", center=(3, 0), size=(4, 4), resolution=0.02, amplitude=0.04,
-                                             wavelength_x=1.0, wavelength_y=2.0))),
-    ("rough", Heightfield(HeightfieldParams(mode="rough", center=(3, 0), size=(4, 4), resolution=0.05, amplitude=0.03))),
+    (
+        "waves",
+        Heightfield(
+            HeightfieldParams(
+                mode="waves",
+                center=(3, 0),
+                size=(4, 4),
+                resolution=0.02,
+                amplitude=0.04,
+                wavelength_x=1.0,
+                wavelength_y=2.0,
+            )
+        ),
+    ),
+    (
+        "rough",
+        Heightfield(HeightfieldParams(mode="rough", center=(3, 0), size=(4, 4), resolution=0.05, amplitude=0.03)),
+    ),
 ]
 
 
@@ -66,8 +81,9 @@ def test_overhead_bar_leaves_clearance(testbot_folder):
     assert ray_height(world, 2.0, 0.0) == pytest.approx(0.27)  # top of the bar seen from above
     data = mujoco.MjData(world.model)
     mujoco.mj_forward(world.model, data)
-    up = mujoco.mj_ray(world.model, data, np.array([2.0, 0.0, 0.01]), np.array([0, 0, 1.0]), None, 1, -1,
-                       np.zeros(1, dtype=np.int32))
+    up = mujoco.mj_ray(
+        world.model, data, np.array([2.0, 0.0, 0.01]), np.array([0, 0, 1.0]), None, 1, -1, np.zeros(1, dtype=np.int32)
+    )
     assert up == pytest.approx(0.21)  # underside at the clearance
     assert world.ground_height(2.0, 0.0) == 0.0
 
@@ -85,8 +101,11 @@ def test_flat_friction_is_the_contact_friction(testbot_folder):
 def test_spawn_height_follows_terrain(testbot_folder):
     robot = RobotDescription.from_folder(testbot_folder)
     stairs = Stairs(StairsParams(step_height=0.1, count=3, start_x=-0.5, step_depth=0.3, landing=2.0))
-    world = build_world(robot, [("flat", FlatGround(FlatParams())), ("stairs", stairs)],
-                        robot_params=RobotParams(base_position=(0.5, 0.0)))
+    world = build_world(
+        robot,
+        [("flat", FlatGround(FlatParams())), ("stairs", stairs)],
+        robot_params=RobotParams(base_position=(0.5, 0.0)),
+    )
     assert world.initial_qpos[2] == pytest.approx(0.3 + robot.nominal_base_height)
 
 

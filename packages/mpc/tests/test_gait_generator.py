@@ -41,8 +41,13 @@ def test_crawl_keeps_three_feet_down():
 
 
 def test_phase_formula_matches_the_convention():
-    t = GaitTable(name="x", stance_duration=[0.3] * 4, duty_factor=[0.6] * 4,
-                  init_phase_full_cycle=[0.9, 0, 0, 0.9], initial_leg_state=["swing", "stance", "stance", "swing"])
+    t = GaitTable(
+        name="x",
+        stance_duration=[0.3] * 4,
+        duty_factor=[0.6] * 4,
+        init_phase_full_cycle=[0.9, 0, 0, 0.9],
+        initial_leg_state=["swing", "stance", "stance", "swing"],
+    )
     gen = GaitGenerator(t)
     # FR: cycle 0.5 s, starts at 0.9 of a swing-first cycle (ratio 0.4): stance, phase (0.9 - 0.4) / 0.6
     assert gen.desired_state[FR] == LegState.STANCE
@@ -77,11 +82,21 @@ def test_gait_switch_waits_for_the_end_of_the_cycle():
 
 def test_bad_tables_are_clear_errors(tmp_path):
     with pytest.raises(ValueError, match="duty_factor"):
-        GaitTable(name="x", stance_duration=[0.3] * 4, duty_factor=[1.5] * 4, init_phase_full_cycle=[0] * 4,
-                  initial_leg_state=["stance"] * 4)
+        GaitTable(
+            name="x",
+            stance_duration=[0.3] * 4,
+            duty_factor=[1.5] * 4,
+            init_phase_full_cycle=[0] * 4,
+            initial_leg_state=["stance"] * 4,
+        )
     with pytest.raises(ValueError, match="entries"):
-        GaitTable(name="x", stance_duration=[0.3] * 4, duty_factor=[0.5] * 3, init_phase_full_cycle=[0] * 4,
-                  initial_leg_state=["stance"] * 4)
+        GaitTable(
+            name="x",
+            stance_duration=[0.3] * 4,
+            duty_factor=[0.5] * 3,
+            init_phase_full_cycle=[0] * 4,
+            initial_leg_state=["stance"] * 4,
+        )
     bad = tmp_path / "g.toml"
     bad.write_text("name = 'g'\nstance_duration = [0.3]\n")
     with pytest.raises(GaitstackError, match="invalid gait table"):

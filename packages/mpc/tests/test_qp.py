@@ -28,7 +28,19 @@ def random_instance(rng: np.random.Generator, horizon: int) -> MPCInstance:
     yaw = x0[2] + yaw_rate * dt * np.arange(horizon)
     x_ref = np.zeros((horizon, 13))
     for k in range(horizon):
-        x_ref[k] = [0, 0, yaw[k] + yaw_rate * dt, *(x0[3:5] + v[:2] * dt * (k + 1)), 0.3, 0, 0, yaw_rate, *v[:2], 0, GRAVITY]
+        x_ref[k] = [
+            0,
+            0,
+            yaw[k] + yaw_rate * dt,
+            *(x0[3:5] + v[:2] * dt * (k + 1)),
+            0.3,
+            0,
+            0,
+            yaw_rate,
+            *v[:2],
+            0,
+            GRAVITY,
+        ]
     phase = rng.integers(0, 20)
     contact = np.zeros((horizon, 4), dtype=bool)
     for k in range(horizon):
@@ -89,7 +101,10 @@ def independent_solve(inst: MPCInstance, w: MPCWeights) -> np.ndarray:
     g_mat, h = np.array(g_rows), np.array(h)
     u0 = np.zeros(H * m)
     res = minimize(
-        lambda u: 0.5 * u @ hess @ u + grad @ u, u0, jac=lambda u: hess @ u + grad, method="SLSQP",
+        lambda u: 0.5 * u @ hess @ u + grad @ u,
+        u0,
+        jac=lambda u: hess @ u + grad,
+        method="SLSQP",
         constraints=[{"type": "ineq", "fun": lambda u: g_mat @ u + h, "jac": lambda u: g_mat}],
         options={"maxiter": 500, "ftol": 1e-12},
     )

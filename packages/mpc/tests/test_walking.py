@@ -10,8 +10,15 @@ from gaitstack import api
 from gaitstack_mpc.qp_solvers import SolveResult
 
 
-def manifest(gait="trot", command=(0.3, 0.0, 0.0), duration=5.0, robot="a1", extra="", terrain='[{ name = "flat" }]',
-             task_extra=""):
+def manifest(
+    gait="trot",
+    command=(0.3, 0.0, 0.0),
+    duration=5.0,
+    robot="a1",
+    extra="",
+    terrain='[{ name = "flat" }]',
+    task_extra="",
+):
     return textwrap.dedent(f"""\
         name = "walk-{gait}"
         [robot]

@@ -17,12 +17,26 @@ REAL_MAPS = {
 }
 
 
-def write_map(folder: Path, pixels: np.ndarray, name: str = "gen", resolution: float = 0.05,
-              origin=(0.0, 0.0, 0.0), extra: str = "", **keys) -> Path:
+def write_map(
+    folder: Path,
+    pixels: np.ndarray,
+    name: str = "gen",
+    resolution: float = 0.05,
+    origin=(0.0, 0.0, 0.0),
+    extra: str = "",
+    **keys,
+) -> Path:
     """Write ``pixels`` (rows, cols) uint8, row 0 = top, as PGM + map_server YAML; returns the YAML."""
     Image.fromarray(pixels.astype(np.uint8), mode="L").save(folder / f"{name}.pgm")
-    meta = {"image": f"{name}.pgm", "resolution": resolution, "origin": list(origin), "negate": 0,
-            "occupied_thresh": 0.65, "free_thresh": 0.196, **keys}
+    meta = {
+        "image": f"{name}.pgm",
+        "resolution": resolution,
+        "origin": list(origin),
+        "negate": 0,
+        "occupied_thresh": 0.65,
+        "free_thresh": 0.196,
+        **keys,
+    }
     lines = [f"{k}: {v}" for k, v in meta.items()]
     path = folder / f"{name}.yaml"
     path.write_text("\n".join(lines) + "\n" + extra)

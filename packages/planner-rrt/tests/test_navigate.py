@@ -66,8 +66,13 @@ def test_unknown_planner_is_a_manifest_error(tmp_path):
 def test_blocked_follower_triggers_a_replan(tmp_path, monkeypatch):
     from gaitstack_planner_rrt.dwa import DWAStep
 
-    stack = api.build(api.loads_manifest(manifest(room(tmp_path), duration=3.0).replace(
-        "duration = 3.0 }", "duration = 3.0, replan_after = 3, stand_time = 0.0 }")))
+    stack = api.build(
+        api.loads_manifest(
+            manifest(room(tmp_path), duration=3.0).replace(
+                "duration = 3.0 }", "duration = 3.0, replan_after = 3, stand_time = 0.0 }"
+            )
+        )
+    )
     task = stack.task
     monkeypatch.setattr(task.follower, "step", lambda *a, **k: DWAStep(0.0, 0.0, True, np.zeros(2), None))
     m = stack.run(write=False).metrics
@@ -79,10 +84,25 @@ def test_plan_cli_writes_path_and_picture(tmp_path, capsys):
 
     from gaitstack.cli import main
 
-    code = main(["plan", str(room(tmp_path)), "--start", "1.5,2.5", "--goal", "6.5,2.5", "--radius", "0.3",
-                 "--out", str(tmp_path / "plan")])
+    code = main(
+        [
+            "plan",
+            str(room(tmp_path)),
+            "--start",
+            "1.5,2.5",
+            "--goal",
+            "6.5,2.5",
+            "--radius",
+            "0.3",
+            "--out",
+            str(tmp_path / "plan"),
+        ]
+    )
     assert code == 0, capsys.readouterr().err
     record = json.loads((tmp_path / "plan" / "path.json").read_text())
     assert record["path"][0] == [1.5, 2.5] and np.allclose(record["path"][-1], [6.5, 2.5])
     assert (tmp_path / "plan" / "plan.png").is_file()
-    assert main(["plan", str(room(tmp_path)), "--start", "4.0,2.5", "--goal", "6.5,2.5", "--out", str(tmp_path / "x")]) == 2
+    assert (
+        main(["plan", str(room(tmp_path)), "--start", "4.0,2.5", "--goal", "6.5,2.5", "--out", str(tmp_path / "x")])
+        == 2
+    )

@@ -69,10 +69,16 @@ def test_real_maps(real_map, name, planner):
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(map_seed=st.integers(0, 10_000), query_seed=st.integers(0, 10_000), radius=st.floats(0.0, 0.15),
-       which=st.sampled_from([0, 1]))
+@given(
+    map_seed=st.integers(0, 10_000),
+    query_seed=st.integers(0, 10_000),
+    radius=st.floats(0.0, 0.15),
+    which=st.sampled_from([0, 1]),
+)
 def test_property_no_collision_on_random_maps(map_seed, query_seed, radius, which):
-    inflated = grid_from_pixels(random_map(np.random.default_rng(map_seed), rows=60, cols=80, n_boxes=8)).inflate(radius)
+    inflated = grid_from_pixels(random_map(np.random.default_rng(map_seed), rows=60, cols=80, n_boxes=8)).inflate(
+        radius
+    )
     if inflated.free_fraction < 0.05:
         return
     rng = np.random.default_rng(query_seed)
@@ -90,7 +96,9 @@ def test_no_path_is_an_error_naming_the_parameters():
     pixels[:, 30] = 0  # a wall splits the map
     inflated = grid_from_pixels(pixels).inflate(0.0)
     for planner in (RRT(RRTParams(max_loops=5)), RRTConnect(RRTParams(max_loops=5))):
-        with pytest.raises(PlanningError, match="max_loops|5 loops of 50 samples.*step_length 10.0 cells.*check_step 0.5"):
+        with pytest.raises(
+            PlanningError, match="max_loops|5 loops of 50 samples.*step_length 10.0 cells.*check_step 0.5"
+        ):
             planner.plan(inflated, np.array([5.5, 20.5]), np.array([50.5, 20.5]), np.random.default_rng(0))
 
 
@@ -126,7 +134,8 @@ def test_rrt_star_path_never_lengthens_with_more_samples():
     lengths = []
     for loops in (2000, 4000, 8000):
         res = RRTStar(RRTStarParams(time_budget=1e6, smooth=False, max_loops=loops, samples_per_loop=1)).plan(
-            inflated, start, goal, np.random.default_rng(0))
+            inflated, start, goal, np.random.default_rng(0)
+        )
         assert res.iterations == loops
         assert res.stats["raw_cost_cells"] == pytest.approx(res.length_cells, rel=1e-9)
         lengths.append(res.length_cells)

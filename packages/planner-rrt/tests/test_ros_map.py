@@ -15,8 +15,17 @@ PIXELS = np.array([[0, 50, 100, 150, 200, 205, 230, 254, 255]], dtype=np.uint8)
 # p: 0 -> 1.0 occ; 50 -> 0.804 occ; 100 -> 0.608 mid; 150 -> 0.412 mid; 200 -> 0.216 mid;
 # 205 -> 0.196078 mid (just above free_thresh); 230 -> 0.098 free; 254, 255 free
 TRINARY = [100, 100, -1, -1, -1, -1, 0, 0, 0]
-SCALE = [100, 100, int(1 + 98 * (0.6078431 - 0.196) / (0.65 - 0.196)), int(1 + 98 * (0.4117647 - 0.196) / 0.454),
-         int(1 + 98 * (0.2156863 - 0.196) / 0.454), int(1 + 98 * (0.1960784 - 0.196) / 0.454), 0, 0, 0]
+SCALE = [
+    100,
+    100,
+    int(1 + 98 * (0.6078431 - 0.196) / (0.65 - 0.196)),
+    int(1 + 98 * (0.4117647 - 0.196) / 0.454),
+    int(1 + 98 * (0.2156863 - 0.196) / 0.454),
+    int(1 + 98 * (0.1960784 - 0.196) / 0.454),
+    0,
+    0,
+    0,
+]
 
 
 @pytest.mark.parametrize("mode,expected", [("trinary", TRINARY), ("scale", SCALE)])
@@ -69,11 +78,17 @@ def test_bad_inputs_are_clear_errors(tmp_path):
     with pytest.raises(GaitstackError, match="map image 'gen.pgm' does not exist"):
         load_map(yaml_path)
     (tmp_path / "nokeys.yaml").write_text("image: gen.pgm\nresolution: 0.05\n")
-    with pytest.raises(GaitstackError, match=r"lacks required keys \['origin', 'negate', 'occupied_thresh', 'free_thresh'\]"):
+    with pytest.raises(
+        GaitstackError, match=r"lacks required keys \['origin', 'negate', 'occupied_thresh', 'free_thresh'\]"
+    ):
         load_map(tmp_path / "nokeys.yaml")
     write_map(tmp_path, PIXELS, name="ok")
-    for bad, pattern in (("occupied_thresh: 1.5", "thresholds must lie in"), ("free_thresh: 0.9", "must be below"),
-                         ("mode: fancy", "unknown mode 'fancy'"), ("resolution: -1", "resolution must be positive")):
+    for bad, pattern in (
+        ("occupied_thresh: 1.5", "thresholds must lie in"),
+        ("free_thresh: 0.9", "must be below"),
+        ("mode: fancy", "unknown mode 'fancy'"),
+        ("resolution: -1", "resolution must be positive"),
+    ):
         key = bad.split(":")[0]
         text = "\n".join(line for line in (tmp_path / "ok.yaml").read_text().splitlines() if not line.startswith(key))
         (tmp_path / "bad.yaml").write_text(text + "\n" + bad + "\n")

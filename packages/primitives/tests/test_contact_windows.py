@@ -7,9 +7,9 @@ from gaitstack.registry import get_registry
 from gaitstack_primitives.contact_windows import automaton_windows
 
 # feet order FR, FL, RR, RL (aliengo's robot.toml)
-DIAG_A = [True, False, False, True]   # FR + RL down
-DIAG_B = [False, True, True, False]   # FL + RR down
-LEFT = [False, True, False, True]     # FL + RL (pace)
+DIAG_A = [True, False, False, True]  # FR + RL down
+DIAG_B = [False, True, True, False]  # FL + RR down
+LEFT = [False, True, False, True]  # FL + RL (pace)
 ALL = [True, True, True, True]
 
 

@@ -14,10 +14,18 @@ from gaitstack_primitives.locomotion_batch import LocomotionBatch
 from gaitstack_primitives.locomotion_env import LocomotionEnv
 from gymnasium.utils.env_checker import check_env
 
-WALK = dict(robot="humanoid22", reference="walk", observation="imitation", physics_dt=0.002, decimation=10,
-            action_scale=0.3, episode_s=10.0, init_noise=0.0,
-            rewards={"imitation_tracking": {"weight": 1.0, "params": {"l_legs": 2.0}}},
-            commands={"mode": "fixed", "fixed": (0.96, 0.0, 0.0)})
+WALK = dict(
+    robot="humanoid22",
+    reference="walk",
+    observation="imitation",
+    physics_dt=0.002,
+    decimation=10,
+    action_scale=0.3,
+    episode_s=10.0,
+    init_noise=0.0,
+    rewards={"imitation_tracking": {"weight": 1.0, "params": {"l_legs": 2.0}}},
+    commands={"mode": "fixed", "fixed": (0.96, 0.0, 0.0)},
+)
 
 
 def _params(**kw) -> LocomotionEnvParams:

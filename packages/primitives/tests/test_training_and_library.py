@@ -115,17 +115,20 @@ def test_fine_tune_starts_from_a_training_state(trained, tmp_path):
     run = out / "run"
     start = json.loads((run / "checkpoint" / "state.json").read_text())["num_timesteps"]  # (another test may extend it)
     text = TRAIN.format(total=start + 4096, library=tmp_path / "library").replace(
-        "checkpoint_every = 4096", f'checkpoint_every = 4096\ninit_from = "{run}"')
+        "checkpoint_every = 4096", f'checkpoint_every = 4096\ninit_from = "{run}"'
+    )
     more = api.run_job(api.loads_manifest(text), out=tmp_path / "run")
     assert more["resumed_from"] == start and more["timesteps"] >= start + 4096
     curve = (tmp_path / "library" / "aliengo-tiny" / "learning_curve.csv").read_text().splitlines()
     assert len(curve) - 1 > len((folder / "learning_curve.csv").read_text().splitlines()) - 1  # lineage kept
     with pytest.raises(GaitstackError, match="no training state in 'nope'"):
-        api.run_job(api.loads_manifest(text.replace(f'init_from = "{run}"', 'init_from = "nope"')),
-                    out=tmp_path / "run2")
+        api.run_job(
+            api.loads_manifest(text.replace(f'init_from = "{run}"', 'init_from = "nope"')), out=tmp_path / "run2"
+        )
     with pytest.raises(GaitstackError, match="no training state"):  # a library primitive is ONNX only
-        api.run_job(api.loads_manifest(text.replace(f'init_from = "{run}"', f'init_from = "{folder}"')),
-                    out=tmp_path / "run3")
+        api.run_job(
+            api.loads_manifest(text.replace(f'init_from = "{run}"', f'init_from = "{folder}"')), out=tmp_path / "run3"
+        )
 
 
 @pytest.mark.slow
@@ -139,8 +142,9 @@ def test_onnx_export_matches_the_torch_policy(trained):
     norm = meta["normalizer"]
     rng = np.random.default_rng(0)
     raw = rng.normal(0, 1, (256, meta["observation"]["size"])).astype(np.float32) * 2
-    normed = np.clip((raw - np.array(norm["mean"])) / np.sqrt(np.array(norm["var"]) + norm["epsilon"]),
-                     -norm["clip"], norm["clip"]).astype(np.float32)
+    normed = np.clip(
+        (raw - np.array(norm["mean"])) / np.sqrt(np.array(norm["var"]) + norm["epsilon"]), -norm["clip"], norm["clip"]
+    ).astype(np.float32)
     torch_actions, _ = model.predict(normed, deterministic=True)
     onnx_actions = OnnxPolicy(folder / "policy.onnx")(raw)
     assert np.max(np.abs(onnx_actions - np.clip(torch_actions, -1, 1))) <= 1e-5
@@ -167,7 +171,9 @@ def test_eval_scores_episodes_and_every_matching_automaton(trained, tmp_path):
     manifest.write_text(eval_manifest(folder))
     summary = evaluate_manifest(manifest, episodes=2, out=tmp_path / "eval")
     assert summary["episodes"] == 2 and summary["automaton"] == "trot"
-    assert {"follow_share/trot", "follow_share/bound", "follow_share/pace", "mean_abs_heading_change_rad"} <= set(summary)
+    assert {"follow_share/trot", "follow_share/bound", "follow_share/pace", "mean_abs_heading_change_rad"} <= set(
+        summary
+    )
     assert (tmp_path / "eval" / "episode-0" / "metrics.json").is_file()
     data = json.loads((tmp_path / "eval" / "eval.json").read_text())
     assert len(data["episodes"]) == 2 and data["episodes"][0]["base_yaw"] != data["episodes"][1]["base_yaw"]
@@ -196,7 +202,11 @@ def test_onnx_primitive_in_a_fresh_run_walks_like_the_torch_policy_in_training(t
         xs.append(env.batch.qpos[0, :3].copy())
         if term:
             break
-    text = eval_manifest(folder).replace("stand_time = 0.5", "stand_time = 0.0").replace("duration = 2.0", "duration = 1.0")
+    text = (
+        eval_manifest(folder)
+        .replace("stand_time = 0.5", "stand_time = 0.0")
+        .replace("duration = 2.0", "duration = 1.0")
+    )
     run = api.run(api.loads_manifest(text), write=False)
     walked = run.recording.base_pos[1 : len(xs) + 1]
     assert np.max(np.abs(walked - np.array(xs)[: len(walked)])) < 0.01

@@ -122,7 +122,9 @@ def test_asf_amc_known_content(tmp_path):
 def test_amc_naming_an_unknown_bone(tmp_path):
     (tmp_path / "t.asf").write_text(ASF)
     (tmp_path / "t.amc").write_text(AMC.replace("tibia 0\n2", "fibula 0\n2"))
-    with pytest.raises(GaitstackError, match=r"t.amc:\d+: AMC names bone 'fibula' that the ASF lacks.*Did you mean 'tibia'"):
+    with pytest.raises(
+        GaitstackError, match=r"t.amc:\d+: AMC names bone 'fibula' that the ASF lacks.*Did you mean 'tibia'"
+    ):
         load_asf_amc(tmp_path / "t.asf", tmp_path / "t.amc")
 
 

@@ -22,15 +22,37 @@ from scipy.spatial.transform import Rotation
 SHARED = Path(__file__).resolve().parents[3] / ".." / "shared" / "data" / "mocap" / "deepmimic"
 ROBOT = RobotDescription.from_folder(robot_folder("humanoid22"))
 MAPPING = JointMapping.from_file(robot_folder("humanoid22") / "retarget" / "deepmimic.toml", ROBOT)
-DM_NAMES = ("root", "chest", "neck", "right_hip", "right_knee", "right_ankle", "right_shoulder", "right_elbow",
-            "right_wrist", "left_hip", "left_knee", "left_ankle", "left_shoulder", "left_elbow", "left_wrist")
+DM_NAMES = (
+    "root",
+    "chest",
+    "neck",
+    "right_hip",
+    "right_knee",
+    "right_ankle",
+    "right_shoulder",
+    "right_elbow",
+    "right_wrist",
+    "left_hip",
+    "left_knee",
+    "left_ankle",
+    "left_shoulder",
+    "left_elbow",
+    "left_wrist",
+)
 DM_PARENTS = (-1, 0, 1, 0, 3, 4, 1, 6, 7, 0, 9, 10, 1, 12, 13)
 
 
 def dm_like_skeleton() -> Skeleton:
-    off = {"chest": (0, 0, 0.236), "neck": (0, 0, 0.224), "right_hip": (0, -0.085, 0), "right_knee": (0, 0, -0.4215),
-           "right_ankle": (0, 0, -0.4099), "right_shoulder": (-0.024, -0.183, 0.2435), "right_elbow": (0, 0, -0.275),
-           "right_wrist": (0, 0, -0.259)}
+    off = {
+        "chest": (0, 0, 0.236),
+        "neck": (0, 0, 0.224),
+        "right_hip": (0, -0.085, 0),
+        "right_knee": (0, 0, -0.4215),
+        "right_ankle": (0, 0, -0.4099),
+        "right_shoulder": (-0.024, -0.183, 0.2435),
+        "right_elbow": (0, 0, -0.275),
+        "right_wrist": (0, 0, -0.259),
+    }
     offsets = []
     for n in DM_NAMES:
         key = n.replace("left", "right")
@@ -82,8 +104,11 @@ def test_ik_reaches_the_robots_own_keypoints():
     for joints in robot_motion(t=8, seed=3):
         q_true = kin.configuration(np.array([0.1, -0.2, 0.9]), np.array([1.0, 0, 0, 0]), joints)
         targets = kin.frame_positions(q_true, [kin.frame_id(n) for n in names])
-        seed = kin.configuration(np.array([0.1, -0.2, 0.9]), np.array([1.0, 0, 0, 0]),
-                                 np.clip(joints + rng.normal(0, 0.1, joints.shape), kin.limits[:, 0], kin.limits[:, 1]))
+        seed = kin.configuration(
+            np.array([0.1, -0.2, 0.9]),
+            np.array([1.0, 0, 0, 0]),
+            np.clip(joints + rng.normal(0, 0.1, joints.shape), kin.limits[:, 0], kin.limits[:, 1]),
+        )
         q, _ = ik.solve(seed, targets, np.eye(3))
         reached = kin.frame_positions(q, [kin.frame_id(n) for n in names])
         assert np.abs(reached - targets).max() < 2e-3
@@ -121,8 +146,9 @@ def test_outlier_rules_on_a_generated_clip():
     phase = np.linspace(0, 4 * np.pi, t)
     local = np.tile([1.0, 0, 0, 0], (t, len(DM_NAMES), 1))
     for j in range(1, len(DM_NAMES)):
-        local[:, j] = rotation_to_wxyz(Rotation.from_rotvec(np.stack([0.6 * np.sin(phase + j), 0.3 * np.cos(phase),
-                                                                      0 * phase], 1)), (t,))
+        local[:, j] = rotation_to_wxyz(
+            Rotation.from_rotvec(np.stack([0.6 * np.sin(phase + j), 0.3 * np.cos(phase), 0 * phase], 1)), (t,)
+        )
     clip = MotionClip(30.0, dm_like_skeleton(), np.tile([0, 0, 0.9], (t, 1)), np.tile([1.0, 0, 0, 0], (t, 1)), local)
     spiked, mask = inject_spikes(clip, np.random.default_rng(0), count=10, magnitude=0.6)
     flags = detect_outliers(clip_channels(spiked), "deviation")
@@ -163,9 +189,19 @@ def test_reference_round_trip_and_validation(tmp_path):
     q = robot_motion(t=t)
     from gaitstack_retarget.retarget_pipeline import RetargetResult
 
-    result = RetargetResult("ik", 30.0, ROBOT.joint_names, np.tile([0, 0, 0.95], (t, 1)), np.tile([1.0, 0, 0, 0], (t, 1)),
-                            q, np.zeros((t, 2), bool), ("pelvis",), np.zeros((t, 1, 3)), np.zeros((t, 1, 3)),
-                            {"joint_limit_violations": 0})
+    result = RetargetResult(
+        "ik",
+        30.0,
+        ROBOT.joint_names,
+        np.tile([0, 0, 0.95], (t, 1)),
+        np.tile([1.0, 0, 0, 0], (t, 1)),
+        q,
+        np.zeros((t, 2), bool),
+        ("pelvis",),
+        np.zeros((t, 1, 3)),
+        np.zeros((t, 1, 3)),
+        {"joint_limit_violations": 0},
+    )
     path = save_reference(result, "humanoid22", tmp_path / "ref.npz")
     ref = load_reference(path)
     assert ref.joint_names == ROBOT.joint_names and np.allclose(ref.q, q) and ref.metrics["joint_limit_violations"] == 0

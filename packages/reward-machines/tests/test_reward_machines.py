@@ -34,8 +34,18 @@ def test_transitions_and_dwell_on_a_scripted_sequence():
         r, _ = rm.step(np.array([contacts]))
         rewards.append(float(r[0]))
         states.append(trot().states[rm.s.state[0]])
-    assert states == ["diagonal_a", "diagonal_b", "diagonal_a", "diagonal_a", "diagonal_a", "diagonal_b",
-                      "diagonal_b", "diagonal_b", "diagonal_b", "diagonal_a"]
+    assert states == [
+        "diagonal_a",
+        "diagonal_b",
+        "diagonal_a",
+        "diagonal_a",
+        "diagonal_a",
+        "diagonal_b",
+        "diagonal_b",
+        "diagonal_b",
+        "diagonal_b",
+        "diagonal_a",
+    ]
     assert rewards == [0, 0, 0, 0, 0, 400.0, 0, 0, 0, 400.0]
 
 
@@ -96,7 +106,7 @@ def test_gym_wrapper_passes_check_env_and_rewards_the_pattern():
 
 
 def test_bad_machine_files(tmp_path):
-    good = (tmp_path / "m.toml")
+    good = tmp_path / "m.toml"
     base = 'name = "m"\npropositions = ["FR", "FL"]\nstates = ["a", "b"]\ninitial = "a"\n'
     good.write_text(base + '[[transitions]]\nfrom = "a"\nto = "b"\nwhen = "FR and not FL"\n')
     assert RewardMachine.from_file(good).next_state.shape == (2, 4)
@@ -110,7 +120,9 @@ def test_bad_machine_files(tmp_path):
         with pytest.raises(GaitstackError, match=pattern):
             RewardMachine.from_file(bad)
     bad = tmp_path / "bad2.toml"
-    bad.write_text(base.replace('initial = "a"', 'initial = "c"') + '[[transitions]]\nfrom = "a"\nto = "b"\nwhen = "FR"\n')
+    bad.write_text(
+        base.replace('initial = "a"', 'initial = "c"') + '[[transitions]]\nfrom = "a"\nto = "b"\nwhen = "FR"\n'
+    )
     with pytest.raises(GaitstackError, match="unknown state 'c'"):
         RewardMachine.from_file(bad)
     with pytest.raises(GaitstackError, match="unknown reward mode"):

@@ -79,7 +79,9 @@ def test_default_weights_are_the_issues():
 
 
 def test_unknown_term_names_the_nearest():
-    with pytest.raises(GaitstackError, match="unknown reward term 'lin_vel_tracking'.*Did you mean 'lin_vel_xy_tracking'"):
+    with pytest.raises(
+        GaitstackError, match="unknown reward term 'lin_vel_tracking'.*Did you mean 'lin_vel_xy_tracking'"
+    ):
         RewardTable.from_config({"lin_vel_tracking": 1.0})
     with pytest.raises(GaitstackError, match="rewards.imitation_shaping.gamma"):
         RewardTable.from_config({"imitation_shaping": {"params": {"gamma": 2.0}}})
@@ -96,8 +98,12 @@ def test_imitation_terms():
     p = ShapingParams(l_legs=1.0, l_arms=0.5, gamma=0.9)
     phi = joint_error_potential(q, q_ref, groups, p)
     assert np.allclose(phi, 0.01 + 0.04 + 0.5 * 0.09)
-    table = RewardTable.from_config({"imitation_tracking": {"params": {"l_arms": 0.5}},
-                                     "imitation_shaping": {"params": {"l_arms": 0.5, "gamma": 0.9}}})
+    table = RewardTable.from_config(
+        {
+            "imitation_tracking": {"params": {"l_arms": 0.5}},
+            "imitation_shaping": {"params": {"l_arms": 0.5, "gamma": 0.9}},
+        }
+    )
     # one step from the error q onto the reference: tracking pays 1, shaping pays Phi(s) - gamma * 0
     onto = RewardBatch(q=np.zeros((1, 3)), q_ref=q_ref, q_prev=q, q_ref_prev=q_ref, groups=groups)
     _, parts = table(onto)
@@ -142,7 +148,8 @@ def test_fitness_functions():
     assert d == pytest.approx(1.0 - 2.0 * 0.1 * (t > 1).mean())
     assert fitness.distance_minus_deviation(pos, fell=True) == -100.0
     assert fitness.distance_over_time(pos, vel, 0.1, w_velocity_change=0.0) == pytest.approx(
-        0.5 - np.mean((0.1 * (t > 1)) ** 2))
+        0.5 - np.mean((0.1 * (t > 1)) ** 2)
+    )
     rpy = np.zeros((21, 3))
     rpy[:, 0] = 0.1
     assert fitness.orientation_penalized(pos, rpy, w_orientation=10.0) == pytest.approx(1.0 - 0.1)
@@ -158,8 +165,15 @@ def test_reward_health_warns_about_a_survival_reward():
     table = RewardTable.from_config({"lin_vel_xy_tracking": 10.0, "torques": -1e-4, "terminal": -200.0})
 
     def rollout(n):
-        return [RewardBatch(command=np.zeros((8, 3)), base_lin_vel=rng.normal(0, 0.01, (8, 3)),
-                            tau=rng.normal(0, 1, (8, 12)), forbidden_contact=np.zeros(8, bool)) for _ in range(n)]
+        return [
+            RewardBatch(
+                command=np.zeros((8, 3)),
+                base_lin_vel=rng.normal(0, 0.01, (8, 3)),
+                tau=rng.normal(0, 1, (8, 12)),
+                forbidden_contact=np.zeros(8, bool),
+            )
+            for _ in range(n)
+        ]
 
     report = reward_health(table, {"zero": rollout(5), "random": rollout(5)})
     assert report.positive_share["zero"] == 1.0 and not report.healthy

@@ -10,13 +10,22 @@ from gaitstack_testing import check_component, check_components
 def test_every_shipped_component_conforms(tmp_path):
     trajectory = tmp_path / "traj.npz"
     np.savez(trajectory, joint_names=np.array(["FR_thigh_joint"]), q=np.full((10, 1), 0.8), fps=10.0)
-    report = check_components(robot="a1", params={("controllers", "joint-replay"): {"file": str(trajectory)}},
-                              robots={("controllers", "rhex-clock"): "rhex",
-                                      ("controllers", "ctrnn-oscillator"): "quadruped-ctrnn"})
+    report = check_components(
+        robot="a1",
+        params={("controllers", "joint-replay"): {"file": str(trajectory)}},
+        robots={("controllers", "rhex-clock"): "rhex", ("controllers", "ctrnn-oscillator"): "quadruped-ctrnn"},
+    )
     assert report.ok, report.summary()
     checked = {(r.kind, r.name) for r in report.results if r.status == "passed"}
-    assert {("robots", "a1"), ("robots", "humanoid22"), ("terrains", "stairs"), ("terrains", "heightfield"),
-            ("controllers", "pd-hold"), ("controllers", "joint-replay"), ("tasks", "track-velocity")} <= checked
+    assert {
+        ("robots", "a1"),
+        ("robots", "humanoid22"),
+        ("terrains", "stairs"),
+        ("terrains", "heightfield"),
+        ("controllers", "pd-hold"),
+        ("controllers", "joint-replay"),
+        ("tasks", "track-velocity"),
+    } <= checked
 
 
 class WrongShape(Controller):

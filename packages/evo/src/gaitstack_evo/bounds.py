@@ -21,8 +21,11 @@ class Bounds:
         bad = np.flatnonzero(lo > hi)
         if bad.size:
             i = int(bad[0])
-            raise GaitstackError(f"lower > upper for gene {i} ({lo[i]} > {hi[i]})", where=f"{where}[{i}]",
-                                 fix="Swap or correct the two values")
+            raise GaitstackError(
+                f"lower > upper for gene {i} ({lo[i]} > {hi[i]})",
+                where=f"{where}[{i}]",
+                fix="Swap or correct the two values",
+            )
         if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
             raise GaitstackError("bounds must be finite", where=where)
         return cls(lo, hi)
@@ -41,5 +44,7 @@ class Bounds:
     def check(self, x: np.ndarray, where: str = "genotype") -> np.ndarray:
         x = np.asarray(x, dtype=float)
         if x.shape[-1] != self.dim:
-            raise GaitstackError(f"genotype of length {x.shape[-1]}, the search space has {self.dim} genes", where=where)
+            raise GaitstackError(
+                f"genotype of length {x.shape[-1]}, the search space has {self.dim} genes", where=where
+            )
         return x

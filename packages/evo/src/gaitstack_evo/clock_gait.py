@@ -45,16 +45,21 @@ class ClockGaitParams(Params):
     def from_genotype(cls, genes: np.ndarray, **extra) -> ClockGaitParams:
         genes = np.asarray(genes, dtype=float)
         if genes.shape != (len(GENES),):
-            raise GaitstackError(f"clock-gait genotype of length {genes.size}, expected {len(GENES)} ({', '.join(GENES)})",
-                                 where="genotype")
+            raise GaitstackError(
+                f"clock-gait genotype of length {genes.size}, expected {len(GENES)} ({', '.join(GENES)})",
+                where="genotype",
+            )
         return cls(**dict(zip(GENES, genes.tolist())), **extra)
 
 
 def clock_angle(s: np.ndarray, duty: float, sweep: float, offset: float) -> tuple[np.ndarray, np.ndarray]:
     """(theta [rad], dtheta/ds [rad per cycle]) at clock phases s in [0, 1) (no full turns added)."""
     stance = s < duty
-    theta = np.where(stance, offset - sweep / 2 + sweep * s / duty,
-                     offset + sweep / 2 + (2 * math.pi - sweep) * (s - duty) / (1 - duty))
+    theta = np.where(
+        stance,
+        offset - sweep / 2 + sweep * s / duty,
+        offset + sweep / 2 + (2 * math.pi - sweep) * (s - duty) / (1 - duty),
+    )
     rate = np.where(stance, sweep / duty, (2 * math.pi - sweep) / (1 - duty))
     return theta, rate
 
@@ -67,8 +72,9 @@ class ClockGait(Controller):
         robot = context.robot
         names = [n.split("_")[0] for n in robot.joint_names]  # "L1_hip" -> "L1"
         if len(names) != 6:
-            raise GaitstackError(f"rhex-clock drives 6 hips, robot '{robot.name}' has {len(names)} joints",
-                                 where="controller")
+            raise GaitstackError(
+                f"rhex-clock drives 6 hips, robot '{robot.name}' has {len(names)} joints", where="controller"
+            )
         self._shift = np.array([0.5 if n in TRIPOD_B else 0.0 for n in names])
         self._side = np.array([1.0 if n.startswith("L") else -1.0 for n in names])
         self._t0 = state.t

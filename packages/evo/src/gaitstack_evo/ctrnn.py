@@ -29,12 +29,18 @@ class CTRNN:
         self.tau = np.asarray(tau, dtype=float)
         n = self.bias.size
         if self.weights.shape != (n, n) or self.tau.shape != (n,):
-            raise GaitstackError(f"CTRNN shapes: weights {self.weights.shape}, bias {self.bias.shape}, "
-                                 f"tau {self.tau.shape}; expected ({n}, {n}), ({n},), ({n},)", where="ctrnn")
+            raise GaitstackError(
+                f"CTRNN shapes: weights {self.weights.shape}, bias {self.bias.shape}, "
+                f"tau {self.tau.shape}; expected ({n}, {n}), ({n},), ({n},)",
+                where="ctrnn",
+            )
         if dt <= 0 or np.any(self.tau < dt):
-            raise GaitstackError(f"every time constant must be >= the Euler step dt = {dt} s, got tau = "
-                                 f"{np.round(self.tau, 4).tolist()}", where="ctrnn.tau",
-                                 fix="Raise tau_min or lower the control period")
+            raise GaitstackError(
+                f"every time constant must be >= the Euler step dt = {dt} s, got tau = "
+                f"{np.round(self.tau, 4).tolist()}",
+                where="ctrnn.tau",
+                fix="Raise tau_min or lower the control period",
+            )
         self.dt = float(dt)
         self.y = np.zeros(n)
 

@@ -56,13 +56,15 @@ N_NEURONS = 6
 
 
 class CTRNNGaitParams(Params):
-    genotype: list[float] = Field(default_factory=list,
-                                  description="the evolved genes (layout in the module docstring); empty = all zero")
+    genotype: list[float] = Field(
+        default_factory=list, description="the evolved genes (layout in the module docstring); empty = all zero"
+    )
     sensors: bool = Field(False, description="closed loop: foot contacts and roll/pitch feed the network")
     primary_joint: str = Field("hip", description="suffix of each leg's primary joint name (e.g. FL_hip)")
     secondary_joint: str = Field("knee", description="suffix of each leg's secondary joint name")
-    coupled_joint: str = Field("ankle", description="suffix of the joint held at a fixed relation to the "
-                                                    "secondary one; empty for none")
+    coupled_joint: str = Field(
+        "ankle", description="suffix of the joint held at a fixed relation to the secondary one; empty for none"
+    )
     coupling: float = Field(-0.5, description="q_coupled - stand = coupling * (q_secondary - stand) [-]")
     f_min: float = Field(0.5, gt=0, description="lowest oscillator frequency [Hz]")
     f_max: float = Field(3.0, gt=0, description="highest oscillator frequency [Hz]")
@@ -85,8 +87,14 @@ class GenotypeLayout:
 
     @property
     def blocks(self) -> dict[str, tuple[int, int]]:
-        sizes = {"weights": self.n * self.n, "biases": self.n, "tau": self.n, "offsets": 2, "phases": self.legs,
-                 "inputs": self.n * self.sensors}
+        sizes = {
+            "weights": self.n * self.n,
+            "biases": self.n,
+            "tau": self.n,
+            "offsets": 2,
+            "phases": self.legs,
+            "inputs": self.n * self.sensors,
+        }
         out, start = {}, 0
         for name, size in sizes.items():
             out[name] = (start, start + size)
@@ -107,8 +115,10 @@ class GenotypeLayout:
         if genes.shape != (self.size,):
             raise GaitstackError(
                 f"genotype of length {genes.size}, expected {self.size} for {self.n} neurons, {self.legs} legs"
-                f"{f' and {self.sensors} sensors' if self.sensors else ' (open loop)'}", where=where,
-                fix="Evolve it with the same controller parameters (sensors, robot) that load it")
+                f"{f' and {self.sensors} sensors' if self.sensors else ' (open loop)'}",
+                where=where,
+                fix="Evolve it with the same controller parameters (sensors, robot) that load it",
+            )
         return {k: genes[a:b] for k, (a, b) in self.blocks.items()}
 
 
@@ -133,9 +143,12 @@ class CTRNNGait(Controller):
         for name in names:
             if name.endswith(suffix):
                 return robot.joint_names.index(name)
-        raise GaitstackError(f"leg group '{group}' of robot '{robot.name}' has no joint ending in '{suffix}'",
-                             where="controller.params", choices=list(names),
-                             fix="Set primary_joint / secondary_joint / coupled_joint to suffixes of its joints")
+        raise GaitstackError(
+            f"leg group '{group}' of robot '{robot.name}' has no joint ending in '{suffix}'",
+            where="controller.params",
+            choices=list(names),
+            fix="Set primary_joint / secondary_joint / coupled_joint to suffixes of its joints",
+        )
 
     def reset(self, context: ControlContext, state: RobotState) -> None:
         p, robot = self.p, context.robot
@@ -152,8 +165,9 @@ class CTRNNGait(Controller):
         groups = list(robot.config.joint_groups)
         self.primary = np.array([self._joint(robot, grp, p.primary_joint) for grp in groups])
         self.secondary = np.array([self._joint(robot, grp, p.secondary_joint) for grp in groups])
-        self.coupled = (np.array([self._joint(robot, grp, p.coupled_joint) for grp in groups])
-                        if p.coupled_joint else None)
+        self.coupled = (
+            np.array([self._joint(robot, grp, p.coupled_joint) for grp in groups]) if p.coupled_joint else None
+        )
         half = len(groups) // 2
         self.half = np.array([0] * half + [1] * (len(groups) - half))  # first / second half of the legs
         self.stand = robot.pose("stand")

@@ -34,8 +34,11 @@ class EvaluationLog:
         if resume and path.is_file():
             raw = json.loads(path.read_text())
             if raw.get("fingerprint") != fingerprint:
-                raise GaitstackError(f"the checkpoint {path} was written by a different manifest, seed or budget",
-                                     where=str(path), fix="Pass --fresh to start over, or use another --out folder")
+                raise GaitstackError(
+                    f"the checkpoint {path} was written by a different manifest, seed or budget",
+                    where=str(path),
+                    fix="Pass --fresh to start over, or use another --out folder",
+                )
             return cls(fingerprint, raw["entries"], raw.get("rounds", []))
         return cls(fingerprint)
 
@@ -50,7 +53,10 @@ class EvaluationLog:
             return None
         entry = self.entries[index]
         if not np.allclose(entry["x"], x, rtol=0, atol=1e-12):
-            raise GaitstackError(f"resuming: evaluation {index} asks for other genes than the checkpoint holds "
-                                 "(the optimiser or code changed since it was written)", where="checkpoint",
-                                 fix="Pass --fresh to start over")
+            raise GaitstackError(
+                f"resuming: evaluation {index} asks for other genes than the checkpoint holds "
+                "(the optimiser or code changed since it was written)",
+                where="checkpoint",
+                fix="Pass --fresh to start over",
+            )
         return entry

@@ -42,15 +42,19 @@ from gaitstack_evo.optimize_loop import optimize_logged
 
 
 class EvolveGaitParams(Params):
-    optimizer: OptimizerRef = Field(default_factory=lambda: OptimizerRef(name="ga", params={"popsize": 50}),
-                                    description="registered optimiser and its params (GA by default)")
+    optimizer: OptimizerRef = Field(
+        default_factory=lambda: OptimizerRef(name="ga", params={"popsize": 50}),
+        description="registered optimiser and its params (GA by default)",
+    )
     budget: int = Field(3000, ge=1, description="episodes of the full run (per training ground set)")
     episode: EpisodeParams = Field(default_factory=EpisodeParams, description="episode length, rates, fitness")
-    train_frictions: list[float] = Field([0.5], min_length=1, description="ground frictions evolved on "
-                                         "(mean fitness over them)")
+    train_frictions: list[float] = Field(
+        [0.5], min_length=1, description="ground frictions evolved on (mean fitness over them)"
+    )
     eval_frictions: list[float] = Field(default_factory=friction_sweep, description="the friction sweep")
-    eval_waves: list[WavesParams] = Field(default_factory=lambda: [WavesParams()],
-                                          description="wavy terrains of the generalisation test")
+    eval_waves: list[WavesParams] = Field(
+        default_factory=lambda: [WavesParams()], description="wavy terrains of the generalisation test"
+    )
     eval_friction_waves: float = Field(0.5, gt=0, description="friction of the wavy terrains")
     executor: ExecutorParams = Field(default_factory=ExecutorParams, description="where episodes run")
 
@@ -65,8 +69,11 @@ class GenotypeEvaluator:
     def __call__(self, item: tuple[int, np.ndarray]) -> tuple[float, dict[str, Any]]:
         results = [self.runner.run(item[1], g) for g in self.grounds]
         fitness = float(np.mean([r.fitness for r in results]))
-        return -fitness, {"fitness": fitness, "distance": float(np.mean([r.distance for r in results])),
-                          "falls": int(sum(r.fell for r in results))}
+        return -fitness, {
+            "fitness": fitness,
+            "distance": float(np.mean([r.distance for r in results])),
+            "falls": int(sum(r.fell for r in results)),
+        }
 
 
 @dataclass
@@ -76,8 +83,12 @@ class GroundEvaluator:
     runner: EpisodeRunner
 
     def __call__(self, item: tuple[np.ndarray, Ground]) -> dict[str, Any]:
-        return {"ground": item[1].label(), "friction": item[1].friction, "waves": item[1].waves is not None,
-                **self.runner.run(item[0], item[1]).as_dict()}
+        return {
+            "ground": item[1].label(),
+            "friction": item[1].friction,
+            "waves": item[1].waves is not None,
+            **self.runner.run(item[0], item[1]).as_dict(),
+        }
 
 
 class EvolveGait(Job):
@@ -92,9 +103,11 @@ class EvolveGait(Job):
         if not isinstance(controller_params, CTRNNGaitParams):
             from gaitstack import GaitstackError
 
-            raise GaitstackError(f"evolve-gait evolves a ctrnn-oscillator, the manifest names "
-                                 f"'{manifest.controller.spec.name}'", where="controller.name",
-                                 choices=["ctrnn-oscillator"])
+            raise GaitstackError(
+                f"evolve-gait evolves a ctrnn-oscillator, the manifest names '{manifest.controller.spec.name}'",
+                where="controller.name",
+                choices=["ctrnn-oscillator"],
+            )
         layout = layout_for(robot, controller_params.sensors)
         bounds = layout.bounds()
         seed = manifest.model.seed
@@ -124,9 +137,15 @@ class EvolveGait(Job):
             if fit.size == 0:
                 continue
             best = max(best, float(fit.max()))
-            generations.append({"evaluations": b, "best": best, "median": float(np.median(fit)),
-                                "max": float(fit.max()), "falls": int(sum(e["info"].get("falls", 0) > 0
-                                                                          for e in log.entries[a:b]))})
+            generations.append(
+                {
+                    "evaluations": b,
+                    "best": best,
+                    "median": float(np.median(fit)),
+                    "max": float(fit.max()),
+                    "falls": int(sum(e["info"].get("falls", 0) > 0 for e in log.entries[a:b])),
+                }
+            )
         best_genes = np.asarray(result.best_x)
         # generalisation: the best genotype unchanged on every ground
         sweep_grounds = [Ground(mu) for mu in p.eval_frictions]
@@ -137,10 +156,16 @@ class EvolveGait(Job):
         sweep_wall = time.perf_counter() - start
         episodes = (result.evaluations - result.replayed) * len(grounds)
         metrics = {
-            "robot": robot.name, "closed_loop": controller_params.sensors, "optimizer": p.optimizer.name,
-            "evaluations": result.evaluations, "replayed": result.replayed, "genes": layout.size,
-            "best_fitness": -float(result.best_cost), "train_frictions": p.train_frictions,
-            "evolve_wall_s": evolve_wall, "episodes_per_s": episodes / evolve_wall if evolve_wall > 0 else 0.0,
+            "robot": robot.name,
+            "closed_loop": controller_params.sensors,
+            "optimizer": p.optimizer.name,
+            "evaluations": result.evaluations,
+            "replayed": result.replayed,
+            "genes": layout.size,
+            "best_fitness": -float(result.best_cost),
+            "train_frictions": p.train_frictions,
+            "evolve_wall_s": evolve_wall,
+            "episodes_per_s": episodes / evolve_wall if evolve_wall > 0 else 0.0,
             "sweep_wall_s": sweep_wall,
             "sweep_mean_distance_m": float(np.mean([s["distance"] for s in sweep if not s["waves"]])),
             "sweep_falls": int(sum(s["fell"] for s in sweep if not s["waves"])),
@@ -150,27 +175,41 @@ class EvolveGait(Job):
         self._write(out, manifest, controller_params, best_genes, metrics, generations, sweep)
         return metrics
 
-    def _write(self, out: Path, manifest, controller_params: CTRNNGaitParams, genes: np.ndarray,
-               metrics: dict, generations: list[dict], sweep: list[dict]) -> None:
+    def _write(
+        self,
+        out: Path,
+        manifest,
+        controller_params: CTRNNGaitParams,
+        genes: np.ndarray,
+        metrics: dict,
+        generations: list[dict],
+        sweep: list[dict],
+    ) -> None:
         from gaitstack_evo.evolve_plots import plot_fitness, plot_sweep
 
         params = controller_params.model_dump()
         params["genotype"] = [float(g) for g in genes]
-        (out / "best.json").write_text(json.dumps({"fitness": metrics["best_fitness"], "controller": params},
-                                                  indent=1) + "\n")
+        (out / "best.json").write_text(
+            json.dumps({"fitness": metrics["best_fitness"], "controller": params}, indent=1) + "\n"
+        )
         robot_name = manifest.robot.spec.name
-        text = [f'name = "{manifest.name}-best"',
-                f'description = "Replay of the best gait evolved by {manifest.name}"',
-                f"[robot]\nname = \"{robot_name}\"",
-                f"[world]\nterrain = [{{ name = \"flat\", params = {{ friction = {self.p.train_frictions[0]} }} }}]",
-                "[controller]\nname = \"ctrnn-oscillator\"",
-                "[controller.params]"]
+        text = [
+            f'name = "{manifest.name}-best"',
+            f'description = "Replay of the best gait evolved by {manifest.name}"',
+            f'[robot]\nname = "{robot_name}"',
+            f'[world]\nterrain = [{{ name = "flat", params = {{ friction = {self.p.train_frictions[0]} }} }}]',
+            '[controller]\nname = "ctrnn-oscillator"',
+            "[controller.params]",
+        ]
         for key, value in params.items():
             if value is None:
                 continue
             text.append(f"{key} = {json.dumps(value)}")
-        text += ["[task]\nname = \"walk-forward\"", f"params = {{ duration = {self.p.episode.duration} }}",
-                 f"[run]\nphysics_dt = {self.p.episode.physics_dt}\ncontrol_dt = {self.p.episode.control_dt}"]
+        text += [
+            '[task]\nname = "walk-forward"',
+            f"params = {{ duration = {self.p.episode.duration} }}",
+            f"[run]\nphysics_dt = {self.p.episode.physics_dt}\ncontrol_dt = {self.p.episode.control_dt}",
+        ]
         (out / "best.toml").write_text("\n".join(text) + "\n")
         with (out / "history.csv").open("w", newline="") as f:
             writer = csv.DictWriter(f, fieldnames=["evaluations", "best", "median", "max", "falls"])
@@ -178,8 +217,13 @@ class EvolveGait(Job):
             writer.writerows(generations)
         (out / "sweep.json").write_text(json.dumps(sweep, indent=1) + "\n")
         lines = ["| ground | distance [m] | lateral [m] | straightness | fell |", "|---|---|---|---|---|"]
-        lines += [f"| {s['ground']} | {s['distance']:.3f} | {s['lateral']:.3f} | {s['straightness']:.2f} | "
-                  f"{'yes' if s['fell'] else 'no'} |" for s in sweep]
+        lines += [
+            f"| {s['ground']} | {s['distance']:.3f} | {s['lateral']:.3f} | {s['straightness']:.2f} | "
+            f"{'yes' if s['fell'] else 'no'} |"
+            for s in sweep
+        ]
         (out / "sweep.md").write_text("\n".join(lines) + "\n")
         plot_fitness(generations, out / "fitness.png", title=f"{manifest.name}: fitness per generation")
-        plot_sweep(sweep, out / "sweep.png", train=self.p.train_frictions, title=f"{manifest.name}: best gait unchanged")
+        plot_sweep(
+            sweep, out / "sweep.png", train=self.p.train_frictions, title=f"{manifest.name}: best gait unchanged"
+        )

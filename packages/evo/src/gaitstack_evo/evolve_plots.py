@@ -31,8 +31,9 @@ def plot_fitness(generations: list[dict], path: Path, title: str = "") -> None:
     plt.close(fig)
 
 
-def plot_sweep(sweep: list[dict] | dict[str, list[dict]], path: Path, train: list[float] | None = None,
-               title: str = "") -> None:
+def plot_sweep(
+    sweep: list[dict] | dict[str, list[dict]], path: Path, train: list[float] | None = None, title: str = ""
+) -> None:
     """One or several labelled sweeps (label -> rows) over the flat-ground frictions."""
     series = sweep if isinstance(sweep, dict) else {"best gait": sweep}
     fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)

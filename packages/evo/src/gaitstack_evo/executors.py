@@ -75,8 +75,12 @@ def _call_worker(item: Any) -> Any:
 class ProcessExecutor(Executor):
     def __init__(self, evaluator: Callable[[Any], Any], workers: int = 0) -> None:
         self.workers = workers or os.cpu_count() or 1
-        self.pool = ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("fork"),
-                                        initializer=_init_worker, initargs=(evaluator,))
+        self.pool = ProcessPoolExecutor(
+            self.workers,
+            mp_context=multiprocessing.get_context("fork"),
+            initializer=_init_worker,
+            initargs=(evaluator,),
+        )
 
     def map(self, items: Sequence[Any]) -> list[Any]:
         chunk = max(1, len(items) // (4 * self.workers))
@@ -100,8 +104,11 @@ class RayExecutor(Executor):
             import ray
             from ray.util import ActorPool
         except ImportError:
-            raise GaitstackError("executor 'ray' needs Ray, which is not installed", where="executor.kind",
-                                 fix="pip install ray (or uv add ray), or use kind = 'local'") from None
+            raise GaitstackError(
+                "executor 'ray' needs Ray, which is not installed",
+                where="executor.kind",
+                fix="pip install ray (or uv add ray), or use kind = 'local'",
+            ) from None
         self.ray = ray
         self.started = not ray.is_initialized()
 

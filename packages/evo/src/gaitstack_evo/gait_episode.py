@@ -42,7 +42,8 @@ class EpisodeParams(Params):
     physics_dt: float = Field(0.002, gt=0, description="physics step [s]")
     control_dt: float = Field(0.01, gt=0, description="CTRNN / oscillator update period [s]")
     fitness: Literal["distance-minus-deviation", "distance-over-time", "orientation-penalized"] = Field(
-        "distance-minus-deviation", description="fitness function (maximised)")
+        "distance-minus-deviation", description="fitness function (maximised)"
+    )
     w_y: float = Field(1.0, ge=0, description="weight of lateral deviation (or excursion) [-]")
     w_z: float = Field(1.0, ge=0, description="weight of vertical deviation (or excursion) [-]")
     w_velocity_change: float = Field(0.1, ge=0, description="distance-over-time: weight of velocity changes")
@@ -95,9 +96,21 @@ class EpisodeRunner:
             terrain = [("flat", TerrainRef.of("flat", friction=ground.friction).build())]
             if ground.waves is not None:
                 w = ground.waves
-                terrain.append(("heightfield", TerrainRef.of(
-                    "heightfield", mode="waves", amplitude=w.amplitude, wavelength_x=w.wavelength_x,
-                    wavelength_y=w.wavelength_y, size=(8.0, 8.0), center=(2.0, 0.0), friction=ground.friction).build()))
+                terrain.append(
+                    (
+                        "heightfield",
+                        TerrainRef.of(
+                            "heightfield",
+                            mode="waves",
+                            amplitude=w.amplitude,
+                            wavelength_x=w.wavelength_x,
+                            wavelength_y=w.wavelength_y,
+                            size=(8.0, 8.0),
+                            center=(2.0, 0.0),
+                            friction=ground.friction,
+                        ).build(),
+                    )
+                )
             self._worlds[ground] = build_world(robot, terrain, physics_dt=self.episode.physics_dt)
         return self._worlds[ground]
 

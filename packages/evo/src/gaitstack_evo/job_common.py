@@ -23,8 +23,13 @@ OptimizerRef = component_ref("optimizers")
 validated with the manifest (phase 2)."""
 
 
-def build_optimizer(ref: OptimizerRef, bounds: Bounds, seed: int, where: str = "task.params.optimizer",
-                    defaults: dict[str, Any] | None = None):
+def build_optimizer(
+    ref: OptimizerRef,
+    bounds: Bounds,
+    seed: int,
+    where: str = "task.params.optimizer",
+    defaults: dict[str, Any] | None = None,
+):
     """The registered optimiser ``ref`` with validated params (``defaults`` fill keys the manifest
     leaves unset, e.g. the tuner's start x0)."""
     if defaults:
@@ -38,9 +43,13 @@ def fingerprint(manifest, budget: int) -> str:
     and the budget."""
     import json
 
-    parts = {"manifest": manifest.model.model_dump(mode="json"), "robot": manifest.robot.params.model_dump(mode="json"),
-             "controller": manifest.controller.params.model_dump(mode="json"),
-             "task": manifest.task.params.model_dump(mode="json"), "budget": budget}
+    parts = {
+        "manifest": manifest.model.model_dump(mode="json"),
+        "robot": manifest.robot.params.model_dump(mode="json"),
+        "controller": manifest.controller.params.model_dump(mode="json"),
+        "task": manifest.task.params.model_dump(mode="json"),
+        "budget": budget,
+    }
     return json.dumps(parts, sort_keys=True)
 
 
@@ -51,9 +60,15 @@ class JobProgress:
         self.show, self.total, self.start = show, total, time.perf_counter()
         self.progress = None
         if show:
-            self.progress = Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
-                                     TextColumn("{task.fields[status]}"), TimeElapsedColumn(), TimeRemainingColumn(),
-                                     transient=False)
+            self.progress = Progress(
+                TextColumn("[bold]{task.description}"),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TextColumn("{task.fields[status]}"),
+                TimeElapsedColumn(),
+                TimeRemainingColumn(),
+                transient=False,
+            )
             self.progress.start()
             self.task = self.progress.add_task(title, total=total, status="")
 
@@ -68,5 +83,3 @@ class JobProgress:
     @property
     def elapsed(self) -> float:
         return time.perf_counter() - self.start
-
-

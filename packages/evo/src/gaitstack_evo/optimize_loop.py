@@ -29,10 +29,14 @@ class OptimizationResult:
     replayed: int = 0  # evaluations taken from a checkpoint instead of being run
 
 
-def optimize_logged(optimizer, evaluate: Evaluate, budget: int, log: EvaluationLog | None = None,
-                    checkpoint: Path | None = None,
-                    on_round: Callable[[int, OptimizationResult, list[dict[str, Any]]], None] | None = None
-                    ) -> OptimizationResult:
+def optimize_logged(
+    optimizer,
+    evaluate: Evaluate,
+    budget: int,
+    log: EvaluationLog | None = None,
+    checkpoint: Path | None = None,
+    on_round: Callable[[int, OptimizationResult, list[dict[str, Any]]], None] | None = None,
+) -> OptimizationResult:
     """Ask, evaluate what the log does not already hold, tell, log, checkpoint; until ``budget``
     evaluations are spent or the optimiser is done. ``on_round(evaluations, partial, new_entries)``
     reports progress."""
@@ -75,8 +79,12 @@ def optimize_logged(optimizer, evaluate: Evaluate, budget: int, log: EvaluationL
     return result
 
 
-def optimize(optimizer, cost: Callable[[np.ndarray], float], budget: int,
-             evaluate_batch: Callable[[Callable, np.ndarray], np.ndarray] | None = None) -> OptimizationResult:
+def optimize(
+    optimizer,
+    cost: Callable[[np.ndarray], float],
+    budget: int,
+    evaluate_batch: Callable[[Callable, np.ndarray], np.ndarray] | None = None,
+) -> OptimizationResult:
     """Ask, evaluate (``evaluate_batch(cost, xs)``, default in this process), tell, until ``budget``
     evaluations are spent or the optimiser is done."""
     run = evaluate_batch or (lambda f, xs: np.array([f(x) for x in xs]))

@@ -119,8 +119,13 @@ class CMAES(_Base):
         super().__init__(bounds, rng)
         x0 = np.asarray(params.x0, dtype=float) if params.x0 is not None else (bounds.lower + bounds.upper) / 2
         bounds.check(x0, "x0")
-        opts = {"bounds": [bounds.lower.tolist(), bounds.upper.tolist()], "seed": int(rng.integers(1, 2**31 - 1)),
-                "verbose": -9, "verb_disp": 0, "verb_log": 0}
+        opts = {
+            "bounds": [bounds.lower.tolist(), bounds.upper.tolist()],
+            "seed": int(rng.integers(1, 2**31 - 1)),
+            "verbose": -9,
+            "verb_disp": 0,
+            "verb_log": 0,
+        }
         if params.popsize:
             opts["popsize"] = params.popsize
         self.es = cma.CMAEvolutionStrategy(x0.tolist(), params.sigma0 * float(bounds.span.mean()), opts)
@@ -164,8 +169,10 @@ class NelderMead(_Base):
             if simplex.shape != (bounds.dim + 1, bounds.dim):
                 from gaitstack import GaitstackError
 
-                raise GaitstackError(f"initial_simplex has shape {simplex.shape}, expected {(bounds.dim + 1, bounds.dim)}",
-                                     where="initial_simplex")
+                raise GaitstackError(
+                    f"initial_simplex has shape {simplex.shape}, expected {(bounds.dim + 1, bounds.dim)}",
+                    where="initial_simplex",
+                )
         else:
             simplex = np.vstack([x0, x0 + np.diag(params.initial_step * bounds.span)])
         self.simplex0 = bounds.clip(simplex)
@@ -206,8 +213,13 @@ class NelderMead(_Base):
     def _minimize(self) -> None:
         from scipy.optimize import minimize  # here: scipy.optimize costs 0.3 s at import
 
-        minimize(self._objective, self.simplex0[0], method="Nelder-Mead", bounds=list(zip(self.bounds.lower, self.bounds.upper)),
-                 options={"initial_simplex": self.simplex0, "xatol": self.p.xatol, "fatol": self.p.fatol, "maxfev": 10**9})
+        minimize(
+            self._objective,
+            self.simplex0[0],
+            method="Nelder-Mead",
+            bounds=list(zip(self.bounds.lower, self.bounds.upper)),
+            options={"initial_simplex": self.simplex0, "xatol": self.p.xatol, "fatol": self.p.fatol, "maxfev": 10**9},
+        )
 
     def ask(self) -> np.ndarray:
         x = self._asks.get()

@@ -27,10 +27,15 @@ def gaitstack_controllers():
     from gaitstack_evo.clock_gait import ClockGait, ClockGaitParams
     from gaitstack_evo.ctrnn_gait import CTRNNGait, CTRNNGaitParams
 
-    yield gaitstack.ControllerSpec("rhex-clock", "RHex alternating-tripod clock gait (8 parameters), hip PD",
-                                   ClockGait, ClockGaitParams)
-    yield gaitstack.ControllerSpec("ctrnn-oscillator", "6-neuron CTRNN setting per-leg sine oscillators "
-                                   "(open or closed loop)", CTRNNGait, CTRNNGaitParams)
+    yield gaitstack.ControllerSpec(
+        "rhex-clock", "RHex alternating-tripod clock gait (8 parameters), hip PD", ClockGait, ClockGaitParams
+    )
+    yield gaitstack.ControllerSpec(
+        "ctrnn-oscillator",
+        "6-neuron CTRNN setting per-leg sine oscillators (open or closed loop)",
+        CTRNNGait,
+        CTRNNGaitParams,
+    )
 
 
 @gaitstack.hookimpl
@@ -39,19 +44,33 @@ def gaitstack_tasks():
     from gaitstack_evo.tune_job import TuneGait, TuneGaitParams
     from gaitstack_evo.walk_forward_task import WalkForward, WalkForwardParams
 
-    yield gaitstack.TaskSpec("evolve-gait", "Long job: evolve a CTRNN gait, then sweep frictions and wavy terrain",
-                             EvolveGait, EvolveGaitParams)
-    yield gaitstack.TaskSpec("tune-gait", "Long job: tune the rhex clock gait by automated corridor trials",
-                             TuneGait, TuneGaitParams)
-    yield gaitstack.TaskSpec("walk-forward", "Zero command; success if the robot walks min_distance along +x",
-                             WalkForward, WalkForwardParams)
+    yield gaitstack.TaskSpec(
+        "evolve-gait",
+        "Long job: evolve a CTRNN gait, then sweep frictions and wavy terrain",
+        EvolveGait,
+        EvolveGaitParams,
+    )
+    yield gaitstack.TaskSpec(
+        "tune-gait", "Long job: tune the rhex clock gait by automated corridor trials", TuneGait, TuneGaitParams
+    )
+    yield gaitstack.TaskSpec(
+        "walk-forward", "Zero command; success if the robot walks min_distance along +x", WalkForward, WalkForwardParams
+    )
 
 
 @gaitstack.hookimpl
 def gaitstack_cli(app):
     from gaitstack import add_job_command
 
-    add_job_command(app, "evolve", ("evolve-gait",), "Evolve a gait (task evolve-gait): progress, checkpoint "
-                    "per generation, resume after a kill, result folder.")
-    add_job_command(app, "tune", ("tune-gait",), "Tune a gait (task tune-gait): progress, checkpoint per "
-                    "trial, resume after a kill, result folder.")
+    add_job_command(
+        app,
+        "evolve",
+        ("evolve-gait",),
+        "Evolve a gait (task evolve-gait): progress, checkpoint per generation, resume after a kill, result folder.",
+    )
+    add_job_command(
+        app,
+        "tune",
+        ("tune-gait",),
+        "Tune a gait (task tune-gait): progress, checkpoint per trial, resume after a kill, result folder.",
+    )

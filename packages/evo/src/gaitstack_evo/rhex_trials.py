@@ -160,16 +160,22 @@ class CorridorTrial(Task):
     def energy_after_step(self, world, data: mujoco.MjData) -> None:
         if self.trial is TrialState.EXPERIMENT:
             ix = world.indices
-            self.energy += float(np.abs(data.actuator_force[ix.actuators] * data.qvel[ix.joint_dof]).sum()) \
-                * self.control_dt
+            self.energy += (
+                float(np.abs(data.actuator_force[ix.actuators] * data.qvel[ix.joint_dof]).sum()) * self.control_dt
+            )
 
     def evaluate(self, recording, fell, metrics):
         return {"success": isinstance(self.outcome, tuple)}
 
 
 class RhexTrialRunner:
-    def __init__(self, robot: RobotDescription, params: TrialParams | None = None, physics_dt: float = 0.001,
-                 control_dt: float = 0.002) -> None:
+    def __init__(
+        self,
+        robot: RobotDescription,
+        params: TrialParams | None = None,
+        physics_dt: float = 0.001,
+        control_dt: float = 0.002,
+    ) -> None:
         self.p = params or TrialParams()
         self.robot = robot
         ground = TerrainRef.of("flat", friction=self.p.friction).build()
@@ -189,8 +195,15 @@ class RhexTrialRunner:
                 aborts.append(outcome)
                 continue
             speed, power = outcome
-            return TrialResult("done", attempt, speed, power, specific_resistance(power, self.mass, speed),
-                               speed_weighted_resistance(power, self.mass, speed), aborts)
+            return TrialResult(
+                "done",
+                attempt,
+                speed,
+                power,
+                specific_resistance(power, self.mass, speed),
+                speed_weighted_resistance(power, self.mass, speed),
+                aborts,
+            )
         return TrialResult("failed", self.p.retries + 1, aborts=aborts)
 
     def _attempt(self, gait: ClockGaitParams, heading: float) -> tuple[float, float] | str:
@@ -201,6 +214,13 @@ class RhexTrialRunner:
         data.qpos[adr + 3 : adr + 7] = [math.cos(heading / 2), 0.0, 0.0, math.sin(heading / 2)]
         mujoco.mj_forward(world.model, data)
         trial = CorridorTrial(self.p, self.control_dt)
-        rollout(world, ClockGait(gait), control_dt=self.control_dt, task=trial, detect_falls=False, data=data,
-                on_tick=lambda k, n, d: trial.energy_after_step(world, d))
+        rollout(
+            world,
+            ClockGait(gait),
+            control_dt=self.control_dt,
+            task=trial,
+            detect_falls=False,
+            data=data,
+            on_tick=lambda k, n, d: trial.energy_after_step(world, d),
+        )
         return trial.outcome if trial.outcome is not None else "timed out"

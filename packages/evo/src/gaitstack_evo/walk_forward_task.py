@@ -27,5 +27,9 @@ class WalkForward(Task):
         pos = recording.base_pos
         d = pos[-1] - pos[0]
         path = float(np.linalg.norm(np.diff(pos[:, :2], axis=0), axis=1).sum())
-        return {"success": bool(d[0] >= self.params.min_distance and not fell), "forward_m": float(d[0]),
-                "lateral_m": float(abs(d[1])), "straightness": float(d[0] / path) if path > 1e-6 else 0.0}
+        return {
+            "success": bool(d[0] >= self.params.min_distance and not fell),
+            "forward_m": float(d[0]),
+            "lateral_m": float(abs(d[1])),
+            "straightness": float(d[0] / path) if path > 1e-6 else 0.0,
+        }

@@ -129,12 +129,34 @@ if TYPE_CHECKING:  # the lazy names, for type checkers and editors
     from gaitstack.world.builder import World, build_world
     from gaitstack.world.terrain import Terrain, add_static_box
 
-__all__ = sorted([
-    "ComponentRef", "ControllerSpec", "FollowerSpec", "GaitSpec", "GaitstackError", "ManifestError", "NoParams",
-    "OptimizerSpec", "Params", "PlannerSpec", "RegistryError", "RetargeterSpec", "RewardMachineSpec",
-    "RewardTermSpec", "RobotModelError", "RobotSpec", "TaskSpec", "TerrainSpec", "__version__", "component_ref",
-    "hookimpl", "nearest", "params_error", *_LAZY,
-])
+__all__ = sorted(
+    [
+        "ComponentRef",
+        "ControllerSpec",
+        "FollowerSpec",
+        "GaitSpec",
+        "GaitstackError",
+        "ManifestError",
+        "NoParams",
+        "OptimizerSpec",
+        "Params",
+        "PlannerSpec",
+        "RegistryError",
+        "RetargeterSpec",
+        "RewardMachineSpec",
+        "RewardTermSpec",
+        "RobotModelError",
+        "RobotSpec",
+        "TaskSpec",
+        "TerrainSpec",
+        "__version__",
+        "component_ref",
+        "hookimpl",
+        "nearest",
+        "params_error",
+        *_LAZY,
+    ]
+)
 
 
 def __getattr__(name: str):

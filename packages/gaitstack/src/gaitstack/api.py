@@ -1,11 +1,11 @@
 """The Python API: load a manifest, build the stack, run it, get the metrics back.
 
-    >>> import gaitstack
-    >>> manifest = gaitstack.load_manifest("integration/manifests/quickstart.toml",
-    ...                                    overrides={"task.params.duration": 2.0})
-    >>> result = gaitstack.build(manifest).run(write=False)
-    >>> result.metrics["fell"]
-    False
+>>> import gaitstack
+>>> manifest = gaitstack.load_manifest("integration/manifests/quickstart.toml",
+...                                    overrides={"task.params.duration": 2.0})
+>>> result = gaitstack.build(manifest).run(write=False)
+>>> result.metrics["fell"]
+False
 """
 
 from __future__ import annotations
@@ -98,9 +98,12 @@ def run_job(
         manifest = load_manifest(manifest, overrides)
     task = manifest.task.spec.name
     if not is_job(manifest) or (expect and task not in expect):
-        raise GaitstackError(f"task '{task}' is not {'one of ' + ', '.join(expect) if expect else 'a long job'}",
-                             where="task.name", choices=list(expect) or None,
-                             fix="Use `gaitstack run` for control-loop tasks, or the command that matches the task")
+        raise GaitstackError(
+            f"task '{task}' is not {'one of ' + ', '.join(expect) if expect else 'a long job'}",
+            where="task.name",
+            choices=list(expect) or None,
+            fix="Use `gaitstack run` for control-loop tasks, or the command that matches the task",
+        )
     job = manifest.task.spec.factory(manifest.task.params)
     assert isinstance(job, Job)
     out_dir = Path(out) if out is not None else Path(runs_root) / manifest.name

@@ -20,8 +20,11 @@ from rich.table import Table
 from gaitstack.errors import GaitstackError
 
 app = typer.Typer(
-    name="gaitstack", help="Legged-robot locomotion stacks in MuJoCo, assembled from TOML manifests.",
-    no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False,
+    name="gaitstack",
+    help="Legged-robot locomotion stacks in MuJoCo, assembled from TOML manifests.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
 )
 console = Console()
 err_console = Console(stderr=True)
@@ -34,8 +37,9 @@ def parse_overrides(values: list[str] | None) -> dict[str, Any]:
     overrides: dict[str, Any] = {}
     for item in values or []:
         if "=" not in item:
-            raise GaitstackError(f"--set expects KEY=VALUE, got '{item}'", where="--set",
-                                 fix="For example --set task.params.duration=5")
+            raise GaitstackError(
+                f"--set expects KEY=VALUE, got '{item}'", where="--set", fix="For example --set task.params.duration=5"
+            )
         key, value = item.split("=", 1)
         try:
             overrides[key.strip()] = tomllib.loads(f"v = {value}")["v"]
@@ -49,7 +53,9 @@ def run(
     manifest: Annotated[Path, typer.Argument(help="manifest TOML file")],
     out: Annotated[Path | None, typer.Option("--out", help="run folder (default runs/<name>-<time>/)")] = None,
     video: Annotated[bool | None, typer.Option("--video/--no-video", help="override run.video")] = None,
-    set_: Annotated[list[str] | None, typer.Option("--set", help="override a key: --set task.params.duration=5")] = None,
+    set_: Annotated[
+        list[str] | None, typer.Option("--set", help="override a key: --set task.params.duration=5")
+    ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar")] = False,
 ) -> None:
     """Run a manifest and write its run folder."""
@@ -89,16 +95,33 @@ def add_job_command(app_: typer.Typer, command: str, tasks: tuple[str, ...], sum
 
     def job_command(
         manifest: Annotated[Path, typer.Argument(help="manifest TOML file")],
-        budget: Annotated[int | None, typer.Option("--budget", min=1, help="evaluations / samples for a quick run (default: the manifest's full budget)")] = None,
-        out: Annotated[Path | None, typer.Option("--out", help="result folder (default runs/<name>/); a checkpoint there is resumed")] = None,
+        budget: Annotated[
+            int | None,
+            typer.Option(
+                "--budget", min=1, help="evaluations / samples for a quick run (default: the manifest's full budget)"
+            ),
+        ] = None,
+        out: Annotated[
+            Path | None,
+            typer.Option("--out", help="result folder (default runs/<name>/); a checkpoint there is resumed"),
+        ] = None,
         fresh: Annotated[bool, typer.Option("--fresh", help="ignore a checkpoint and start over")] = False,
-        set_: Annotated[list[str] | None, typer.Option("--set", help="override a key: --set task.params.budget=50")] = None,
+        set_: Annotated[
+            list[str] | None, typer.Option("--set", help="override a key: --set task.params.budget=50")
+        ] = None,
         quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar")] = False,
     ) -> None:
         from gaitstack import api
 
-        metrics = api.run_job(manifest, out=out, budget=budget, resume=not fresh, overrides=parse_overrides(set_),
-                              progress=not quiet, expect=tasks)
+        metrics = api.run_job(
+            manifest,
+            out=out,
+            budget=budget,
+            resume=not fresh,
+            overrides=parse_overrides(set_),
+            progress=not quiet,
+            expect=tasks,
+        )
         print_job_metrics(metrics)
 
     job_command.__doc__ = summary
@@ -113,8 +136,10 @@ def _print_metrics(metrics: dict[str, Any]) -> None:
         value = metrics.get(key)
         table.add_row(key, f"{value:.3f}" if isinstance(value, float) else escape(str(value)))
     for comp in ("vx", "vy", "yaw_rate"):
-        table.add_row(f"mean|max abs error {comp}",
-                      f"{metrics['mean_abs_error'][comp]:.3f} | {metrics['max_abs_error'][comp]:.3f}")
+        table.add_row(
+            f"mean|max abs error {comp}",
+            f"{metrics['mean_abs_error'][comp]:.3f} | {metrics['max_abs_error'][comp]:.3f}",
+        )
     console.print(table)
 
 
@@ -165,8 +190,14 @@ def components(
             params = []
             for pname, field in spec.params.model_fields.items():
                 default = "required" if field.is_required() else repr(field.get_default(call_default_factory=True))
-                params.append({"name": pname, "type": _type_name(field.annotation), "default": default,
-                               "description": field.description or ""})
+                params.append(
+                    {
+                        "name": pname,
+                        "type": _type_name(field.annotation),
+                        "default": default,
+                        "description": field.description or "",
+                    }
+                )
             listing[k].append({"name": name, "provider": spec.provider, "summary": spec.summary, "params": params})
     if as_json:
         typer.echo(json.dumps(listing, indent=2))

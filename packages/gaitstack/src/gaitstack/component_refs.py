@@ -105,9 +105,13 @@ class _KindRef(ComponentRef):
             table.setdefault("properties", {}).setdefault("name", {})["enum"] = names
             bare["enum"] = names
         schema.clear()
-        schema.update({"anyOf": [bare, table], "x-gaitstack-kind": cls.kind,
-                       "description": f"a registered {cls.kind[:-1].replace('_', ' ')}: its name, or "
-                                      "{name, params}"})
+        schema.update(
+            {
+                "anyOf": [bare, table],
+                "x-gaitstack-kind": cls.kind,
+                "description": f"a registered {cls.kind[:-1].replace('_', ' ')}: its name, or {{name, params}}",
+            }
+        )
         return schema
 
 

@@ -117,7 +117,11 @@ def parse_toml(text: str, source: str = "manifest") -> dict[str, Any]:
 
 
 def validate_manifest(
-    raw: dict[str, Any], *, source: str = "manifest", registry: Registry | None = None, text: str = "",
+    raw: dict[str, Any],
+    *,
+    source: str = "manifest",
+    registry: Registry | None = None,
+    text: str = "",
     path: Path | None = None,
 ) -> Manifest:
     """Validate a parsed manifest in two phases; raise ManifestError on the first problem."""
@@ -148,8 +152,9 @@ def validate_manifest(
         controller = resolve("controllers", skeleton.controller, "controller")
         task = resolve("tasks", skeleton.task, "task")
     except RegistryError as exc:
-        raise ManifestError(exc.what, where=exc.where, choices=exc.choices, got=exc.got,
-                            provider=exc.provider, fix=exc.fix) from None
+        raise ManifestError(
+            exc.what, where=exc.where, choices=exc.choices, got=exc.got, provider=exc.provider, fix=exc.fix
+        ) from None
     return Manifest(skeleton, robot, terrains, controller, task, path, text)
 
 
@@ -158,7 +163,8 @@ def load_manifest(path: str | Path, *, registry: Registry | None = None) -> Mani
     path = Path(path)
     if not path.is_file():
         raise ManifestError(
-            f"manifest file '{path}' does not exist", where=str(path),
+            f"manifest file '{path}' does not exist",
+            where=str(path),
             fix="Check the path; example manifests are in integration/manifests/",
         )
     text = path.read_text()
@@ -197,7 +203,8 @@ def manifest_json_schema(registry: Registry | None = None) -> dict[str, Any]:
     robot_t, terrain_t = union("robots", "Robot"), union("terrains", "Terrain")
     controller_t, task_t = union("controllers", "Controller"), union("tasks", "Task")
     world = create_model(
-        "World", __config__=ConfigDict(extra="forbid"),
+        "World",
+        __config__=ConfigDict(extra="forbid"),
         terrain=(list[terrain_t], Field(default_factory=list)),  # type: ignore[valid-type]
     )
     schema_model = create_model(

@@ -40,8 +40,13 @@ def submodel(model: type[BaseModel], loc: tuple) -> type[BaseModel] | None:
     return current if isinstance(current, type) and issubclass(current, BaseModel) else None
 
 
-def params_error(exc: ValidationError, prefix: str, model: type[BaseModel], source: str = "",
-                 error_type: type[GaitstackError] = ManifestError) -> GaitstackError:
+def params_error(
+    exc: ValidationError,
+    prefix: str,
+    model: type[BaseModel],
+    source: str = "",
+    error_type: type[GaitstackError] = ManifestError,
+) -> GaitstackError:
     """The first error of ``exc`` (raised validating ``model`` at manifest path ``prefix``; ``source``
     the file, if any) as a GaitstackError: where / what / valid keys / nearest match."""
     err = exc.errors()[0]
@@ -53,8 +58,9 @@ def params_error(exc: ValidationError, prefix: str, model: type[BaseModel], sour
         key = str(loc[-1])
         parent = submodel(model, loc[:-1])
         fields = list(parent.model_fields) if parent is not None else None
-        return error_type(f"unknown key {key!r}", where=where, choices=fields, got=key,
-                          fix="Remove it or correct its spelling")
+        return error_type(
+            f"unknown key {key!r}", where=where, choices=fields, got=key, fix="Remove it or correct its spelling"
+        )
     if kind == "missing":
         return error_type(f"required key {str(loc[-1])!r} is missing", where=where)
     got = err.get("input")

@@ -41,6 +41,8 @@ def frame_positions(model: pin.Model, data: pin.Data, q: np.ndarray, frames: lis
     out = []
     for name in frames:
         if not model.existFrame(name):
-            raise RobotModelError(f"Pinocchio model has no frame '{name}'", choices=[f.name for f in model.frames], got=name)
+            raise RobotModelError(
+                f"Pinocchio model has no frame '{name}'", choices=[f.name for f in model.frames], got=name
+            )
         out.append(data.oMf[model.getFrameId(name)].translation.copy())
     return np.array(out)

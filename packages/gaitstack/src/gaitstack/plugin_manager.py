@@ -104,9 +104,7 @@ class PluginManager:
             try:
                 module = ep.load()
             except Exception as exc:  # a broken plugin is reported, never fatal
-                self._infos[name] = PluginInfo(
-                    name, dist, version, "failed", error=_one_line(exc)
-                )
+                self._infos[name] = PluginInfo(name, dist, version, "failed", error=_one_line(exc))
                 continue
             self._register(module, name, dist, version)
 
@@ -126,9 +124,13 @@ class PluginManager:
             for hook in unknown:
                 hint = nearest(hook, known)
                 parts.append(f"'{hook}'" + (f" (did you mean '{hint}'?)" if hint else ""))
-            self._infos[name] = PluginInfo(name, dist, version, "failed",
-                                           error=f"unknown hook {', '.join(parts)}: no such gaitstack hook; "
-                                                 f"hooks are {', '.join(known)}")
+            self._infos[name] = PluginInfo(
+                name,
+                dist,
+                version,
+                "failed",
+                error=f"unknown hook {', '.join(parts)}: no such gaitstack hook; hooks are {', '.join(known)}",
+            )
             return
         hooks = sorted(impl.name for impl in self._pm.get_hookcallers(plugin) or [])
         self._infos[name] = PluginInfo(name, dist, version, "loaded", hooks=hooks)
@@ -142,8 +144,9 @@ class PluginManager:
         for hook_name, caller in vars(self._pm.hook).items():
             if not isinstance(caller, pluggy.HookCaller) or caller.spec is not None:
                 continue
-            if any((name is None or impl.plugin_name == name) and not impl.optionalhook
-                   for impl in caller.get_hookimpls()):
+            if any(
+                (name is None or impl.plugin_name == name) and not impl.optionalhook for impl in caller.get_hookimpls()
+            ):
                 out.append(hook_name)
         return sorted(out)
 

@@ -26,7 +26,9 @@ def kind_plural(kind: str) -> str:
         if spec_type.kind == kind:
             return plural
     raise RegistryError(
-        f"unknown component kind '{kind}'", choices=KINDS, got=kind,
+        f"unknown component kind '{kind}'",
+        choices=KINDS,
+        got=kind,
         fix="Run 'gaitstack components' to list every kind",
     )
 

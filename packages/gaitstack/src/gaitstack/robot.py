@@ -173,8 +173,10 @@ class RobotDescription:
         """Indices into the joint vector of one joint group."""
         if group not in self.config.joint_groups:
             raise RobotModelError(
-                f"unknown joint group '{group}'", where=f"{self.name}/robot.toml",
-                choices=self.config.joint_groups, got=group,
+                f"unknown joint group '{group}'",
+                where=f"{self.name}/robot.toml",
+                choices=self.config.joint_groups,
+                got=group,
             )
         names = set(self.config.joint_groups[group])
         return np.array([i for i, j in enumerate(self.joint_names) if j in names])
@@ -227,8 +229,10 @@ class RobotDescription:
         """A named joint pose (n,) [rad]."""
         if name not in self.config.poses:
             raise RobotModelError(
-                f"unknown pose '{name}'", where=f"robot '{self.name}'",
-                choices=self.config.poses, got=name,
+                f"unknown pose '{name}'",
+                where=f"robot '{self.name}'",
+                choices=self.config.poses,
+                got=name,
                 fix=f"Add it to [poses] in {self.folder / 'robot.toml'} or pick an existing one",
             )
         return self._per_joint(self.config.poses[name], f"poses.{name}")

@@ -39,7 +39,11 @@ def _geom_bottom(model: mujoco.MjModel, data: mujoco.MjData, g: int) -> float:
 
 
 def check_robot_folder(
-    folder: Path | str, *, n_configs: int = 25, fk_tolerance: float = 1e-6, height_tolerance: float = 0.01,
+    folder: Path | str,
+    *,
+    n_configs: int = 25,
+    fk_tolerance: float = 1e-6,
+    height_tolerance: float = 0.01,
     seed: int = 0,
 ) -> list[str]:
     folder = Path(folder)
@@ -125,7 +129,9 @@ def _pinocchio_parity(
         return [exc.message]
     mj_names = [raw.joint(j).name for j in range(raw.njnt)]
     if joint_names(pmodel) != mj_names or pmodel.nq != raw.nq or pmodel.nv != raw.nv:
-        problems.append(f"Pinocchio joints {joint_names(pmodel)} (nq {pmodel.nq}) differ from MuJoCo's {mj_names} (nq {raw.nq})")
+        problems.append(
+            f"Pinocchio joints {joint_names(pmodel)} (nq {pmodel.nq}) differ from MuJoCo's {mj_names} (nq {raw.nq})"
+        )
         return problems
     mass_pin, mass_mj = pin.computeTotalMass(pmodel), float(raw.body_mass.sum())
     if abs(mass_pin - mass_mj) > 1e-9 * max(mass_mj, 1.0):
@@ -150,5 +156,7 @@ def _pinocchio_parity(
         pin_feet = frame_positions(pmodel, pdata, mujoco_to_pinocchio_q(q), list(robot.foot_sites))
         worst = max(worst, float(np.abs(mj_feet - pin_feet).max()))
     if worst > tolerance:
-        problems.append(f"foot positions: Pinocchio and MuJoCo differ by up to {worst:.3g} m (tolerance {tolerance:g} m)")
+        problems.append(
+            f"foot positions: Pinocchio and MuJoCo differ by up to {worst:.3g} m (tolerance {tolerance:g} m)"
+        )
     return problems

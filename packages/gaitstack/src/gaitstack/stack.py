@@ -61,7 +61,10 @@ class Stack:
         robot = RobotDescription.from_folder(manifest.robot.spec.folder)
         terrains = [(r.spec.name, _build(r)) for r in manifest.terrains]
         world = build_world(
-            robot, terrains, physics_dt=run.physics_dt, seed=manifest.model.seed,
+            robot,
+            terrains,
+            physics_dt=run.physics_dt,
+            seed=manifest.model.seed,
             robot_params=manifest.robot.params,  # type: ignore[arg-type]
         )
         controller = _build(manifest.controller)
@@ -71,7 +74,12 @@ class Stack:
         return stack
 
     def run(
-        self, out: Path | str | None = None, *, write: bool = True, progress: bool = False, runs_root: Path | str = "runs"
+        self,
+        out: Path | str | None = None,
+        *,
+        write: bool = True,
+        progress: bool = False,
+        runs_root: Path | str = "runs",
     ) -> RunResult:
         """Run once. ``write=False`` keeps everything in memory (sweeps); otherwise a run folder is
         written to ``out`` or ``runs_root/<name>-<time>/``."""
@@ -97,8 +105,14 @@ class Stack:
 
         try:
             loop = run_loop(
-                self.world, self.controller, self.task, physics_dt=run.physics_dt, control_dt=run.control_dt,
-                detect_falls=run.detect_falls, on_tick=on_tick if (video or bar) else None, seed=manifest.model.seed,
+                self.world,
+                self.controller,
+                self.task,
+                physics_dt=run.physics_dt,
+                control_dt=run.control_dt,
+                detect_falls=run.detect_falls,
+                on_tick=on_tick if (video or bar) else None,
+                seed=manifest.model.seed,
             )
         finally:
             if bar is not None:
@@ -164,8 +178,11 @@ class _ProgressBar:
         from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
         self._progress = Progress(
-            TextColumn(f"[bold]{name}[/]"), BarColumn(), TextColumn("{task.completed:.1f}/{task.total:.1f} s sim"),
-            TimeElapsedColumn(), transient=True,
+            TextColumn(f"[bold]{name}[/]"),
+            BarColumn(),
+            TextColumn("{task.completed:.1f}/{task.total:.1f} s sim"),
+            TimeElapsedColumn(),
+            transient=True,
         )
         self._progress.start()
         self._task = self._progress.add_task(name, total=duration)

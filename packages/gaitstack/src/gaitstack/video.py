@@ -13,7 +13,9 @@ from gaitstack.errors import GaitstackError
 def gl_available() -> tuple[bool, str]:
     """Whether an offscreen GL context can be made here, and why not."""
     try:
-        model = mujoco.MjModel.from_xml_string("<mujoco><worldbody><geom size='1 1 .1' type='plane'/></worldbody></mujoco>")
+        model = mujoco.MjModel.from_xml_string(
+            "<mujoco><worldbody><geom size='1 1 .1' type='plane'/></worldbody></mujoco>"
+        )
         with mujoco.Renderer(model, 32, 32) as renderer:
             renderer.render()
         return True, ""

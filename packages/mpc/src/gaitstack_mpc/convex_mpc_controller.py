@@ -51,7 +51,9 @@ def load_gait(name: str, where: str = "controller.params.gait") -> GaitTable:
 
 
 class GaitChange(Params):
-    time: float = Field(..., ge=0, description="when to request the switch [s]; it takes effect at the end of the cycle")
+    time: float = Field(
+        ..., ge=0, description="when to request the switch [s]; it takes effect at the end of the cycle"
+    )
     gait: str = Field(..., description="registered gait name")
 
 
@@ -74,7 +76,8 @@ class ConvexMPCParams(Params):
     swing_kd: tuple[float, float, float] = Field((12.0, 12.0, 12.0), description="swing Cartesian damping [N s/m]")
     feedforward: bool = Field(True, description="swing feedforward J^T Lambda (a_ref - Jdot qdot) + C qdot + G")
     stance_gravity_compensation: bool = Field(
-        True, description="add the stance leg's own C qdot + G to -J^T f (the MPC forces carry the whole mass)")
+        True, description="add the stance leg's own C qdot + G to -J^T f (the MPC forces carry the whole mass)"
+    )
     max_position_error: float = Field(0.02, gt=0, description="clamp of the integrated xy reference [m]")
     max_yaw_error: float = Field(0.3, gt=0, description="clamp of the integrated yaw reference [rad]")
 
@@ -93,8 +96,10 @@ class ConvexMPCParams(Params):
             from gaitstack import nearest
 
             hint = nearest(v, gaits)
-            raise ValueError(f"unknown gait '{v}'; registered: {', '.join(sorted(gaits))}"
-                             + (f"; did you mean '{hint}'?" if hint else ""))
+            raise ValueError(
+                f"unknown gait '{v}'; registered: {', '.join(sorted(gaits))}"
+                + (f"; did you mean '{hint}'?" if hint else "")
+            )
         return v
 
 
@@ -114,8 +119,10 @@ class ConvexMPC(Controller):
         self.dyn = LegDynamics(robot)
         n = self.dyn.n_feet
         if self.gait_table.n_legs != n:
-            raise GaitstackError(f"gait '{self.gait_table.name}' has {self.gait_table.n_legs} legs, robot {n} feet",
-                                 where="controller.params.gait")
+            raise GaitstackError(
+                f"gait '{self.gait_table.name}' has {self.gait_table.n_legs} legs, robot {n} feet",
+                where="controller.params.gait",
+            )
         self.control_dt = context.control_dt
         self.ticks_per_solve = max(int(round(self.p.mpc_period / context.control_dt)), 1)
         self.solver = SOLVERS[self.p.formulation](self.p.horizon, n, self.weights, eps=self.p.osqp_eps)
@@ -208,7 +215,9 @@ class ConvexMPC(Controller):
             n_st = max(int(contact0.sum()), 1)
             share = np.zeros_like(self.forces)
             share[contact0, 2] = self.dyn.mass * -GRAVITY / n_st  # weight sharing on the stance feet
-            self.forces = np.where(contact0[:, None], self.forces, 0.0) if np.any(self.forces[contact0, 2] > 0) else share
+            self.forces = (
+                np.where(contact0[:, None], self.forces, 0.0) if np.any(self.forces[contact0, 2] > 0) else share
+            )
         self.forces[~contact0] = 0.0
         self.solve_times.append(time.perf_counter() - start)
 
@@ -249,8 +258,16 @@ class ConvexMPC(Controller):
             t_swing = float(self.gait.swing_duration[i])
             s = float(self.gait.phase[i])
             target = plan_foothold(
-                self.hip_body[i], state.base_pos, yaw, state.base_lin_vel, v_des, command.yaw_rate,
-                float(self.gait.stance_duration[i]), (1 - s) * t_swing, self.height, 0.0,
+                self.hip_body[i],
+                state.base_pos,
+                yaw,
+                state.base_lin_vel,
+                v_des,
+                command.yaw_rate,
+                float(self.gait.stance_duration[i]),
+                (1 - s) * t_swing,
+                self.height,
+                0.0,
             )
             target[2] = self.ground.height(target[0], target[1]) + self.ground.site_above_ground
             self.footholds[i] = target
@@ -261,12 +278,16 @@ class ConvexMPC(Controller):
                 lam = self.dyn.op_inertia[i]
                 tau_leg += jac.T @ (lam @ (a_ref - self.dyn.jdot_qdot[i])) + self.dyn.bias[self.dyn.leg_v[i]]
             tau[joints] = tau_leg
-        return JointCommand(self._zeros, self._zeros, self._zeros, self._zeros,
-                            np.clip(tau, -self.torque_limits, self.torque_limits))
+        return JointCommand(
+            self._zeros, self._zeros, self._zeros, self._zeros, np.clip(tau, -self.torque_limits, self.torque_limits)
+        )
 
     def signals(self) -> dict[str, Any]:
-        return {"mpc_fz": self.forces[:, 2].copy(), "planned_stance": (self.gait.desired_state == LegState.STANCE).copy(),
-                "leg_state": self.gait.leg_state.copy()}
+        return {
+            "mpc_fz": self.forces[:, 2].copy(),
+            "planned_stance": (self.gait.desired_state == LegState.STANCE).copy(),
+            "leg_state": self.gait.leg_state.copy(),
+        }
 
     def metrics(self) -> dict[str, Any]:
         times = np.array(self.solve_times) * 1e3

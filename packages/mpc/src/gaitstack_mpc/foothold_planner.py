@@ -19,8 +19,17 @@ G = 9.81
 
 
 def plan_foothold(
-    hip_body: np.ndarray, base_pos: np.ndarray, yaw: float, v: np.ndarray, v_des: np.ndarray, yaw_rate_des: float,
-    stance_time: float, time_to_touchdown: float, height: float, ground_z: float, max_offset: float = 0.15,
+    hip_body: np.ndarray,
+    base_pos: np.ndarray,
+    yaw: float,
+    v: np.ndarray,
+    v_des: np.ndarray,
+    yaw_rate_des: float,
+    stance_time: float,
+    time_to_touchdown: float,
+    height: float,
+    ground_z: float,
+    max_offset: float = 0.15,
 ) -> np.ndarray:
     """Touchdown point (3,) [m] in world; ``hip_body`` (3,) is the hip in the base frame (yaw only)."""
     yaw_td = yaw + yaw_rate_des * time_to_touchdown

@@ -12,8 +12,10 @@ from gaitstack_mpc.gait_table import GaitTable, builtin_gait_files
 @gaitstack.hookimpl
 def gaitstack_controllers():
     yield gaitstack.ControllerSpec(
-        "convex-mpc", "Convex MPC (single rigid body, OSQP) with an open-loop gait generator, 12-DoF quadrupeds",
-        ConvexMPC, ConvexMPCParams,
+        "convex-mpc",
+        "Convex MPC (single rigid body, OSQP) with an open-loop gait generator, 12-DoF quadrupeds",
+        ConvexMPC,
+        ConvexMPCParams,
     )
 
 

@@ -13,7 +13,9 @@ from __future__ import annotations
 import numpy as np
 
 
-def swing_point(p0: np.ndarray, p1: np.ndarray, height: float, s: float, duration: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def swing_point(
+    p0: np.ndarray, p1: np.ndarray, height: float, s: float, duration: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(position (3,) [m], velocity (3,) [m/s], acceleration (3,) [m/s^2]) at swing phase ``s``."""
     s = min(max(s, 0.0), 1.0)
     rate = 1.0 / max(duration, 1e-6)

@@ -83,10 +83,16 @@ class DWA:
         # exact unicycle integration for constant (v, w)
         small = np.abs(w) < 1e-6
         w_safe = np.where(small, 1.0, w)[:, None]
-        x = np.where(small[:, None], pose[0] + v[:, None] * np.cos(pose[2]) * t,
-                     pose[0] + v[:, None] / w_safe * (np.sin(yaw) - np.sin(pose[2])))
-        y = np.where(small[:, None], pose[1] + v[:, None] * np.sin(pose[2]) * t,
-                     pose[1] - v[:, None] / w_safe * (np.cos(yaw) - np.cos(pose[2])))
+        x = np.where(
+            small[:, None],
+            pose[0] + v[:, None] * np.cos(pose[2]) * t,
+            pose[0] + v[:, None] / w_safe * (np.sin(yaw) - np.sin(pose[2])),
+        )
+        y = np.where(
+            small[:, None],
+            pose[1] + v[:, None] * np.sin(pose[2]) * t,
+            pose[1] - v[:, None] / w_safe * (np.cos(yaw) - np.cos(pose[2])),
+        )
         uv = grid.grid.world_to_grid(np.stack([x, y], axis=-1))  # (S, T, 2)
         free = grid.is_free_uv(uv).all(axis=1)
         target = self.target_on_path(path, pose[:2])
@@ -97,8 +103,11 @@ class DWA:
         clearance = np.minimum(grid.clearance_uv(uv).min(axis=1) - grid.radius, p.clearance_cap)
         d_end = np.hypot(x[:, -1] - target[0], y[:, -1] - target[1])
         d_max = max(float(d_end[free].max()), 1e-6)
-        score = (p.weight_heading * (1 - d_end / d_max) + p.weight_clearance * np.clip(clearance, 0, None) / p.clearance_cap
-                 + p.weight_speed * v / p.v_max)
+        score = (
+            p.weight_heading * (1 - d_end / d_max)
+            + p.weight_clearance * np.clip(clearance, 0, None) / p.clearance_cap
+            + p.weight_speed * v / p.v_max
+        )
         score[~free] = -np.inf
         best = int(np.argmax(score))
         return DWAStep(float(v[best]), float(w[best]), False, target, np.stack([x[best], y[best]], axis=-1))

@@ -7,8 +7,9 @@ import numpy as np
 from gaitstack_planner_rrt.occupancy_grid import OccupancyGrid
 
 
-def random_rooms_map(rng: np.random.Generator, rows: int = 200, cols: int = 200, n_boxes: int = 25,
-                     resolution: float = 0.05) -> OccupancyGrid:
+def random_rooms_map(
+    rng: np.random.Generator, rows: int = 200, cols: int = 200, n_boxes: int = 25, resolution: float = 0.05
+) -> OccupancyGrid:
     """A walled rectangle with ``n_boxes`` random axis-aligned blocks (ROS values, row 0 at the bottom)."""
     data = np.zeros((rows, cols), dtype=np.int8)
     data[[0, -1], :] = 100

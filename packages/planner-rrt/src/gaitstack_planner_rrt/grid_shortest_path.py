@@ -34,8 +34,9 @@ def grid_graph(grid: InflatedGrid) -> sp.csr_matrix:
     return sp.csr_matrix((np.concatenate(w), (np.concatenate(src), np.concatenate(dst))), shape=(rows * cols,) * 2)
 
 
-def shortest_length_cells(grid: InflatedGrid, start_uv: np.ndarray, goal_uv: np.ndarray,
-                          graph: sp.csr_matrix | None = None) -> float:
+def shortest_length_cells(
+    grid: InflatedGrid, start_uv: np.ndarray, goal_uv: np.ndarray, graph: sp.csr_matrix | None = None
+) -> float:
     """Length [cells] of the shortest 8-connected path between the cells holding start and goal
     (inf when none)."""
     cols = grid.blocked.shape[1]

@@ -31,19 +31,27 @@ class NavigateParams(Params):
     goal: tuple[float, float] = Field(..., description="goal (x, y) in world [m]")
     tolerance: float = Field(0.3, gt=0, description="goal reached within this distance [m]")
     robot_radius: float = Field(0.35, ge=0, description="inflation radius of the map for collision checks [m]")
-    path_margin: float = Field(0.2, ge=0, description="extra inflation for the global planner only [m]: the path "
-                               "keeps this clearance, so the follower is not pinned against the inflated edge")
+    path_margin: float = Field(
+        0.2,
+        ge=0,
+        description="extra inflation for the global planner only [m]: the path "
+        "keeps this clearance, so the follower is not pinned against the inflated edge",
+    )
     unknown_is_obstacle: bool = Field(True, description="unknown cells block the planner")
-    planner: PlannerRef = Field(default_factory=lambda: PlannerRef.of("rrt-connect"),
-                                description="registered planner and its params")
-    follower: FollowerRef = Field(default_factory=lambda: FollowerRef.of("dwa"),
-                                  description="registered follower and its params")
+    planner: PlannerRef = Field(
+        default_factory=lambda: PlannerRef.of("rrt-connect"), description="registered planner and its params"
+    )
+    follower: FollowerRef = Field(
+        default_factory=lambda: FollowerRef.of("dwa"), description="registered follower and its params"
+    )
     duration: float = Field(60.0, gt=0, description="time limit [s]")
     stand_time: float = Field(1.0, ge=0, description="zero command before moving [s]")
     replan_after: int = Field(5, ge=1, description="blocked follower steps in a row before re-planning")
-    seed: int | None = Field(None, ge=0, description="planner RNG seed; default: derived from the manifest's seed "
-                             "(ControlContext.rng('planner'))")
-
+    seed: int | None = Field(
+        None,
+        ge=0,
+        description="planner RNG seed; default: derived from the manifest's seed (ControlContext.rng('planner'))",
+    )
 
 
 class Navigate(Task):
@@ -58,8 +66,7 @@ class Navigate(Task):
         self.goal = np.asarray(params.goal, dtype=float)
 
     def reset(self, context: Any, state: RobotState) -> None:
-        self._rng = (np.random.default_rng(self.params.seed) if self.params.seed is not None
-                     else context.rng("planner"))
+        self._rng = np.random.default_rng(self.params.seed) if self.params.seed is not None else context.rng("planner")
         self._t0 = state.t
         self.start = state.base_pos[:2].copy()
         self.plans = []
@@ -83,8 +90,9 @@ class Navigate(Task):
 
     def command(self, state: RobotState) -> VelocityCommand:
         if state.t < self._next_step or self.reached_at is not None:
-            return VelocityCommand(self._v if self.reached_at is None else 0.0, 0.0,
-                                   self._w if self.reached_at is None else 0.0)
+            return VelocityCommand(
+                self._v if self.reached_at is None else 0.0, 0.0, self._w if self.reached_at is None else 0.0
+            )
         self._next_step = state.t + self.follower.params.period
         pose = np.array([state.base_pos[0], state.base_pos[1], state.rpy[2]])
         start = time.perf_counter()
@@ -142,6 +150,13 @@ class Navigate(Task):
     def write_plots(self, recording: Any, run_dir: Path) -> dict[str, Path]:
         from gaitstack_planner_rrt.plan_plot import plot_plan
 
-        path = plot_plan(self.plan_grid, self.plans[0], run_dir / "navigation.png", walked=recording.base_pos[:, :2],
-                         start=self.start, goal=self.goal, title=f"navigate: {self.plans[0].planner} + follower")
+        path = plot_plan(
+            self.plan_grid,
+            self.plans[0],
+            run_dir / "navigation.png",
+            walked=recording.base_pos[:, :2],
+            start=self.start,
+            goal=self.goal,
+            title=f"navigate: {self.plans[0].planner} + follower",
+        )
         return {"navigation": path}

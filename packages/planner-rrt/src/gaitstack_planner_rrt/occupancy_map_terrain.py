@@ -85,5 +85,12 @@ class OccupancyMapTerrain(Terrain):
         for k, (r0, c0, r1, c1) in enumerate(self.rectangles):
             center = g.grid_to_world(np.array([(c0 + c1) / 2, (r0 + r1) / 2]))
             half = ((c1 - c0) * g.resolution / 2, (r1 - r0) * g.resolution / 2, h / 2)
-            add_static_box(spec, f"{prefix}wall{k}", (center[0], center[1], h / 2), half, self.params.friction,
-                           yaw=yaw, rgba=(0.45, 0.45, 0.5, 1.0))
+            add_static_box(
+                spec,
+                f"{prefix}wall{k}",
+                (center[0], center[1], h / 2),
+                half,
+                self.params.friction,
+                yaw=yaw,
+                rgba=(0.45, 0.45, 0.5, 1.0),
+            )

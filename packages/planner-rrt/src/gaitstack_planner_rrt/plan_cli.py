@@ -15,7 +15,9 @@ def _point(text: str, option: str) -> np.ndarray:
     try:
         x, y = (float(v) for v in text.split(","))
     except ValueError:
-        raise GaitstackError(f"expected X,Y in metres, got '{text}'", where=option, fix=f"For example {option} 1.5,-0.5") from None
+        raise GaitstackError(
+            f"expected X,Y in metres, got '{text}'", where=option, fix=f"For example {option} 1.5,-0.5"
+        ) from None
     return np.array([x, y])
 
 
@@ -40,16 +42,26 @@ def add_plan_command(app: typer.Typer) -> None:
         spec = get_registry().get("planners", planner, where="--planner")
         grid = scaled_map(str(map_yaml), scale).inflate(radius)
         s, g = _point(start, "--start"), _point(goal, "--goal")
-        result = spec.factory(spec.params()).plan(grid, grid.grid.world_to_grid(s), grid.grid.world_to_grid(g),
-                                                  np.random.default_rng(seed))
+        result = spec.factory(spec.params()).plan(
+            grid, grid.grid.world_to_grid(s), grid.grid.world_to_grid(g), np.random.default_rng(seed)
+        )
         folder = out or Path(f"plan-{planner}")
         folder.mkdir(parents=True, exist_ok=True)
         world = grid.grid.grid_to_world(result.path)
         record = {
-            "map": str(map_yaml), "planner": planner, "start": s.tolist(), "goal": g.tolist(), "robot_radius": radius,
-            "path": world.tolist(), "length_m": float(np.linalg.norm(np.diff(world, axis=0), axis=1).sum()),
-            "nodes": result.nodes, "time_s": result.time_s, "time_to_first_path_s": result.time_to_first_path_s,
+            "map": str(map_yaml),
+            "planner": planner,
+            "start": s.tolist(),
+            "goal": g.tolist(),
+            "robot_radius": radius,
+            "path": world.tolist(),
+            "length_m": float(np.linalg.norm(np.diff(world, axis=0), axis=1).sum()),
+            "nodes": result.nodes,
+            "time_s": result.time_s,
+            "time_to_first_path_s": result.time_to_first_path_s,
         }
         (folder / "path.json").write_text(json.dumps(record, indent=2) + "\n")
         plot_plan(grid, result, folder / "plan.png", start=s, goal=g, title=f"{planner} on {map_yaml.name}")
-        typer.echo(f"path: {len(world)} waypoints, {record['length_m']:.2f} m, {result.time_s * 1e3:.1f} ms -> {folder}/")
+        typer.echo(
+            f"path: {len(world)} waypoints, {record['length_m']:.2f} m, {result.time_s * 1e3:.1f} ms -> {folder}/"
+        )

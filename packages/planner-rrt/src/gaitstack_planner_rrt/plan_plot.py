@@ -15,8 +15,16 @@ from gaitstack_planner_rrt.occupancy_grid import InflatedGrid
 from gaitstack_planner_rrt.planning_result import PlanResult
 
 
-def plot_plan(grid: InflatedGrid, result: PlanResult | None, path: Path, *, walked: np.ndarray | None = None,
-              start: np.ndarray | None = None, goal: np.ndarray | None = None, title: str = "") -> Path:
+def plot_plan(
+    grid: InflatedGrid,
+    result: PlanResult | None,
+    path: Path,
+    *,
+    walked: np.ndarray | None = None,
+    start: np.ndarray | None = None,
+    goal: np.ndarray | None = None,
+    title: str = "",
+) -> Path:
     g = grid.grid
     rows, cols = g.shape
     w, h = g.size_m

@@ -17,7 +17,9 @@ from gaitstack_planner_rrt.rrt_star import RRTStar, RRTStarParams
 @gaitstack.hookimpl
 def gaitstack_planners():
     yield gaitstack.PlannerSpec("rrt", "RRT with goal bias and shortcut smoothing", RRT, RRTParams)
-    yield gaitstack.PlannerSpec("rrt-connect", "Bidirectional RRT-Connect with shortcut smoothing", RRTConnect, RRTParams)
+    yield gaitstack.PlannerSpec(
+        "rrt-connect", "Bidirectional RRT-Connect with shortcut smoothing", RRTConnect, RRTParams
+    )
     yield gaitstack.PlannerSpec("rrt-star", "Anytime RRT* within a time budget", RRTStar, RRTStarParams)
 
 
@@ -28,14 +30,16 @@ def gaitstack_followers():
 
 @gaitstack.hookimpl
 def gaitstack_terrains():
-    yield gaitstack.TerrainSpec("occupancy-map", "Walls from a ROS map_server map's occupied cells", OccupancyMapTerrain,
-                                MapParams)
+    yield gaitstack.TerrainSpec(
+        "occupancy-map", "Walls from a ROS map_server map's occupied cells", OccupancyMapTerrain, MapParams
+    )
 
 
 @gaitstack.hookimpl
 def gaitstack_tasks():
-    yield gaitstack.TaskSpec("navigate", "Plan on a map, follow with a local planner, reach the goal", Navigate,
-                             NavigateParams)
+    yield gaitstack.TaskSpec(
+        "navigate", "Plan on a map, follow with a local planner, reach the goal", Navigate, NavigateParams
+    )
 
 
 @gaitstack.hookimpl

@@ -43,15 +43,20 @@ def load_map(yaml_path: str | Path) -> OccupancyGrid:
         raise GaitstackError("map YAML must be a mapping of keys", where=str(path), choices=REQUIRED)
     missing = [k for k in REQUIRED if k not in meta]
     if missing:
-        raise GaitstackError(f"map YAML lacks required keys {missing}", where=str(path), choices=REQUIRED,
-                             fix="map_server maps need image, resolution, origin, negate, occupied_thresh, free_thresh")
+        raise GaitstackError(
+            f"map YAML lacks required keys {missing}",
+            where=str(path),
+            choices=REQUIRED,
+            fix="map_server maps need image, resolution, origin, negate, occupied_thresh, free_thresh",
+        )
     mode = str(meta.get("mode", "trinary")).lower()
     if mode not in MODES:
         raise GaitstackError(f"unknown mode '{mode}'", where=f"{path}: mode", choices=MODES, got=mode)
     occ_th, free_th = float(meta["occupied_thresh"]), float(meta["free_thresh"])
     if not (0.0 <= free_th <= 1.0 and 0.0 <= occ_th <= 1.0):
-        raise GaitstackError(f"thresholds must lie in [0, 1], got free_thresh {free_th}, occupied_thresh {occ_th}",
-                             where=str(path))
+        raise GaitstackError(
+            f"thresholds must lie in [0, 1], got free_thresh {free_th}, occupied_thresh {occ_th}", where=str(path)
+        )
     if free_th >= occ_th:
         raise GaitstackError(f"free_thresh ({free_th}) must be below occupied_thresh ({occ_th})", where=str(path))
     resolution = float(meta["resolution"])
@@ -62,8 +67,9 @@ def load_map(yaml_path: str | Path) -> OccupancyGrid:
         raise GaitstackError(f"origin must be [x, y, yaw], got {origin!r}", where=f"{path}: origin")
     image_path = (path.parent / str(meta["image"])).resolve()
     if not image_path.is_file():
-        raise GaitstackError(f"map image '{meta['image']}' does not exist (looked for {image_path})",
-                             where=f"{path}: image")
+        raise GaitstackError(
+            f"map image '{meta['image']}' does not exist (looked for {image_path})", where=f"{path}: image"
+        )
     try:
         image = Image.open(image_path)
         image.load()
@@ -73,8 +79,9 @@ def load_map(yaml_path: str | Path) -> OccupancyGrid:
     return OccupancyGrid(np.flipud(data), resolution, (float(origin[0]), float(origin[1]), float(origin[2])), str(path))
 
 
-def map_server_values(pixels: np.ndarray, image_mode: str, negate: bool, mode: str, occ_th: float,
-                      free_th: float) -> np.ndarray:
+def map_server_values(
+    pixels: np.ndarray, image_mode: str, negate: bool, mode: str, occ_th: float, free_th: float
+) -> np.ndarray:
     """ROS values (rows, cols) int8 of image pixels in image row order (row 0 = top)."""
     px = pixels.astype(np.int64)
     has_alpha = image_mode in ("LA", "RGBA", "PA")

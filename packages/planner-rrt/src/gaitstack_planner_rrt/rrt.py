@@ -76,5 +76,6 @@ class RRT:
         first = time.perf_counter() - t0
         raw = trace(np.array(parents), nn.points, leaf)
         path = smooth_path(raw, grid, p.check_step, rng, p.smoothing_iterations) if p.smooth else raw
-        return PlanResult(path, raw, np.array(edges).reshape(-1, 2, 2), self.name, nn.n, first,
-                          time.perf_counter() - t0, iterations)
+        return PlanResult(
+            path, raw, np.array(edges).reshape(-1, 2, 2), self.name, nn.n, first, time.perf_counter() - t0, iterations
+        )

@@ -55,7 +55,7 @@ class RRTConnect:
             joint = (0, 0)
         for _ in range(p.samples_per_loop * p.max_loops if joint is None else 0):
             iterations += 1
-            target = (b.nn.points[0] if rng.random() < p.goal_bias else sample_free(grid, rng))
+            target = b.nn.points[0] if rng.random() < p.goal_bias else sample_free(grid, rng)
             status, new = self._extend(a, target, grid, edges)
             if status != "trapped":
                 point = a.nn.points[new].copy()
@@ -78,5 +78,13 @@ class RRTConnect:
             if not np.allclose(raw[0], start):  # tree a is the goal tree
                 raw = raw[::-1]
         path = smooth_path(raw, grid, p.check_step, rng, p.smoothing_iterations) if p.smooth else raw
-        return PlanResult(path, raw, np.array(edges).reshape(-1, 2, 2), self.name, a.nn.n + b.nn.n, first,
-                          time.perf_counter() - t0, iterations)
+        return PlanResult(
+            path,
+            raw,
+            np.array(edges).reshape(-1, 2, 2),
+            self.name,
+            a.nn.n + b.nn.n,
+            first,
+            time.perf_counter() - t0,
+            iterations,
+        )

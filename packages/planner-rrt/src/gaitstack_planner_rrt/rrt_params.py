@@ -15,8 +15,11 @@ class RRTParams(Params):
     step_length: float = Field(10.0, gt=0, description="extension step [cells]")
     check_step: float = Field(0.5, gt=0, le=1.0, description="collision-check spacing along a segment [cells]")
     max_loops: int = Field(
-        1000, ge=1, description="loops before giving up (budget = samples_per_loop x max_loops); the classic 100 "
-        "gives up in maze-like maps (2 of the 80 benchmark queries)")
+        1000,
+        ge=1,
+        description="loops before giving up (budget = samples_per_loop x max_loops); the classic 100 "
+        "gives up in maze-like maps (2 of the 80 benchmark queries)",
+    )
     goal_bias: float = Field(0.05, ge=0, le=1, description="probability that a sample is the goal")
     smooth: bool = Field(True, description="shortcut-smooth the path (every new segment re-validated)")
     smoothing_iterations: int = Field(200, ge=0, description="random shortcut attempts")
@@ -30,13 +33,16 @@ def check_query(grid: InflatedGrid, start: np.ndarray, goal: np.ndarray) -> None
             w, h = grid.grid.size_m
             raise PlanningError(
                 f"{name} ({world[0]:.2f}, {world[1]:.2f}) m lies outside the map",
-                where=name, fix=f"The map spans x from {grid.grid.origin[0]:.2f} to {grid.grid.origin[0] + w:.2f} m "
+                where=name,
+                fix=f"The map spans x from {grid.grid.origin[0]:.2f} to {grid.grid.origin[0] + w:.2f} m "
                 f"and y from {grid.grid.origin[1]:.2f} to {grid.grid.origin[1] + h:.2f} m (yaw 0)",
             )
         if not grid.is_free_uv(point):
             raise PlanningError(
                 f"{name} ({world[0]:.2f}, {world[1]:.2f}) m lies inside an obstacle or within the robot radius "
-                f"({grid.radius:.2f} m) of one", where=name, fix="Move it into free space or reduce robot_radius",
+                f"({grid.radius:.2f} m) of one",
+                where=name,
+                fix="Move it into free space or reduce robot_radius",
             )
 
 

@@ -50,7 +50,9 @@ class RRTStar:
         budget = p.samples_per_loop * p.max_loops
         # anytime: improve until the time budget ends, but never stop before a first path (up to the budget
         # of samples), so a hard query is not failed for want of time
-        while goal_parent != 0 and iterations < budget and (goal_parent < 0 or time.perf_counter() - t0 < p.time_budget):
+        while (
+            goal_parent != 0 and iterations < budget and (goal_parent < 0 or time.perf_counter() - t0 < p.time_budget)
+        ):
             iterations += 1
             target = goal if rng.random() < p.goal_bias else sample_free(grid, rng)
             near = nn.nearest(target)
@@ -81,7 +83,11 @@ class RRTStar:
             if goal_parent > 0:  # the goal's parent may have been shortened by the rewiring
                 goal_cost = cost[goal_parent] + float(np.linalg.norm(goal - nn.points[goal_parent]))
             d_goal = float(np.linalg.norm(goal - new))
-            if d_goal <= p.step_length and best_cost + d_goal < goal_cost and grid.segment_free(new, goal, p.check_step):
+            if (
+                d_goal <= p.step_length
+                and best_cost + d_goal < goal_cost
+                and grid.segment_free(new, goal, p.check_step)
+            ):
                 goal_parent, goal_cost = idx, best_cost + d_goal
                 if first is None:
                     first = time.perf_counter() - t0
@@ -92,8 +98,17 @@ class RRTStar:
         raw = trace(parents_all, points, len(points) - 1)
         edges = np.array([(nn.points[parents[i]], nn.points[i]) for i in range(1, nn.n)]).reshape(-1, 2, 2)
         path = smooth_path(raw, grid, p.check_step, rng, p.smoothing_iterations) if p.smooth else raw
-        return PlanResult(path, raw, edges, self.name, nn.n, first or 0.0, time.perf_counter() - t0, iterations,
-                          {"raw_cost_cells": goal_cost})
+        return PlanResult(
+            path,
+            raw,
+            edges,
+            self.name,
+            nn.n,
+            first or 0.0,
+            time.perf_counter() - t0,
+            iterations,
+            {"raw_cost_cells": goal_cost},
+        )
 
 
 def _shift_costs(children: list[list[int]], cost: list[float], root: int, delta: float) -> None:

@@ -40,8 +40,9 @@ def _point_at(path: np.ndarray, cum: np.ndarray, s: float) -> tuple[np.ndarray, 
     return path[k] + t * (path[k + 1] - path[k]), k
 
 
-def smooth_path(path: np.ndarray, grid: InflatedGrid, check_step: float, rng: np.random.Generator,
-                iterations: int = 200) -> np.ndarray:
+def smooth_path(
+    path: np.ndarray, grid: InflatedGrid, check_step: float, rng: np.random.Generator, iterations: int = 200
+) -> np.ndarray:
     if len(path) <= 2:
         return path.copy()
     best = greedy_shortcut(path, grid, check_step)

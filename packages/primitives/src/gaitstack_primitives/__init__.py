@@ -8,5 +8,4 @@ import gymnasium as gym
 ENV_ID = "gaitstack/Locomotion-v0"
 
 if ENV_ID not in gym.registry:
-    gym.register(id=ENV_ID, entry_point="gaitstack_primitives.locomotion_env:LocomotionEnv",
-                 disable_env_checker=False)
+    gym.register(id=ENV_ID, entry_point="gaitstack_primitives.locomotion_env:LocomotionEnv", disable_env_checker=False)

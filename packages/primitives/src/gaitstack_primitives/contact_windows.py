@@ -12,8 +12,9 @@ from __future__ import annotations
 import numpy as np
 
 
-def automaton_windows(machine, contacts: np.ndarray, control_dt: float, window_s: float = 2.0,
-                      max_stall_s: float = 1.0, start: int = 0) -> dict[str, float]:
+def automaton_windows(
+    machine, contacts: np.ndarray, control_dt: float, window_s: float = 2.0, max_stall_s: float = 1.0, start: int = 0
+) -> dict[str, float]:
     from gaitstack_reward_machines.reward_machine import VectorRewardMachine
 
     vrm = VectorRewardMachine(machine, 1, min_dwell=0)
@@ -31,5 +32,8 @@ def automaton_windows(machine, contacts: np.ndarray, control_dt: float, window_s
         total += 1
         ok += int(idx.size >= len(machine.states) and longest <= stall)
     seconds = (len(contacts) - start) * control_dt
-    return {"windows": total, "follow_share": ok / total if total else 0.0,
-            "transitions_per_s": float(moved[start:].sum() / seconds) if seconds > 0 else 0.0}
+    return {
+        "windows": total,
+        "follow_share": ok / total if total else 0.0,
+        "transitions_per_s": float(moved[start:].sum() / seconds) if seconds > 0 else 0.0,
+    }

@@ -9,9 +9,19 @@ from pydantic import Field, field_validator
 
 # the issue's quadruped velocity-tracking set, with its weights (gaitstack-rewards' defaults)
 DEFAULT_REWARDS: dict[str, float] = {
-    "lin_vel_xy_tracking": 10.0, "yaw": -10.0, "ang_vel_z": -0.1, "ang_vel_xy": -0.001, "torques": -1e-4,
-    "joint_pos_deviation": -0.005, "joint_vel": -5e-4, "hip_deviation": -1.0, "foot_slip": -0.1,
-    "foot_height": -1.0, "action_rate": -0.5, "action_smoothness": -0.5, "terminal": -200.0,
+    "lin_vel_xy_tracking": 10.0,
+    "yaw": -10.0,
+    "ang_vel_z": -0.1,
+    "ang_vel_xy": -0.001,
+    "torques": -1e-4,
+    "joint_pos_deviation": -0.005,
+    "joint_vel": -5e-4,
+    "hip_deviation": -1.0,
+    "foot_slip": -0.1,
+    "foot_height": -1.0,
+    "action_rate": -0.5,
+    "action_smoothness": -0.5,
+    "terminal": -200.0,
 }
 
 
@@ -46,52 +56,82 @@ class ImitationParams(Params):
     stride length taking the rest), ``cadence_exponent = 0`` keeps the clip's own."""
 
     residual: bool = Field(True, description="PD targets around the reference pose instead of the default pose")
-    reference_init: float = Field(0.9, ge=0, le=1, description="share of episodes started from the reference "
-                                  "state at a random phase (RSI); the rest start in the default pose at phase 0")
+    reference_init: float = Field(
+        0.9,
+        ge=0,
+        le=1,
+        description="share of episodes started from the reference "
+        "state at a random phase (RSI); the rest start in the default pose at phase 0",
+    )
     cadence_exponent: float = Field(0.5, ge=0, description="exponent of the command-to-cadence law")
     rate_range: tuple[float, float] = Field((0.5, 1.5), description="bounds of the phase rate [-]")
-    contact_height: float = Field(0.03, gt=0, description="reference foot contact: sole within this of its "
-                                  "lowest over the cycle [m]")
-    max_joint_error: float | None = Field(None, gt=0, description="early termination when the RMS joint error "
-                                          "to the reference exceeds this [rad]; unset: off")
+    contact_height: float = Field(
+        0.03, gt=0, description="reference foot contact: sole within this of its lowest over the cycle [m]"
+    )
+    max_joint_error: float | None = Field(
+        None,
+        gt=0,
+        description="early termination when the RMS joint error to the reference exceeds this [rad]; unset: off",
+    )
 
 
 class LocomotionEnvParams(Params):
     robot: str = Field("aliengo", description="registered robot")
     terrain: list[TerrainRef] = Field(default_factory=lambda: [TerrainRef.of("flat")], description="terrain features")
-    rewards: dict[str, float | dict[str, Any]] = Field(default_factory=lambda: dict(DEFAULT_REWARDS),
-                                                      description="reward weight table (gaitstack-rewards terms)")
-    reward_machine: RewardMachineRef | None = Field(None, description="registered reward machine teaching the "
-                                                    "contact pattern (a name, or {name, params}); unset: none")
+    rewards: dict[str, float | dict[str, Any]] = Field(
+        default_factory=lambda: dict(DEFAULT_REWARDS), description="reward weight table (gaitstack-rewards terms)"
+    )
+    reward_machine: RewardMachineRef | None = Field(
+        None,
+        description="registered reward machine teaching the contact pattern (a name, or {name, params}); unset: none",
+    )
     machine_mode: Literal["bonus", "potential"] = Field("bonus", description="transition bonus or potential shaping")
     machine_bonus: float = Field(400.0, description="bonus b per paid transition [-]")
     min_dwell: int = Field(10, ge=0, description="steps in a machine state before a transition pays")
-    machine_gate: float | None = Field(None, gt=0, description="if set, the machine's reward is scaled by "
-                                       "exp(-|v_d,xy - v_xy|^2 / gate^2) [m/s]: the pattern pays only while the "
-                                       "command is tracked (unset: no gate, as the issue's default)")
-    heading_gain: float = Field(0.0, ge=0, description="heading hold: the observed yaw-rate command is "
-                                "omega_d + clip(gain * heading error, +-heading_rate_limit) [1/s]; 0: off (the "
-                                "heading error is then penalised by the yaw term but not observed)")
+    machine_gate: float | None = Field(
+        None,
+        gt=0,
+        description="if set, the machine's reward is scaled by "
+        "exp(-|v_d,xy - v_xy|^2 / gate^2) [m/s]: the pattern pays only while the "
+        "command is tracked (unset: no gate, as the issue's default)",
+    )
+    heading_gain: float = Field(
+        0.0,
+        ge=0,
+        description="heading hold: the observed yaw-rate command is "
+        "omega_d + clip(gain * heading error, +-heading_rate_limit) [1/s]; 0: off (the "
+        "heading error is then penalised by the yaw term but not observed)",
+    )
     heading_rate_limit: float = Field(1.0, gt=0, description="bound of the heading correction [rad/s]")
     gamma: float = Field(0.99, gt=0, le=1, description="discount of potential shaping (match PPO's)")
-    reference: str | None = Field(None, description="reference motion for the imitation terms: a "
-                                  "gaitstack-reference/1 .npz of `gaitstack retarget`, as a path, or a bare name "
-                                  "('walk') for the robot folder's references/<name>.npz; adds the clip phase to "
-                                  "the observation")
-    imitation: ImitationParams = Field(default_factory=lambda: ImitationParams(),
-                                       description="how the reference drives actions, starts and the phase clock")
+    reference: str | None = Field(
+        None,
+        description="reference motion for the imitation terms: a "
+        "gaitstack-reference/1 .npz of `gaitstack retarget`, as a path, or a bare name "
+        "('walk') for the robot folder's references/<name>.npz; adds the clip phase to "
+        "the observation",
+    )
+    imitation: ImitationParams = Field(
+        default_factory=lambda: ImitationParams(),
+        description="how the reference drives actions, starts and the phase clock",
+    )
     observation: Literal["locomotion", "imitation"] = Field(
-        "locomotion", description="observation layout (gaitstack_primitives.observation): 'locomotion' (the "
+        "locomotion",
+        description="observation layout (gaitstack_primitives.observation): 'locomotion' (the "
         "quadrupeds') or 'imitation' (the humanoid method's: commands, q, qdot, previous action, base angular "
-        "velocity, base quaternion, phase)")
+        "velocity, base quaternion, phase)",
+    )
     physics_dt: float = Field(0.005, gt=0, description="physics step [s]")
     decimation: int = Field(4, ge=1, description="physics steps per action (control period = physics_dt x this)")
     action_scale: float = Field(0.5, gt=0, description="q_target = q_default + action_scale * a [rad], a in [-1, 1]")
     kp: float | list[float] | dict[str, list[float]] | None = Field(
-        None, description="PD stiffness [N m/rad]: one value, one per joint, or per joint group as in robot.toml; "
-        "default robot.toml's")
+        None,
+        description="PD stiffness [N m/rad]: one value, one per joint, or per joint group as in robot.toml; "
+        "default robot.toml's",
+    )
     kd: float | list[float] | dict[str, list[float]] | None = Field(
-        None, description="PD damping [N m s/rad], same forms; default robot.toml's")
+        None, description="PD damping [N m s/rad], same forms; default robot.toml's"
+    )
     episode_s: float = Field(20.0, gt=0, description="episode length before truncation [s]")
     commands: CommandParams = Field(default_factory=CommandParams, description="velocity commands")
     hip_joints: list[str] = Field(["hip_joint"], description="suffixes of the hip (abduction) joint names")

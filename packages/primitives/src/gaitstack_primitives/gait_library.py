@@ -67,9 +67,14 @@ class Primitive:
         meta, act = self.meta, self.meta["action"]
         rm, heading = meta.get("reward_machine"), meta.get("heading") or {}
         values: dict[str, Any] = {
-            "robot": meta["robot"], "reward_machine": rm["name"] if rm else None, "kp": list(act["kp"]),
-            "kd": list(act["kd"]), "action_scale": act["scale"], "heading_gain": heading.get("gain", 0.0),
-            "heading_rate_limit": heading.get("rate_limit", 1.0), "physics_dt": meta["physics_dt"],
+            "robot": meta["robot"],
+            "reward_machine": rm["name"] if rm else None,
+            "kp": list(act["kp"]),
+            "kd": list(act["kd"]),
+            "action_scale": act["scale"],
+            "heading_gain": heading.get("gain", 0.0),
+            "heading_rate_limit": heading.get("rate_limit", 1.0),
+            "physics_dt": meta["physics_dt"],
             "decimation": round(meta["control_dt"] / meta["physics_dt"]),
         }
         if rm:
@@ -90,6 +95,10 @@ def find_primitive(name_or_path: str, where: str = "controller.params.name") -> 
     for folder in candidates:
         if (folder / "primitive.json").is_file():
             return Primitive(folder, json.loads((folder / "primitive.json").read_text()))
-    raise GaitstackError(f"no trained primitive '{name_or_path}' in the gait library", where=where,
-                         choices=available(), got=name_or_path,
-                         fix="Train it with `gaitstack train MANIFEST`, or add its folder to GAITSTACK_PRIMITIVE_PATH")
+    raise GaitstackError(
+        f"no trained primitive '{name_or_path}' in the gait library",
+        where=where,
+        choices=available(),
+        got=name_or_path,
+        fix="Train it with `gaitstack train MANIFEST`, or add its folder to GAITSTACK_PRIMITIVE_PATH",
+    )

@@ -28,5 +28,7 @@ def read_learning_curve(path: Path) -> list[dict]:
     (a column the row's run did not log) are left out of the row."""
     data = path.read_bytes()
     text = gzip.decompress(data).decode() if path.suffix == ".gz" else data.decode()
-    return [{k: (int(float(v)) if k == "timesteps" else float(v)) for k, v in row.items() if v != ""}
-            for row in csv.DictReader(io.StringIO(text, newline=""))]
+    return [
+        {k: (int(float(v)) if k == "timesteps" else float(v)) for k, v in row.items() if v != ""}
+        for row in csv.DictReader(io.StringIO(text, newline=""))
+    ]

@@ -27,9 +27,12 @@ def find_result(run: Path) -> Path:
     found = sorted(p.parent for p in run.glob("library/*/primitive.json"))
     if len(found) == 1:
         return found[0]
-    raise GaitstackError(f"'{run}' holds {len(found) or 'no'} trained primitives", where="RUN",
-                         choices=[p.name for p in found] or None,
-                         fix="Name a run folder of `gaitstack train` (or the primitive folder inside its library/)")
+    raise GaitstackError(
+        f"'{run}' holds {len(found) or 'no'} trained primitives",
+        where="RUN",
+        choices=[p.name for p in found] or None,
+        fix="Name a run folder of `gaitstack train` (or the primitive folder inside its library/)",
+    )
 
 
 def add_primitive(run: Path, library: Path, force: bool = False) -> Path:
@@ -43,12 +46,14 @@ def add_primitive(run: Path, library: Path, force: bool = False) -> Path:
     meta = json.loads((src / "primitive.json").read_text())
     size = OnnxPolicy(src / "policy.onnx").obs_size
     if size != meta["observation"]["size"]:
-        raise GaitstackError(f"policy.onnx takes {size} inputs, primitive.json describes {meta['observation']['size']}",
-                             where=str(src))
+        raise GaitstackError(
+            f"policy.onnx takes {size} inputs, primitive.json describes {meta['observation']['size']}", where=str(src)
+        )
     dest = library / meta["name"]
     if dest.exists() and not force:
-        raise GaitstackError(f"the library already holds '{meta['name']}'", where=str(dest),
-                             fix="Pass --force to replace it")
+        raise GaitstackError(
+            f"the library already holds '{meta['name']}'", where=str(dest), fix="Pass --force to replace it"
+        )
     dest.mkdir(parents=True, exist_ok=True)
     for name in LIBRARY_FILES:
         shutil.copy2(src / name, dest / name)
@@ -73,8 +78,10 @@ def add_library_commands(app: typer.Typer) -> None:
     @group.command("add")
     def add_command(
         run: Annotated[Path, typer.Argument(help="run folder of `gaitstack train` (or its primitive folder)")],
-        library: Annotated[Path | None, typer.Option("--library", help="gait library folder (default: the first "
-                                                     "of GAITSTACK_PRIMITIVE_PATH)")] = None,
+        library: Annotated[
+            Path | None,
+            typer.Option("--library", help="gait library folder (default: the first of GAITSTACK_PRIMITIVE_PATH)"),
+        ] = None,
         force: Annotated[bool, typer.Option("--force", help="replace an entry of the same name")] = False,
     ) -> None:
         """Promote a trained primitive into a gait library (policy.onnx + primitive.json only)."""
@@ -83,8 +90,11 @@ def add_library_commands(app: typer.Typer) -> None:
         if library is None:
             paths = [p for p in os.environ.get("GAITSTACK_PRIMITIVE_PATH", "").split(os.pathsep) if p]
             if not paths:
-                raise GaitstackError("no library folder given", where="--library",
-                                     fix="Pass --library DIR, or set GAITSTACK_PRIMITIVE_PATH")
+                raise GaitstackError(
+                    "no library folder given",
+                    where="--library",
+                    fix="Pass --library DIR, or set GAITSTACK_PRIMITIVE_PATH",
+                )
             library = Path(paths[0])
         console.print(f"added: {add_primitive(run, library, force)}")
 

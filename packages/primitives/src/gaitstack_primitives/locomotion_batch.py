@@ -54,9 +54,12 @@ def load_machine(ref, robot: RobotDescription, where: str = "env.reward_machine"
     name = ref.name
     feet = list(robot.foot_names)
     if list(machine.propositions) != feet:
-        raise GaitstackError(f"reward machine '{name}' is over propositions {list(machine.propositions)}, robot "
-                             f"'{robot.name}' has feet {feet}", where=where,
-                             fix="Use a machine written for this robot's feet (same names, robot.toml order)")
+        raise GaitstackError(
+            f"reward machine '{name}' is over propositions {list(machine.propositions)}, robot "
+            f"'{robot.name}' has feet {feet}",
+            where=where,
+            fix="Use a machine written for this robot's feet (same names, robot.toml order)",
+        )
     return machine
 
 
@@ -85,28 +88,43 @@ class LocomotionBatch:
         if np.any(kp <= 0):
             raise GaitstackError("the environment's PD needs kp > 0 on every joint", where="env.kp")
         # gains are constant: set them once; then ctrl = q_target (see gaitstack.sim.command_applier)
-        PDServo(world).apply(self.datas[0], JointCommand(self.q_default, np.zeros(self.n), kp, kd,
-                                                                np.zeros(self.n)))
+        PDServo(world).apply(self.datas[0], JointCommand(self.q_default, np.zeros(self.n), kp, kd, np.zeros(self.n)))
         self.kp, self.kd = kp, kd
         self.rewards = RewardTable.from_config(params.rewards, where="env.rewards")
         self.machine = load_machine(params.reward_machine, robot) if params.reward_machine else None
-        self.vrm = (VectorRewardMachine(self.machine, num_envs, min_dwell=params.min_dwell, mode=params.machine_mode,
-                                        bonus=params.machine_bonus, gamma=params.gamma) if self.machine else None)
+        self.vrm = (
+            VectorRewardMachine(
+                self.machine,
+                num_envs,
+                min_dwell=params.min_dwell,
+                mode=params.machine_mode,
+                bonus=params.machine_bonus,
+                gamma=params.gamma,
+            )
+            if self.machine
+            else None
+        )
         self.control_dt = params.physics_dt * params.decimation
         self.reference = self._load_reference(params.reference) if params.reference else None
         if params.observation == "imitation" and self.reference is None:
-            raise GaitstackError("the 'imitation' observation carries the reference phase and needs a reference",
-                                 where="env.observation", fix="Set env.reference, or use the 'locomotion' layout")
-        self.obs_spec = ObservationSpec(self.n, len(self.machine.states) if self.machine else 0,
-                                        self.reference is not None, params.observation)
+            raise GaitstackError(
+                "the 'imitation' observation carries the reference phase and needs a reference",
+                where="env.observation",
+                fix="Set env.reference, or use the 'locomotion' layout",
+            )
+        self.obs_spec = ObservationSpec(
+            self.n, len(self.machine.states) if self.machine else 0, self.reference is not None, params.observation
+        )
         ngeom = self.model.ngeom
         self.foot_of_geom = np.full(ngeom, -1)
         self.foot_of_geom[ix.foot_geoms] = np.arange(len(ix.foot_geoms))
         self.forbidden_geom = np.zeros(ngeom, bool)
         self.forbidden_geom[ix.robot_geoms] = True
         self.forbidden_geom[ix.foot_geoms] = False
-        self.hip_index = np.array([i for i, name in enumerate(robot.joint_names)
-                                   if any(name.endswith(s) for s in params.hip_joints)], dtype=int)
+        self.hip_index = np.array(
+            [i for i, name in enumerate(robot.joint_names) if any(name.endswith(s) for s in params.hip_joints)],
+            dtype=int,
+        )
         self.max_steps = int(round(params.episode_s / self.control_dt))
         self.commands = CommandSchedule(params.commands, num_envs)
         self.rng = np.random.default_rng(seed)
@@ -144,13 +162,24 @@ class LocomotionBatch:
             path = folder / f"{value}.npz"
             if not path.is_file():
                 have = sorted(f.stem for f in folder.glob("*.npz")) if folder.is_dir() else []
-                raise GaitstackError(f"robot '{self.robot.name}' has no reference motion '{value}'",
-                                     where="env.reference", choices=have,
-                                     fix="Name one of them, or a .npz path made by `gaitstack retarget`")
+                raise GaitstackError(
+                    f"robot '{self.robot.name}' has no reference motion '{value}'",
+                    where="env.reference",
+                    choices=have,
+                    fix="Name one of them, or a .npz path made by `gaitstack retarget`",
+                )
         ix = self.ix
-        return ReferenceMotion.from_file(path, self.model, self.robot.name, list(self.robot.joint_names),
-                                         ix.joint_qpos, ix.base_qpos, ix.foot_sites, self.control_dt,
-                                         self.p.imitation.contact_height)
+        return ReferenceMotion.from_file(
+            path,
+            self.model,
+            self.robot.name,
+            list(self.robot.joint_names),
+            ix.joint_qpos,
+            ix.base_qpos,
+            ix.foot_sites,
+            self.control_dt,
+            self.p.imitation.contact_height,
+        )
 
     def _gather(self, i: int, d: mujoco.MjData) -> None:
         """Copy one environment's state into the batch arrays (reset path)."""
@@ -206,19 +235,32 @@ class LocomotionBatch:
         ix = self.ix
         if self.obs_spec.layout == "imitation":
             return build_imitation_observation(
-                self.qpos[:, ix.joint_qpos], self.q_default, self.qvel[:, ix.joint_dof],
-                self.qvel[:, ix.base_dof + 3 : ix.base_dof + 6], self.qpos[:, ix.base_qpos + 3 : ix.base_qpos + 7],
-                self.a1, observed_command(self.command, self.yaw_error, self.p.heading_gain,
-                                          self.p.heading_rate_limit), self._phase())
+                self.qpos[:, ix.joint_qpos],
+                self.q_default,
+                self.qvel[:, ix.joint_dof],
+                self.qvel[:, ix.base_dof + 3 : ix.base_dof + 6],
+                self.qpos[:, ix.base_qpos + 3 : ix.base_qpos + 7],
+                self.a1,
+                observed_command(self.command, self.yaw_error, self.p.heading_gain, self.p.heading_rate_limit),
+                self._phase(),
+            )
         if rot is None:
             rot = quat_to_rotation(self.qpos[:, ix.base_qpos + 3 : ix.base_qpos + 7])
         return build_observation(
-            self.obs_spec, self.qpos[:, ix.joint_qpos], self.q_default, self.qvel[:, ix.joint_dof], self._base_height(),
-            rot, self.qvel[:, ix.base_dof : ix.base_dof + 3], self.qvel[:, ix.base_dof + 3 : ix.base_dof + 6],
-            self.a1, self.a2, observed_command(self.command, self.yaw_error, self.p.heading_gain,
-                                               self.p.heading_rate_limit),
+            self.obs_spec,
+            self.qpos[:, ix.joint_qpos],
+            self.q_default,
+            self.qvel[:, ix.joint_dof],
+            self._base_height(),
+            rot,
+            self.qvel[:, ix.base_dof : ix.base_dof + 3],
+            self.qvel[:, ix.base_dof + 3 : ix.base_dof + 6],
+            self.a1,
+            self.a2,
+            observed_command(self.command, self.yaw_error, self.p.heading_gain, self.p.heading_rate_limit),
             self.vrm.observation() if self.vrm else None,
-            self._phase() if self.reference is not None else None)
+            self._phase() if self.reference is not None else None,
+        )
 
     # -- episode -------------------------------------------------------------------------------
     def reset(self, mask: np.ndarray | None = None) -> np.ndarray:
@@ -237,8 +279,9 @@ class LocomotionBatch:
             if ref is not None and rsi[j]:
                 self._reference_state(d, int(ref.index(self.phase_s[i : i + 1])[0]))
             d.qpos[ix.joint_qpos] += self.rng.normal(0.0, self.p.init_noise, self.n)
-            d.ctrl[ix.actuators] = d.qpos[ix.joint_qpos] if ref is not None and self.p.imitation.residual \
-                else self.q_default
+            d.ctrl[ix.actuators] = (
+                d.qpos[ix.joint_qpos] if ref is not None and self.p.imitation.residual else self.q_default
+            )
             mujoco.mj_forward(self.model, d)
             self._gather(i, d)
         self.feet_prev[index] = self.feet[index]
@@ -301,11 +344,25 @@ class LocomotionBatch:
         foot_vel = (self.feet - self.feet_prev) / self.control_dt
         q = self.qpos[:, ix.joint_qpos]
         batch = RewardBatch(
-            command=self.command, base_lin_vel=lin_body, base_ang_vel=self.qvel[:, ix.base_dof + 3 : ix.base_dof + 6],
-            yaw_error=self.yaw_error, rpy=rpy, tau=self.tau, q=q,
-            q_init=np.broadcast_to(self.q_default, q.shape), qd=self.qvel[:, ix.joint_dof], hip_index=self.hip_index,
-            foot_contact=self.contact, foot_pos=self.feet, foot_vel=foot_vel, action=a, action_prev=self.a1,
-            action_prev2=self.a2, forbidden_contact=forbidden, groups=self._groups())
+            command=self.command,
+            base_lin_vel=lin_body,
+            base_ang_vel=self.qvel[:, ix.base_dof + 3 : ix.base_dof + 6],
+            yaw_error=self.yaw_error,
+            rpy=rpy,
+            tau=self.tau,
+            q=q,
+            q_init=np.broadcast_to(self.q_default, q.shape),
+            qd=self.qvel[:, ix.joint_dof],
+            hip_index=self.hip_index,
+            foot_contact=self.contact,
+            foot_pos=self.feet,
+            foot_vel=foot_vel,
+            action=a,
+            action_prev=self.a1,
+            action_prev2=self.a2,
+            forbidden_contact=forbidden,
+            groups=self._groups(),
+        )
         if ref is not None:
             batch.q_ref, batch.q_prev, batch.q_ref_prev = ref.q[k_now], self.q_prev, ref.q[k_prev]
             batch.contact_ref = ref.foot_contact[k_now]
@@ -328,8 +385,13 @@ class LocomotionBatch:
         truncated = self.steps >= self.max_steps
         self.command = self.commands.at(self.steps * self.control_dt)
         obs = self.observe(rot)
-        info = {"terms": terms, "foot_contact": self.contact.copy(), "fallen": fallen, "forbidden": self.forbidden.copy(),
-                "base_lin_vel": lin_body}
+        info = {
+            "terms": terms,
+            "foot_contact": self.contact.copy(),
+            "fallen": fallen,
+            "forbidden": self.forbidden.copy(),
+            "base_lin_vel": lin_body,
+        }
         return obs, reward.astype(np.float32), forbidden.copy(), truncated & ~forbidden, info
 
     def _groups(self) -> dict[str, np.ndarray]:

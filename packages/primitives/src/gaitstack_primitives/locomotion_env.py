@@ -31,8 +31,11 @@ def env_params(kwargs: dict[str, Any] | LocomotionEnvParams) -> LocomotionEnvPar
     except ValidationError as exc:
         err = exc.errors()[0]
         where = ".".join(str(p) for p in err["loc"])
-        raise GaitstackError(f"{err['msg']} (got {err.get('input')!r})", where=f"env.{where}",
-                             choices=list(LocomotionEnvParams.model_fields)) from None
+        raise GaitstackError(
+            f"{err['msg']} (got {err.get('input')!r})",
+            where=f"env.{where}",
+            choices=list(LocomotionEnvParams.model_fields),
+        ) from None
 
 
 class LocomotionEnv(gym.Env):

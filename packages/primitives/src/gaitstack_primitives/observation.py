@@ -65,10 +65,26 @@ class ObservationSpec:
     def blocks(self) -> dict[str, int]:
         n = self.n_joints
         if self.layout == "imitation":
-            return {"command": 2, "joint_pos": n, "joint_vel": n, "last_action": n, "base_ang_vel": 3,
-                    "base_quat": 4, "phase": 2}
-        out = {"joint_pos": n, "joint_vel": n, "base_height": 1, "gravity": 3, "base_lin_vel": 3,
-               "base_ang_vel": 3, "last_action": n, "last_action2": n, "command": 3}
+            return {
+                "command": 2,
+                "joint_pos": n,
+                "joint_vel": n,
+                "last_action": n,
+                "base_ang_vel": 3,
+                "base_quat": 4,
+                "phase": 2,
+            }
+        out = {
+            "joint_pos": n,
+            "joint_vel": n,
+            "base_height": 1,
+            "gravity": 3,
+            "base_lin_vel": 3,
+            "base_ang_vel": 3,
+            "last_action": n,
+            "last_action2": n,
+            "command": 3,
+        }
         if self.machine_states:
             out["machine"] = self.machine_states + 1
         if self.phase:
@@ -96,26 +112,48 @@ def observed_command(command: np.ndarray, yaw_error: np.ndarray, gain: float, li
 def quat_to_rotation(quat: np.ndarray) -> np.ndarray:
     """(B, 4) unit quaternions (w, x, y, z), world<-body, to (B, 3, 3) rotation matrices."""
     w, x, y, z = quat[:, 0], quat[:, 1], quat[:, 2], quat[:, 3]
-    return np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-    ], -2)
+    return np.stack(
+        [
+            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+            np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+            np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+        ],
+        -2,
+    )
 
 
-def build_observation(spec: ObservationSpec, q: np.ndarray, q_default: np.ndarray, qd: np.ndarray,
-                      base_height: np.ndarray, rotation: np.ndarray, lin_vel_world: np.ndarray,
-                      ang_vel_body: np.ndarray, last_action: np.ndarray, last_action2: np.ndarray,
-                      command: np.ndarray, machine: np.ndarray | None = None,
-                      phase: np.ndarray | None = None) -> np.ndarray:
+def build_observation(
+    spec: ObservationSpec,
+    q: np.ndarray,
+    q_default: np.ndarray,
+    qd: np.ndarray,
+    base_height: np.ndarray,
+    rotation: np.ndarray,
+    lin_vel_world: np.ndarray,
+    ang_vel_body: np.ndarray,
+    last_action: np.ndarray,
+    last_action2: np.ndarray,
+    command: np.ndarray,
+    machine: np.ndarray | None = None,
+    phase: np.ndarray | None = None,
+) -> np.ndarray:
     """(B, spec.size) float32. Shapes: q, qd, actions (B, n); base_height (B,); rotation (B, 3, 3)
     world<-body; lin_vel_world (B, 3) [m/s]; ang_vel_body (B, 3) [rad/s]; command (B, 3);
     machine (B, U + 1); phase (B,) [rad]."""
     rt = np.transpose(rotation, (0, 2, 1))
     gravity = -rt[:, :, 2]  # body-frame image of world -z
     lin_body = np.einsum("bij,bj->bi", rt, lin_vel_world)
-    parts = [q - q_default, JOINT_VEL_SCALE * qd, base_height[:, None], gravity, LIN_VEL_SCALE * lin_body,
-             ANG_VEL_SCALE * ang_vel_body, last_action, last_action2, command * COMMAND_SCALE]
+    parts = [
+        q - q_default,
+        JOINT_VEL_SCALE * qd,
+        base_height[:, None],
+        gravity,
+        LIN_VEL_SCALE * lin_body,
+        ANG_VEL_SCALE * ang_vel_body,
+        last_action,
+        last_action2,
+        command * COMMAND_SCALE,
+    ]
     if spec.machine_states:
         parts.append(machine)
     if spec.phase:
@@ -123,13 +161,27 @@ def build_observation(spec: ObservationSpec, q: np.ndarray, q_default: np.ndarra
     return np.concatenate(parts, axis=1).astype(np.float32)
 
 
-def build_imitation_observation(q: np.ndarray, q_default: np.ndarray, qd: np.ndarray, ang_vel_body: np.ndarray,
-                                quat: np.ndarray, last_action: np.ndarray, command: np.ndarray,
-                                phase: np.ndarray) -> np.ndarray:
+def build_imitation_observation(
+    q: np.ndarray,
+    q_default: np.ndarray,
+    qd: np.ndarray,
+    ang_vel_body: np.ndarray,
+    quat: np.ndarray,
+    last_action: np.ndarray,
+    command: np.ndarray,
+    phase: np.ndarray,
+) -> np.ndarray:
     """(B, 3n + 11) float32 in the ``imitation`` layout. Shapes: q, qd, last_action (B, n);
     ang_vel_body (B, 3) [rad/s]; quat (B, 4) (w, x, y, z); command (B, 3) (vx, vy, yaw rate), of
     which vx and the yaw rate are observed; phase (B,) [rad]."""
     quat = quat * np.where(quat[:, :1] < 0, -1.0, 1.0)
-    parts = [command[:, [0, 2]] * COMMAND_SCALE[[0, 2]], q - q_default, JOINT_VEL_SCALE * qd, last_action,
-             ANG_VEL_SCALE * ang_vel_body, quat, np.stack([np.sin(phase), np.cos(phase)], -1)]
+    parts = [
+        command[:, [0, 2]] * COMMAND_SCALE[[0, 2]],
+        q - q_default,
+        JOINT_VEL_SCALE * qd,
+        last_action,
+        ANG_VEL_SCALE * ang_vel_body,
+        quat,
+        np.stack([np.sin(phase), np.cos(phase)], -1),
+    ]
     return np.concatenate(parts, axis=1).astype(np.float32)

@@ -14,8 +14,7 @@ from pathlib import Path
 import numpy as np
 
 
-def export_onnx(model, obs_mean: np.ndarray, obs_var: np.ndarray, clip_obs: float, epsilon: float,
-                path: Path) -> None:
+def export_onnx(model, obs_mean: np.ndarray, obs_var: np.ndarray, clip_obs: float, epsilon: float, path: Path) -> None:
     from gaitstack_primitives.torch_setup import import_torch
 
     torch = import_torch()
@@ -38,9 +37,18 @@ def export_onnx(model, obs_mean: np.ndarray, obs_var: np.ndarray, clip_obs: floa
     dummy = torch.zeros((1, len(obs_mean)), dtype=torch.float32)
     path.parent.mkdir(parents=True, exist_ok=True)
     with torch.no_grad():
-        torch.onnx.export(module, (dummy,), str(path), input_names=["obs"], output_names=["action"],
-                          dynamic_shapes=({0: torch.export.Dim("batch")},), opset_version=18,
-                          dynamo=True, external_data=False, verbose=False)
+        torch.onnx.export(
+            module,
+            (dummy,),
+            str(path),
+            input_names=["obs"],
+            output_names=["action"],
+            dynamic_shapes=({0: torch.export.Dim("batch")},),
+            opset_version=18,
+            dynamo=True,
+            external_data=False,
+            verbose=False,
+        )
 
 
 class OnnxPolicy:

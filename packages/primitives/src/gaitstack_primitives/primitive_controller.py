@@ -39,21 +39,30 @@ class PrimitiveController(Controller):
             raise GaitstackError(
                 f"primitive '{prim.name}' was trained for robot '{meta['robot']}' ({len(act['joint_names'])} joints), "
                 f"this run's robot is '{robot.name}' ({robot.n_joints} joints): observation and action do not match",
-                where="controller.params.name", fix=f"Use a primitive trained for '{robot.name}', or set robot.name "
-                f"= \"{meta['robot']}\"")
+                where="controller.params.name",
+                fix=f"Use a primitive trained for '{robot.name}', or set robot.name = \"{meta['robot']}\"",
+            )
         obs = meta["observation"]
         self.spec = ObservationSpec(obs["n_joints"], obs["machine_states"], obs["phase"])
         self.policy = OnnxPolicy(prim.onnx_path)
         if self.policy.obs_size != self.spec.size:
-            raise GaitstackError(f"primitive '{prim.name}': policy.onnx takes {self.policy.obs_size} inputs, "
-                                 f"primitive.json describes {self.spec.size}", where=str(prim.folder))
+            raise GaitstackError(
+                f"primitive '{prim.name}': policy.onnx takes {self.policy.obs_size} inputs, "
+                f"primitive.json describes {self.spec.size}",
+                where=str(prim.folder),
+            )
         if self.spec.phase:
-            raise GaitstackError(f"primitive '{prim.name}' tracks a reference clip; the controller does not replay "
-                                 "clip phases yet", where="controller.params.name")
+            raise GaitstackError(
+                f"primitive '{prim.name}' tracks a reference clip; the controller does not replay clip phases yet",
+                where="controller.params.name",
+            )
         if abs(context.control_dt - meta["control_dt"]) > 1e-9:
-            raise GaitstackError(f"primitive '{prim.name}' acts every {meta['control_dt']} s, the run's control_dt is "
-                                 f"{context.control_dt} s", where="run.control_dt",
-                                 fix=f"Set run.control_dt = {meta['control_dt']} (and physics_dt = {meta['physics_dt']})")
+            raise GaitstackError(
+                f"primitive '{prim.name}' acts every {meta['control_dt']} s, the run's control_dt is "
+                f"{context.control_dt} s",
+                where="run.control_dt",
+                fix=f"Set run.control_dt = {meta['control_dt']} (and physics_dt = {meta['physics_dt']})",
+            )
         self.q_default = np.asarray(act["q_default"])
         self.scale = float(act["scale"])
         self.kp, self.kd = np.asarray(act["kp"]), np.asarray(act["kd"])
@@ -67,8 +76,14 @@ class PrimitiveController(Controller):
             from gaitstack_primitives.locomotion_batch import load_machine
 
             rm = meta["reward_machine"]
-            self.vrm = VectorRewardMachine(load_machine(rm["name"], robot), 1, min_dwell=rm["min_dwell"],
-                                           mode=rm["mode"], bonus=rm["bonus"], gamma=rm["gamma"])
+            self.vrm = VectorRewardMachine(
+                load_machine(rm["name"], robot),
+                1,
+                min_dwell=rm["min_dwell"],
+                mode=rm["mode"],
+                bonus=rm["bonus"],
+                gamma=rm["gamma"],
+            )
         heading = meta.get("heading") or {}
         self.heading_gain = float(heading.get("gain", 0.0))
         self.heading_limit = float(heading.get("rate_limit", 1.0))
@@ -83,14 +98,28 @@ class PrimitiveController(Controller):
             if self.vrm is not None:
                 self.vrm.step(state.foot_contact[None, :])
         self._first = False
-        cmd = observed_command(np.array([[command.vx, command.vy, command.yaw_rate]]),
-                               np.array([self.heading - state.rpy[2]]), self.heading_gain, self.heading_limit)
+        cmd = observed_command(
+            np.array([[command.vx, command.vy, command.yaw_rate]]),
+            np.array([self.heading - state.rpy[2]]),
+            self.heading_gain,
+            self.heading_limit,
+        )
         x, y, z = state.base_pos
         height = np.array([z - self.world.ground_height(float(x), float(y))])
         obs = build_observation(
-            self.spec, state.q[None, :], self.q_default, state.qd[None, :], height, state.rotation[None], state.base_lin_vel[None],
-            state.base_ang_vel[None], self.a1, self.a2, cmd,
-            self.vrm.observation() if self.vrm is not None else None)
+            self.spec,
+            state.q[None, :],
+            self.q_default,
+            state.qd[None, :],
+            height,
+            state.rotation[None],
+            state.base_lin_vel[None],
+            state.base_ang_vel[None],
+            self.a1,
+            self.a2,
+            cmd,
+            self.vrm.observation() if self.vrm is not None else None,
+        )
         a = np.clip(self.policy(obs)[0].astype(float), -1.0, 1.0)
         self.a2, self.a1 = self.a1, a[None, :]
         self.last_action = a

@@ -31,8 +31,14 @@ def _machines_for(robot) -> list:
     return out
 
 
-def evaluate_manifest(manifest_path: Path, episodes: int = 20, out: Path | None = None, yaw_jitter: float = 0.1,
-                      video: bool = False, overrides: dict[str, Any] | None = None) -> dict[str, Any]:
+def evaluate_manifest(
+    manifest_path: Path,
+    episodes: int = 20,
+    out: Path | None = None,
+    yaw_jitter: float = 0.1,
+    video: bool = False,
+    overrides: dict[str, Any] | None = None,
+) -> dict[str, Any]:
     base = gaitstack.load_manifest(manifest_path, overrides)
     out = out or Path("runs") / f"eval-{base.name}"
     out.mkdir(parents=True, exist_ok=True)
@@ -42,14 +48,22 @@ def evaluate_manifest(manifest_path: Path, episodes: int = 20, out: Path | None 
     machines: list | None = None
     for k in range(episodes):
         yaw = float(rng.uniform(-yaw_jitter, yaw_jitter))
-        manifest = gaitstack.load_manifest(manifest_path, {**(overrides or {}), "robot.params.base_yaw": yaw,
-                                                     "run.video": video and k == 0})
+        manifest = gaitstack.load_manifest(
+            manifest_path, {**(overrides or {}), "robot.params.base_yaw": yaw, "run.video": video and k == 0}
+        )
         stack = gaitstack.build(manifest)
         result = stack.run(out / "episode-0" if k == 0 else None, write=k == 0)
         m = result.metrics
-        row = {"episode": k, "base_yaw": yaw, "fell": m["fell"], "vx_error": m["mean_abs_error"]["vx"],
-               "vy_error": m["mean_abs_error"]["vy"], "lateral_drift_m": m.get("lateral_drift_m"),
-               "distance_m": m.get("distance_m"), "heading_change_rad": m.get("heading_change_rad")}
+        row = {
+            "episode": k,
+            "base_yaw": yaw,
+            "fell": m["fell"],
+            "vx_error": m["mean_abs_error"]["vx"],
+            "vy_error": m["mean_abs_error"]["vy"],
+            "lateral_drift_m": m.get("lateral_drift_m"),
+            "distance_m": m.get("distance_m"),
+            "heading_change_rad": m.get("heading_change_rad"),
+        }
         controller = stack.controller
         stand = getattr(stack.task.params, "stand_time", 0.0) + 1.0
         start = int(round(stand / manifest.run.control_dt))
@@ -58,14 +72,17 @@ def evaluate_manifest(manifest_path: Path, episodes: int = 20, out: Path | None 
         if machines is None:  # the same robot every episode: compile its machines once
             machines = _machines_for(stack.world.robot)
         for other in machines:
-            row[f"follow_share/{other.name}"] = automaton_windows(other, contacts, manifest.run.control_dt,
-                                                                  start=start)["follow_share"]
+            row[f"follow_share/{other.name}"] = automaton_windows(
+                other, contacts, manifest.run.control_dt, start=start
+            )["follow_share"]
         if getattr(controller, "vrm", None) is not None:
             machine = controller.vrm.machine
             row.update(automaton_windows(machine, contacts, manifest.run.control_dt, start=start))
         rows.append(row)
     summary = {
-        "manifest": str(manifest_path), "episodes": episodes, "falls": int(sum(r["fell"] for r in rows)),
+        "manifest": str(manifest_path),
+        "episodes": episodes,
+        "falls": int(sum(r["fell"] for r in rows)),
         "mean_vx_error": float(np.mean([r["vx_error"] for r in rows])),
         "max_vx_error": float(np.max([r["vx_error"] for r in rows])),
         "mean_lateral_drift_m": float(np.mean([r["lateral_drift_m"] or 0.0 for r in rows])),

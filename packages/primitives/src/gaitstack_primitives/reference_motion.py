@@ -48,8 +48,15 @@ def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Hamilton product of (..., 4) quaternions (w, x, y, z)."""
     aw, ax, ay, az = np.moveaxis(a, -1, 0)
     bw, bx, by, bz = np.moveaxis(b, -1, 0)
-    return np.stack([aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
-                     aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw], -1)
+    return np.stack(
+        [
+            aw * bw - ax * bx - ay * by - az * bz,
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+        ],
+        -1,
+    )
 
 
 def _quat_conj(a: np.ndarray) -> np.ndarray:
@@ -95,33 +102,53 @@ class ReferenceMotion:
         return len(self.q)
 
     @classmethod
-    def from_file(cls, path: str | Path, model: mujoco.MjModel, robot: str, joint_names: list[str],
-                  joint_qpos: np.ndarray, base_qpos: int, foot_sites: np.ndarray, control_dt: float,
-                  contact_height: float = 0.03, where: str = "env.reference") -> ReferenceMotion:
+    def from_file(
+        cls,
+        path: str | Path,
+        model: mujoco.MjModel,
+        robot: str,
+        joint_names: list[str],
+        joint_qpos: np.ndarray,
+        base_qpos: int,
+        foot_sites: np.ndarray,
+        control_dt: float,
+        contact_height: float = 0.03,
+        where: str = "env.reference",
+    ) -> ReferenceMotion:
         """Load, close the cycle, resample on ``control_dt`` and recompute contacts on ``model``.
         ``joint_qpos`` (n,) and ``foot_sites`` (f,) index the model; errors name ``where``."""
         file = Path(path)
         if not file.is_file():
-            raise GaitstackError(f"reference motion '{path}' not found", where=where,
-                                 fix="Make one with `gaitstack retarget CLIP --robot ROBOT --out FILE.npz`")
+            raise GaitstackError(
+                f"reference motion '{path}' not found",
+                where=where,
+                fix="Make one with `gaitstack retarget CLIP --robot ROBOT --out FILE.npz`",
+            )
         try:
             z = np.load(file, allow_pickle=False)
         except Exception as exc:
             raise GaitstackError(f"'{path}' is not an .npz reference: {exc}", where=where) from None
         with z:
             if "format" not in z.files or str(z["format"]) != FORMAT:
-                raise GaitstackError(f"'{path}' is not a {FORMAT} file (arrays: {sorted(z.files)})", where=where,
-                                     fix="Make it with `gaitstack retarget`")
+                raise GaitstackError(
+                    f"'{path}' is not a {FORMAT} file (arrays: {sorted(z.files)})",
+                    where=where,
+                    fix="Make it with `gaitstack retarget`",
+                )
             ref_robot = str(z["robot"])
             if ref_robot != robot:
-                raise GaitstackError(f"reference '{file.name}' was made for robot '{ref_robot}', the environment's "
-                                     f"robot is '{robot}'", where=where,
-                                     fix=f"Retarget the clip onto '{robot}' (`gaitstack retarget CLIP --robot "
-                                         f"{robot}`)")
+                raise GaitstackError(
+                    f"reference '{file.name}' was made for robot '{ref_robot}', the environment's robot is '{robot}'",
+                    where=where,
+                    fix=f"Retarget the clip onto '{robot}' (`gaitstack retarget CLIP --robot {robot}`)",
+                )
             names = [str(s) for s in z["joint_names"]]
             if names != list(joint_names):
-                raise GaitstackError(f"reference joints {names} differ from robot '{robot}''s {list(joint_names)}",
-                                     where=where, fix="Retarget the clip again with this robot's robot.toml")
+                raise GaitstackError(
+                    f"reference joints {names} differ from robot '{robot}''s {list(joint_names)}",
+                    where=where,
+                    fix="Retarget the clip again with this robot's robot.toml",
+                )
             fps, q, root_pos, root_quat = float(z["fps"]), np.asarray(z["q"], float), z["root_pos"], z["root_quat"]
         T = len(q)
         if T < 3 or not np.all(np.isfinite(q)):
@@ -150,8 +177,21 @@ class ReferenceMotion:
         rel *= np.sign(rel[:, :1] + 1e-12)
         ang = 2.0 * rel[:, 1:] / step  # small-angle rotation vector rate, body frame [rad/s]
         contact = cls._contacts(model, q_k, height, quat, joint_qpos, base_qpos, foot_sites, contact_height)
-        return cls(str(file), robot, control_dt, period, speed, q_k, qd_k, height, quat, vel, ang, contact,
-                   float(np.abs(delta).max()))
+        return cls(
+            str(file),
+            robot,
+            control_dt,
+            period,
+            speed,
+            q_k,
+            qd_k,
+            height,
+            quat,
+            vel,
+            ang,
+            contact,
+            float(np.abs(delta).max()),
+        )
 
     @staticmethod
     def _contacts(model, q, height, quat, joint_qpos, base_qpos, foot_sites, contact_height) -> np.ndarray:

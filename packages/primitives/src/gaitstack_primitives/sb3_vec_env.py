@@ -25,11 +25,13 @@ from gaitstack_primitives.locomotion_batch import LocomotionBatch
 
 class LocomotionVecEnv(VecEnv):
     render_mode = None
+
     def __init__(self, params: LocomotionEnvParams, num_envs: int, seed: int = 0) -> None:
         self.batch = LocomotionBatch(params, num_envs, seed)
         d = self.batch.obs_spec.size
-        super().__init__(num_envs, spaces.Box(-np.inf, np.inf, (d,), np.float32),
-                         spaces.Box(-1.0, 1.0, (self.batch.n,), np.float32))
+        super().__init__(
+            num_envs, spaces.Box(-np.inf, np.inf, (d,), np.float32), spaces.Box(-1.0, 1.0, (self.batch.n,), np.float32)
+        )
         self._actions = np.zeros((num_envs, self.batch.n))
         self._returns = np.zeros(num_envs)
         self._lengths = np.zeros(num_envs, dtype=np.int64)
@@ -61,11 +63,17 @@ class LocomotionVecEnv(VecEnv):
         infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
         if done.any():
             for i in np.flatnonzero(done):
-                infos[i] = {"terminal_observation": obs[i].copy(), "TimeLimit.truncated": bool(truncated[i]),
-                            "episode": {"r": float(self._returns[i]), "l": int(self._lengths[i]),
-                                        "t": round(time.time() - self._start, 6)},
-                            "reward_terms": {k: float(v[i]) for k, v in self._term_sums.items()},
-                            "fell": bool(terminated[i])}
+                infos[i] = {
+                    "terminal_observation": obs[i].copy(),
+                    "TimeLimit.truncated": bool(truncated[i]),
+                    "episode": {
+                        "r": float(self._returns[i]),
+                        "l": int(self._lengths[i]),
+                        "t": round(time.time() - self._start, 6),
+                    },
+                    "reward_terms": {k: float(v[i]) for k, v in self._term_sums.items()},
+                    "fell": bool(terminated[i]),
+                }
                 self._returns[i] = 0.0
                 self._lengths[i] = 0
                 for v in self._term_sums.values():

@@ -40,10 +40,13 @@ def _init_state(value: str) -> Path:
         found = find_training_state(candidate)
         if found is not None:
             return found
-    raise GaitstackError(f"no training state in '{value}'", where="task.params.init_from",
-                         fix="Name a folder holding tensors.safetensors, normalizer.npz and state.json (a "
-                             "training's <out>/checkpoint, its state_dir, or a results/primitives/*/state folder); "
-                             "a library primitive holds only its ONNX policy and cannot be fine-tuned")
+    raise GaitstackError(
+        f"no training state in '{value}'",
+        where="task.params.init_from",
+        fix="Name a folder holding tensors.safetensors, normalizer.npz and state.json (a "
+        "training's <out>/checkpoint, its state_dir, or a results/primitives/*/state folder); "
+        "a library primitive holds only its ONNX policy and cannot be fine-tuned",
+    )
 
 
 def build_ppo(ppo: PPOParams, vecnorm, seed: int, tensorboard: Path | None = None):
@@ -55,12 +58,29 @@ def build_ppo(ppo: PPOParams, vecnorm, seed: int, tensorboard: Path | None = Non
     torch = import_torch()
     arch = list(ppo.net_arch)
     return PPO(
-        "MlpPolicy", vecnorm, n_steps=ppo.n_steps, batch_size=ppo.batch_size, n_epochs=ppo.n_epochs,
-        learning_rate=ppo.learning_rate, gamma=ppo.gamma, gae_lambda=ppo.gae_lambda, clip_range=ppo.clip_range,
-        ent_coef=ppo.ent_coef, vf_coef=ppo.vf_coef, max_grad_norm=ppo.max_grad_norm, target_kl=ppo.target_kl,
-        seed=seed, device="cpu", verbose=0, tensorboard_log=str(tensorboard) if tensorboard else None,
-        policy_kwargs={"net_arch": {"pi": arch, "vf": arch}, "log_std_init": ppo.log_std_init,
-                       "activation_fn": getattr(torch.nn, ACTIVATIONS[ppo.activation])})
+        "MlpPolicy",
+        vecnorm,
+        n_steps=ppo.n_steps,
+        batch_size=ppo.batch_size,
+        n_epochs=ppo.n_epochs,
+        learning_rate=ppo.learning_rate,
+        gamma=ppo.gamma,
+        gae_lambda=ppo.gae_lambda,
+        clip_range=ppo.clip_range,
+        ent_coef=ppo.ent_coef,
+        vf_coef=ppo.vf_coef,
+        max_grad_norm=ppo.max_grad_norm,
+        target_kl=ppo.target_kl,
+        seed=seed,
+        device="cpu",
+        verbose=0,
+        tensorboard_log=str(tensorboard) if tensorboard else None,
+        policy_kwargs={
+            "net_arch": {"pi": arch, "vf": arch},
+            "log_std_init": ppo.log_std_init,
+            "activation_fn": getattr(torch.nn, ACTIVATIONS[ppo.activation]),
+        },
+    )
 
 
 def model_from_state(folder: Path | str, n_envs: int | None = None):
@@ -78,8 +98,9 @@ def model_from_state(folder: Path | str, n_envs: int | None = None):
         raise GaitstackError(f"'{found}' does not record its environment and PPO settings", where=str(found))
     ppo = PPOParams.model_validate(meta["ppo"])
     venv = LocomotionVecEnv(LocomotionEnvParams.model_validate(meta["env"]), n_envs or ppo.n_envs, 0)
-    vecnorm = VecNormalize(venv, norm_obs=ppo.normalize_obs, norm_reward=ppo.normalize_reward, clip_obs=ppo.clip_obs,
-                           gamma=ppo.gamma)
+    vecnorm = VecNormalize(
+        venv, norm_obs=ppo.normalize_obs, norm_reward=ppo.normalize_reward, clip_obs=ppo.clip_obs, gamma=ppo.gamma
+    )
     model = build_ppo(ppo, vecnorm, 0)
     load_training_state(found, model, vecnorm, venv.batch.rng)
     vecnorm.training = False
@@ -112,10 +133,13 @@ class PPOParams(Params):
     activation: Literal["leaky_relu", "elu", "tanh", "relu"] = Field("leaky_relu", description="hidden activation")
     log_std_init: float = Field(-1.0, description="initial log std of the Gaussian policy")
     max_action_std: float | None = Field(
-        None, gt=0, description="upper bound of the policy's action std, log_std clamped before every rollout; "
+        None,
+        gt=0,
+        description="upper bound of the policy's action std, log_std clamped before every rollout; "
         "SB3 scores the unclipped Gaussian while the environment clips actions to [-1, 1], so nothing else "
         "stops the std from growing past the action range (long fine-tunes reached std 4-10: bang-bang "
-        "exploration the deterministic policy never sees); unset: unbounded")
+        "exploration the deterministic policy never sees); unset: unbounded",
+    )
     normalize_obs: bool = Field(True, description="VecNormalize observations")
     normalize_reward: bool = Field(True, description="VecNormalize rewards (by the return's std)")
     clip_obs: float = Field(10.0, gt=0, description="clip of normalised observations")
@@ -123,21 +147,29 @@ class PPOParams(Params):
 
 
 class TrainPrimitiveParams(Params):
-    env: LocomotionEnvParams = Field(default_factory=LocomotionEnvParams,
-                                     description="the environment (its robot is the manifest's)")
+    env: LocomotionEnvParams = Field(
+        default_factory=LocomotionEnvParams, description="the environment (its robot is the manifest's)"
+    )
     ppo: PPOParams = Field(default_factory=PPOParams, description="PPO settings")
     total_timesteps: int = Field(20_000_000, ge=1, description="samples of the full run")
     checkpoint_every: int = Field(200_000, ge=1, description="samples between checkpoints")
     gait: str = Field("", description="label of the gait (defaults to the reward machine's name)")
-    library: str | None = Field(None, description="gait-library folder to write the primitive into "
-                                                  "(default <out>/library)")
-    state_dir: str | None = Field(None, description="folder of the resumable training state (pickle-free, a few "
-                                  "MB; relative to the working directory), instead of <out>/checkpoint: commit it "
-                                  "and `gaitstack train` continues the run on any machine")
-    init_from: str | None = Field(None, description="fine-tune: start from this training state (a folder of "
-                                  "tensors.safetensors, normalizer.npz, state.json, or a run folder holding one in "
-                                  "checkpoint/ or state/: weights, optimiser, normaliser, learning curve) when the "
-                                  "run has no state of its own; the budget counts its samples too")
+    library: str | None = Field(
+        None, description="gait-library folder to write the primitive into (default <out>/library)"
+    )
+    state_dir: str | None = Field(
+        None,
+        description="folder of the resumable training state (pickle-free, a few "
+        "MB; relative to the working directory), instead of <out>/checkpoint: commit it "
+        "and `gaitstack train` continues the run on any machine",
+    )
+    init_from: str | None = Field(
+        None,
+        description="fine-tune: start from this training state (a folder of "
+        "tensors.safetensors, normalizer.npz, state.json, or a run folder holding one in "
+        "checkpoint/ or state/: weights, optimiser, normaliser, learning curve) when the "
+        "run has no state of its own; the budget counts its samples too",
+    )
 
 
 ACTIVATIONS = {"leaky_relu": "LeakyReLU", "elu": "ELU", "tanh": "Tanh", "relu": "ReLU"}
@@ -158,9 +190,13 @@ class TrainPrimitive(Job):
 
         p, manifest, out = self.p, context.manifest, context.out_dir
         if manifest.controller.spec.name != "primitive":
-            raise GaitstackError("train-primitive writes the primitive the controller names; the manifest's "
-                                 f"controller is '{manifest.controller.spec.name}'", where="controller.name",
-                                 choices=["primitive"], fix='Set [controller] name = "primitive", params = { name = "..." }')
+            raise GaitstackError(
+                "train-primitive writes the primitive the controller names; the manifest's "
+                f"controller is '{manifest.controller.spec.name}'",
+                where="controller.name",
+                choices=["primitive"],
+                fix='Set [controller] name = "primitive", params = { name = "..." }',
+            )
         name = manifest.controller.params.name
         env_params = p.env.model_copy(update={"robot": manifest.robot.spec.name})
         seed = manifest.model.seed
@@ -175,8 +211,13 @@ class TrainPrimitive(Job):
         init = _init_state(p.init_from) if ckpt is None and p.init_from else None
         if ckpt is None:
             shutil.rmtree(out / "tb", ignore_errors=True)
-        vecnorm = VecNormalize(venv, norm_obs=p.ppo.normalize_obs, norm_reward=p.ppo.normalize_reward,
-                               clip_obs=p.ppo.clip_obs, gamma=p.ppo.gamma)
+        vecnorm = VecNormalize(
+            venv,
+            norm_obs=p.ppo.normalize_obs,
+            norm_reward=p.ppo.normalize_reward,
+            clip_obs=p.ppo.clip_obs,
+            gamma=p.ppo.gamma,
+        )
         model = build_ppo(p.ppo, vecnorm, seed, out / "tb")
         state: dict[str, Any] = {"curve": [], "wall_s": 0.0}
         start_from = None
@@ -199,12 +240,24 @@ class TrainPrimitive(Job):
             state["wall_s"] = wall_before + time.perf_counter() - start
             save_training_state(state_dir, model, vecnorm, venv.batch.rng, state)
 
-        callback = TrainingCallback(venv, out, total, p.checkpoint_every, state, save,
-                                    progress=context.progress, title=f"train {manifest.name}",
-                                    max_action_std=p.ppo.max_action_std)
+        callback = TrainingCallback(
+            venv,
+            out,
+            total,
+            p.checkpoint_every,
+            state,
+            save,
+            progress=context.progress,
+            title=f"train {manifest.name}",
+            max_action_std=p.ppo.max_action_std,
+        )
         if total > start_steps:
-            model.learn(total_timesteps=total - start_steps, callback=callback, reset_num_timesteps=start_from is None,
-                        tb_log_name="ppo")
+            model.learn(
+                total_timesteps=total - start_steps,
+                callback=callback,
+                reset_num_timesteps=start_from is None,
+                tb_log_name="ppo",
+            )
         wall = time.perf_counter() - start
         callback.finish()
         save()
@@ -212,8 +265,11 @@ class TrainPrimitive(Job):
         folder = self._export(library / name, manifest, model, vecnorm, venv, env_params, state, context.budget)
         curve = state["curve"]
         metrics = {
-            "primitive": name, "folder": str(folder), "timesteps": int(model.num_timesteps),
-            "resumed_from": start_steps, "wall_s": state["wall_s"],
+            "primitive": name,
+            "folder": str(folder),
+            "timesteps": int(model.num_timesteps),
+            "resumed_from": start_steps,
+            "wall_s": state["wall_s"],
             "samples_per_s": (model.num_timesteps - start_steps) / wall if wall > 0 and total > start_steps else 0.0,
             "first_mean_step_reward": curve[0]["mean_step_reward"] if curve else None,
             "last_mean_step_reward": curve[-1]["mean_step_reward"] if curve else None,
@@ -222,8 +278,17 @@ class TrainPrimitive(Job):
         }
         return metrics
 
-    def _export(self, folder: Path, manifest, model, vecnorm, venv, env_params: LocomotionEnvParams,
-                state: dict, budget: int | None = None) -> Path:
+    def _export(
+        self,
+        folder: Path,
+        manifest,
+        model,
+        vecnorm,
+        venv,
+        env_params: LocomotionEnvParams,
+        state: dict,
+        budget: int | None = None,
+    ) -> Path:
         from gaitstack_primitives.policy_export import export_onnx
         from gaitstack_primitives.training_plots import plot_learning_curve
 
@@ -235,21 +300,43 @@ class TrainPrimitive(Job):
         export_onnx(model, mean, var, vecnorm.clip_obs, vecnorm.epsilon, folder / "policy.onnx")
         machine = None
         if env_params.reward_machine:
-            machine = {"name": env_params.reward_machine.name, "min_dwell": env_params.min_dwell,
-                       "mode": env_params.machine_mode, "bonus": env_params.machine_bonus, "gamma": env_params.gamma}
+            machine = {
+                "name": env_params.reward_machine.name,
+                "min_dwell": env_params.min_dwell,
+                "mode": env_params.machine_mode,
+                "bonus": env_params.machine_bonus,
+                "gamma": env_params.gamma,
+            }
         meta = {
-            "name": folder.name, "robot": batch.robot.name, "gait": self.p.gait or (env_params.reward_machine.name if env_params.reward_machine else "free"),
-            "reward_machine": machine, "observation": batch.obs_spec.as_dict(),
-            "action": {"joint_names": list(batch.robot.joint_names), "q_default": batch.q_default.tolist(),
-                       "scale": env_params.action_scale, "kp": batch.kp.tolist(), "kd": batch.kd.tolist()},
-            "control_dt": batch.control_dt, "physics_dt": env_params.physics_dt,
+            "name": folder.name,
+            "robot": batch.robot.name,
+            "gait": self.p.gait or (env_params.reward_machine.name if env_params.reward_machine else "free"),
+            "reward_machine": machine,
+            "observation": batch.obs_spec.as_dict(),
+            "action": {
+                "joint_names": list(batch.robot.joint_names),
+                "q_default": batch.q_default.tolist(),
+                "scale": env_params.action_scale,
+                "kp": batch.kp.tolist(),
+                "kd": batch.kd.tolist(),
+            },
+            "control_dt": batch.control_dt,
+            "physics_dt": env_params.physics_dt,
             "heading": {"gain": env_params.heading_gain, "rate_limit": env_params.heading_rate_limit},
-            "normalizer": {"mean": mean.tolist(), "var": var.tolist(), "clip": vecnorm.clip_obs,
-                           "epsilon": vecnorm.epsilon},
-            "training": {"manifest": "train.toml", "timesteps": int(model.num_timesteps), "wall_s": state["wall_s"],
-                         "seed": manifest.model.seed,
-                         "command": f"gaitstack train {manifest.source or 'train.toml'}"
-                                    + (f" --budget {budget}" if budget else "")},
+            "normalizer": {
+                "mean": mean.tolist(),
+                "var": var.tolist(),
+                "clip": vecnorm.clip_obs,
+                "epsilon": vecnorm.epsilon,
+            },
+            "training": {
+                "manifest": "train.toml",
+                "timesteps": int(model.num_timesteps),
+                "wall_s": state["wall_s"],
+                "seed": manifest.model.seed,
+                "command": f"gaitstack train {manifest.source or 'train.toml'}"
+                + (f" --budget {budget}" if budget else ""),
+            },
         }
         (folder / "primitive.json").write_text(json.dumps(meta, indent=1) + "\n")
         (folder / "train.toml").write_text(manifest.text or "")

@@ -11,8 +11,18 @@ from stable_baselines3.common.callbacks import BaseCallback
 
 
 class TrainingCallback(BaseCallback):
-    def __init__(self, venv, out: Path, total: int, checkpoint_every: int, state: dict,
-                 save: Callable[[], None], progress: bool, title: str, max_action_std: float | None = None) -> None:
+    def __init__(
+        self,
+        venv,
+        out: Path,
+        total: int,
+        checkpoint_every: int,
+        state: dict,
+        save: Callable[[], None],
+        progress: bool,
+        title: str,
+        max_action_std: float | None = None,
+    ) -> None:
         super().__init__()
         self.venv, self.out, self.total, self.every = venv, out, total, checkpoint_every
         self.state, self.save = state, save
@@ -35,8 +45,13 @@ class TrainingCallback(BaseCallback):
                 TimeRemainingColumn,
             )
 
-            self.bar = Progress(TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
-                                TextColumn("{task.fields[status]}"), TimeRemainingColumn())
+            self.bar = Progress(
+                TextColumn("[bold]{task.description}"),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TextColumn("{task.fields[status]}"),
+                TimeRemainingColumn(),
+            )
             self.bar.start()
             self.task = self.bar.add_task(self.title, total=self.total, completed=self.num_timesteps, status="")
 
@@ -63,12 +78,14 @@ class TrainingCallback(BaseCallback):
 
     def _on_rollout_end(self) -> None:
         v = self.venv
-        row = {"timesteps": int(self.num_timesteps),
-               "mean_step_reward": v.raw_reward_sum / max(v.raw_steps, 1),
-               "ep_return": float(np.mean(self._returns)) if self._returns else float("nan"),
-               "ep_length_s": float(np.mean(self._lengths)) * v.batch.control_dt if self._lengths else float("nan"),
-               "fell_share": v.fell / max(v.episodes, 1) if v.episodes else float("nan"),
-               "action_std": float(self.model.policy.log_std.detach().exp().mean())}
+        row = {
+            "timesteps": int(self.num_timesteps),
+            "mean_step_reward": v.raw_reward_sum / max(v.raw_steps, 1),
+            "ep_return": float(np.mean(self._returns)) if self._returns else float("nan"),
+            "ep_length_s": float(np.mean(self._lengths)) * v.batch.control_dt if self._lengths else float("nan"),
+            "fell_share": v.fell / max(v.episodes, 1) if v.episodes else float("nan"),
+            "action_std": float(self.model.policy.log_std.detach().exp().mean()),
+        }
         for k, values in self._terms.items():
             row[f"term/{k}"] = float(np.mean(values))
             self.logger.record(f"reward/{k}", float(np.mean(values)))
@@ -80,8 +97,9 @@ class TrainingCallback(BaseCallback):
         v.raw_reward_sum, v.raw_steps, v.fell, v.episodes = 0.0, 0, 0, 0
         self._terms, self._returns, self._lengths = {}, [], []
         if self.bar is not None:
-            self.bar.update(self.task, completed=self.num_timesteps,
-                            status=f"reward/step {row['mean_step_reward']:.2f}")
+            self.bar.update(
+                self.task, completed=self.num_timesteps, status=f"reward/step {row['mean_step_reward']:.2f}"
+            )
 
     def finish(self) -> None:
         if self.bar is not None:

@@ -24,8 +24,9 @@ def _smooth(values: list[float], window: int) -> np.ndarray:
     return np.where(den > 0, num / np.maximum(den, 1e-12), np.nan)
 
 
-def plot_learning_curve(curve: list[dict] | dict[str, list[dict]], path: Path, title: str = "",
-                        window: int = 25) -> None:
+def plot_learning_curve(
+    curve: list[dict] | dict[str, list[dict]], path: Path, title: str = "", window: int = 25
+) -> None:
     """One curve, or several labelled ones (label -> rows) on the same axes (ablations), each
     smoothed over ``window`` rollouts."""
     series = curve if isinstance(curve, dict) else {"": curve}
@@ -37,13 +38,22 @@ def plot_learning_curve(curve: list[dict] | dict[str, list[dict]], path: Path, t
         t = [r["timesteps"] for r in rows]
         for ax, key in zip(axes, ("mean_step_reward", "ep_length_s", "fell_share")):
             ax.plot(t, _smooth([r[key] for r in rows], window), label=label or None)
-        track = [r.get("term/lin_vel_xy_tracking", np.nan) / r["ep_length_s"] if r["ep_length_s"] else np.nan
-                 for r in rows]
+        track = [
+            r.get("term/lin_vel_xy_tracking", np.nan) / r["ep_length_s"] if r["ep_length_s"] else np.nan for r in rows
+        ]
         axes[3].plot(t, _smooth(track, window), label=label or None)
         if with_std:
             axes[4].plot(t, [r.get("action_std", np.nan) for r in rows], label=label or None)
-    for ax, name in zip(axes, ("mean reward per step", "episode length [s]", "share of episodes ending in a fall",
-                               "velocity-tracking reward\nper episode second", "policy action std\n(mean over joints)")):
+    for ax, name in zip(
+        axes,
+        (
+            "mean reward per step",
+            "episode length [s]",
+            "share of episodes ending in a fall",
+            "velocity-tracking reward\nper episode second",
+            "policy action std\n(mean over joints)",
+        ),
+    ):
         ax.set_ylabel(name)
         ax.grid(alpha=0.3)
     if len(series) > 1:

@@ -45,8 +45,9 @@ def save_training_state(folder: Path, model, vecnorm, batch_rng: np.random.Gener
     tmp, old = folder.with_name(folder.name + ".tmp"), folder.with_name(folder.name + ".old")
     shutil.rmtree(tmp, ignore_errors=True)
     tmp.mkdir(parents=True)
-    tensors: dict[str, torch.Tensor] = {f"policy.{k}": v.detach().cpu().contiguous()
-                                        for k, v in model.policy.state_dict().items()}
+    tensors: dict[str, torch.Tensor] = {
+        f"policy.{k}": v.detach().cpu().contiguous() for k, v in model.policy.state_dict().items()
+    }
     opt = model.policy.optimizer.state_dict()
     for idx, entry in opt["state"].items():
         for key, value in entry.items():
@@ -55,15 +56,29 @@ def save_training_state(folder: Path, model, vecnorm, batch_rng: np.random.Gener
     tensors["rng.torch"] = torch.get_rng_state()
     save_file(tensors, str(tmp / "tensors.safetensors"))
     obs, ret = vecnorm.obs_rms, vecnorm.ret_rms
-    np.savez(tmp / "normalizer.npz", obs_mean=obs.mean, obs_var=obs.var, obs_count=np.array(obs.count),
-             ret_mean=np.asarray(ret.mean), ret_var=np.asarray(ret.var), ret_count=np.array(ret.count),
-             returns=np.asarray(vecnorm.returns))
+    np.savez(
+        tmp / "normalizer.npz",
+        obs_mean=obs.mean,
+        obs_var=obs.var,
+        obs_count=np.array(obs.count),
+        ret_mean=np.asarray(ret.mean),
+        ret_var=np.asarray(ret.var),
+        ret_count=np.array(ret.count),
+        returns=np.asarray(vecnorm.returns),
+    )
     from gaitstack_primitives.learning_curve_csv import write_learning_curve
 
     write_learning_curve(state.get("curve", []), tmp / "learning_curve.csv.gz")
     meta = {k: v for k, v in state.items() if k != "curve"}
-    meta.update({"format": FORMAT, "num_timesteps": int(model.num_timesteps), "n_updates": int(model._n_updates),
-                 "param_groups": opt["param_groups"], "env_rng": batch_rng.bit_generator.state})
+    meta.update(
+        {
+            "format": FORMAT,
+            "num_timesteps": int(model.num_timesteps),
+            "n_updates": int(model._n_updates),
+            "param_groups": opt["param_groups"],
+            "env_rng": batch_rng.bit_generator.state,
+        }
+    )
     (tmp / "state.json").write_text(json.dumps(meta, default=_json_default))
     shutil.rmtree(old, ignore_errors=True)
     if folder.exists():
@@ -103,16 +118,22 @@ def load_training_state(folder: Path, model, vecnorm, batch_rng: np.random.Gener
     if "curve" not in meta:  # states written before the curve moved out of state.json carry it inline
         meta["curve"] = read_learning_curve(curve_file) if curve_file.is_file() else []
     if meta.get("format") != FORMAT:
-        raise GaitstackError(f"'{folder}' holds training state format {meta.get('format')!r}, expected {FORMAT}",
-                             where=str(folder), fix="Start over with --fresh, or resume with the gaitstack that wrote it")
+        raise GaitstackError(
+            f"'{folder}' holds training state format {meta.get('format')!r}, expected {FORMAT}",
+            where=str(folder),
+            fix="Start over with --fresh, or resume with the gaitstack that wrote it",
+        )
     tensors = load_file(str(folder / "tensors.safetensors"))
-    policy = {k[len("policy."):]: v for k, v in tensors.items() if k.startswith("policy.")}
+    policy = {k[len("policy.") :]: v for k, v in tensors.items() if k.startswith("policy.")}
     own = model.policy.state_dict()
     wrong = sorted(k for k in own if k not in policy or policy[k].shape != own[k].shape)
     if wrong:
-        raise GaitstackError(f"the saved policy does not fit this manifest's network (differs at {wrong[:4]})",
-                             where=str(folder), fix="Resume with the manifest that started the run (net_arch, "
-                             "observation, robot), or start over with --fresh")
+        raise GaitstackError(
+            f"the saved policy does not fit this manifest's network (differs at {wrong[:4]})",
+            where=str(folder),
+            fix="Resume with the manifest that started the run (net_arch, "
+            "observation, robot), or start over with --fresh",
+        )
     model.policy.load_state_dict(policy)
     opt_state: dict[int, dict[str, Any]] = {}
     for key, value in tensors.items():
@@ -123,8 +144,11 @@ def load_training_state(folder: Path, model, vecnorm, batch_rng: np.random.Gener
     torch.set_rng_state(tensors["rng.torch"])
     with np.load(folder / "normalizer.npz", allow_pickle=False) as z:
         if z["obs_mean"].shape != vecnorm.obs_rms.mean.shape:
-            raise GaitstackError(f"saved observation normaliser has {z['obs_mean'].shape} inputs, the environment "
-                                 f"{vecnorm.obs_rms.mean.shape}", where=str(folder))
+            raise GaitstackError(
+                f"saved observation normaliser has {z['obs_mean'].shape} inputs, the environment "
+                f"{vecnorm.obs_rms.mean.shape}",
+                where=str(folder),
+            )
         vecnorm.obs_rms.mean, vecnorm.obs_rms.var = z["obs_mean"].copy(), z["obs_var"].copy()
         vecnorm.obs_rms.count = float(z["obs_count"])
         vecnorm.ret_rms.mean, vecnorm.ret_rms.var = z["ret_mean"].copy(), z["ret_var"].copy()

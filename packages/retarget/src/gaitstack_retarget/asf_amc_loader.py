@@ -127,12 +127,17 @@ def load_asf_amc(asf_path: str | Path, amc_path: str | Path, fps: float = 120.0)
             raise GaitstackError("motion data before the first frame number", where=f"{amc_path}:{k + 1}")
         name = parts[0]
         if name != "root" and name not in bones:
-            raise GaitstackError(f"AMC names bone '{name}' that the ASF lacks", where=f"{amc_path}:{k + 1}",
-                                 choices=list(bones), got=name)
+            raise GaitstackError(
+                f"AMC names bone '{name}' that the ASF lacks",
+                where=f"{amc_path}:{k + 1}",
+                choices=list(bones),
+                got=name,
+            )
         expected = len(root_order) if name == "root" else len(bones[name]["dof"])
         if len(parts) - 1 != expected:
-            raise GaitstackError(f"bone '{name}' has {len(parts) - 1} values, its dof needs {expected}",
-                                 where=f"{amc_path}:{k + 1}")
+            raise GaitstackError(
+                f"bone '{name}' has {len(parts) - 1} values, its dof needs {expected}", where=f"{amc_path}:{k + 1}"
+            )
         frames[-1][name] = [float(v) for v in parts[1:]]
     t, j = len(frames), len(names)
     if t == 0:
@@ -161,5 +166,11 @@ def load_asf_amc(asf_path: str | Path, amc_path: str | Path, fps: float = 120.0)
             c = Rotation.from_euler(b["order"].lower(), b["axis"], degrees=degrees)
             local[f, index[name]] = rotation_to_wxyz(c * m * c.inv(), (1,))[0]
     offsets_z = np.array(offsets) @ Y_UP_TO_Z_UP.T
-    return MotionClip(fps, Skeleton(tuple(names), tuple(parents), offsets_z), root_pos @ Y_UP_TO_Z_UP.T,
-                      _conjugate(root_rot, Y_UP_TO_Z_UP), _conjugate(local, Y_UP_TO_Z_UP), source=str(amc_path))
+    return MotionClip(
+        fps,
+        Skeleton(tuple(names), tuple(parents), offsets_z),
+        root_pos @ Y_UP_TO_Z_UP.T,
+        _conjugate(root_rot, Y_UP_TO_Z_UP),
+        _conjugate(local, Y_UP_TO_Z_UP),
+        source=str(amc_path),
+    )

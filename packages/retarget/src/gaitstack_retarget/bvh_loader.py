@@ -74,7 +74,9 @@ def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionC
         if len(row) != n_channels:
             raise GaitstackError(
                 f"frame {k} has {len(row)} values but the hierarchy declares {n_channels} channels",
-                where=f"{path}:{i + 4 + k}", fix="The CHANNELS lines and the motion data must agree")
+                where=f"{path}:{i + 4 + k}",
+                fix="The CHANNELS lines and the motion data must agree",
+            )
     if len(rows) != n_frames:
         raise GaitstackError(f"Frames says {n_frames} but {len(rows)} frame lines follow", where=str(path))
     data = np.array(rows, dtype=float)  # (T, n_channels)
@@ -110,5 +112,6 @@ def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionC
         local = _conjugate(local, Y_UP_TO_Z_UP)
     elif up_axis != "z":
         raise GaitstackError(f"unknown up axis '{up_axis}'", where="bvh up_axis", choices=("y", "z"), got=up_axis)
-    return MotionClip(1.0 / frame_time, Skeleton(tuple(names), tuple(parents), offsets_m), root_pos, root_rot, local,
-                      source=str(path))
+    return MotionClip(
+        1.0 / frame_time, Skeleton(tuple(names), tuple(parents), offsets_m), root_pos, root_rot, local, source=str(path)
+    )

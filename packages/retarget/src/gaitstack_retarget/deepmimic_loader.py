@@ -34,7 +34,9 @@ def load_character(path: Path) -> tuple[Skeleton, list[str]]:
     try:
         joints = json.loads(Path(path).read_text())["Skeleton"]["Joints"]
     except (FileNotFoundError, KeyError, json.JSONDecodeError) as exc:
-        raise GaitstackError(f"cannot read a DeepMimic character: {type(exc).__name__}: {exc}", where=str(path)) from None
+        raise GaitstackError(
+            f"cannot read a DeepMimic character: {type(exc).__name__}: {exc}", where=str(path)
+        ) from None
     joints = sorted(joints, key=lambda j: j["ID"])
     names = tuple(j["Name"] for j in joints)
     parents = tuple(int(j["Parent"]) for j in joints)
@@ -55,8 +57,9 @@ def load_deepmimic(motion_path: str | Path, character_path: str | Path | None = 
     widths = {"none": 0, "spherical": 4, "revolute": 1, "fixed": 0}
     expected = 1 + 7 + sum(widths[t] for t in types[1:])
     if frames.ndim != 2 or frames.shape[1] != expected:
-        raise GaitstackError(f"frames have {frames.shape[-1]} values, the character needs {expected}",
-                             where=str(motion_path))
+        raise GaitstackError(
+            f"frames have {frames.shape[-1]} values, the character needs {expected}", where=str(motion_path)
+        )
     t = len(frames)
     local = np.zeros((t, len(types), 4))
     local[..., 0] = 1.0
@@ -74,7 +77,10 @@ def load_deepmimic(motion_path: str | Path, character_path: str | Path | None = 
     root_q = frames[:, 4:8] / np.linalg.norm(frames[:, 4:8], axis=1, keepdims=True)
     dt = float(np.median(frames[:, 0]))
     return MotionClip(
-        fps=1.0 / dt, skeleton=skeleton, root_pos=frames[:, 1:4] @ Y_UP_TO_Z_UP.T,
-        root_rot=_conjugate(root_q, Y_UP_TO_Z_UP), local_rot=_conjugate(local, Y_UP_TO_Z_UP),
+        fps=1.0 / dt,
+        skeleton=skeleton,
+        root_pos=frames[:, 1:4] @ Y_UP_TO_Z_UP.T,
+        root_rot=_conjugate(root_q, Y_UP_TO_Z_UP),
+        local_rot=_conjugate(local, Y_UP_TO_Z_UP),
         source=str(motion_path),
     )

@@ -61,11 +61,17 @@ class JointMapping:
             raise GaitstackError(f"invalid mapping file: {str(exc).splitlines()[0]}", where=str(path)) from None
         unknown = [j for j in spec.joints if j not in robot.joint_names]
         if unknown:
-            raise GaitstackError(f"the mapping names joints robot '{robot.name}' lacks: {unknown}",
-                                 where=f"{path}: joints", choices=robot.joint_names, got=unknown[0])
+            raise GaitstackError(
+                f"the mapping names joints robot '{robot.name}' lacks: {unknown}",
+                where=f"{path}: joints",
+                choices=robot.joint_names,
+                got=unknown[0],
+            )
         for name, entry in spec.joints.items():
             if entry.axis not in entry.order:
-                raise GaitstackError(f"axis '{entry.axis}' is not in order '{entry.order}'", where=f"{path}: joints.{name}")
+                raise GaitstackError(
+                    f"axis '{entry.axis}' is not in order '{entry.order}'", where=f"{path}: joints.{name}"
+                )
         return cls(path, spec)
 
     def check_source(self, clip: MotionClip) -> None:
@@ -81,8 +87,9 @@ class JointMapping:
         return self.spec.scale.robot_leg / length
 
 
-def map_joints(clip: MotionClip, mapping: JointMapping, robot: RobotDescription,
-               limits: np.ndarray) -> tuple[np.ndarray, float]:
+def map_joints(
+    clip: MotionClip, mapping: JointMapping, robot: RobotDescription, limits: np.ndarray
+) -> tuple[np.ndarray, float]:
     """Robot joint trajectories (T, n) [rad] in robot.toml order, truncated to ``limits`` (n, 2);
     returns them and the share of samples that were clipped."""
     mapping.check_source(clip)

@@ -34,8 +34,14 @@ class IKWeights:
 
 
 class KeypointIK:
-    def __init__(self, kin: RobotKinematics, frames: list[str], foot_frames: list[str], root_frame: str,
-                 weights: IKWeights | None = None) -> None:
+    def __init__(
+        self,
+        kin: RobotKinematics,
+        frames: list[str],
+        foot_frames: list[str],
+        root_frame: str,
+        weights: IKWeights | None = None,
+    ) -> None:
         self.kin = kin
         self.frames = [kin.frame_id(f) for f in frames]
         self.foot = {kin.frame_id(f) for f in foot_frames}
@@ -46,8 +52,13 @@ class KeypointIK:
         self._hi = np.full(nq, np.inf)
         self._lo[kin.q_index], self._hi[kin.q_index] = kin.limits[:, 0], kin.limits[:, 1]
 
-    def solve(self, q0: np.ndarray, targets: np.ndarray, root_rot: np.ndarray | None,
-              foot_rot: dict[int, np.ndarray] | None = None) -> tuple[np.ndarray, int]:
+    def solve(
+        self,
+        q0: np.ndarray,
+        targets: np.ndarray,
+        root_rot: np.ndarray | None,
+        foot_rot: dict[int, np.ndarray] | None = None,
+    ) -> tuple[np.ndarray, int]:
         """Configuration matching ``targets`` (k, 3) [m] for the frames, seeded by ``q0``; returns it
         and the iterations used. ``root_rot`` (3, 3) targets the root frame's orientation;
         ``foot_rot`` {frame id: (3, 3)} optional foot orientations (flat feet in stance)."""

@@ -56,12 +56,18 @@ class MotionClip:
             value = getattr(self, name)
             if not np.all(np.isfinite(value)):
                 bad = np.argwhere(~np.isfinite(value))[0]
-                raise GaitstackError(f"{name} holds NaN or inf (first at frame {bad[0]})", where=self.source or "clip",
-                                     fix="Clean the file or crop the bad frames")
+                raise GaitstackError(
+                    f"{name} holds NaN or inf (first at frame {bad[0]})",
+                    where=self.source or "clip",
+                    fix="Clean the file or crop the bad frames",
+                )
         t = len(self.root_pos)
         if self.root_rot.shape != (t, 4) or self.local_rot.shape != (t, len(self.skeleton.names), 4):
-            raise GaitstackError(f"inconsistent clip arrays: root_pos {self.root_pos.shape}, root_rot "
-                                 f"{self.root_rot.shape}, local_rot {self.local_rot.shape}", where=self.source or "clip")
+            raise GaitstackError(
+                f"inconsistent clip arrays: root_pos {self.root_pos.shape}, root_rot "
+                f"{self.root_rot.shape}, local_rot {self.local_rot.shape}",
+                where=self.source or "clip",
+            )
 
     @property
     def n_frames(self) -> int:
@@ -91,5 +97,10 @@ class MotionClip:
         """Frames [start, end)."""
         if not 0 <= start < end <= self.n_frames:
             raise GaitstackError(f"crop [{start}, {end}) outside the clip's {self.n_frames} frames", where="crop")
-        return replace(self, root_pos=self.root_pos[start:end], root_rot=self.root_rot[start:end],
-                       local_rot=self.local_rot[start:end], notes=self.notes + (f"cropped to [{start}, {end})",))
+        return replace(
+            self,
+            root_pos=self.root_pos[start:end],
+            root_rot=self.root_rot[start:end],
+            local_rot=self.local_rot[start:end],
+            notes=self.notes + (f"cropped to [{start}, {end})",),
+        )

@@ -9,10 +9,15 @@ from gaitstack_retarget.retargeters import IKParams, JointMapParams, ik_retarget
 
 @gaitstack.hookimpl
 def gaitstack_retargeters():
-    yield gaitstack.RetargeterSpec("joint-map", "Per-joint map q = k_s q_s + k_0 through the robot's mapping file, "
-                                   "truncated to limits", joint_map_retargeter, JointMapParams)
-    yield gaitstack.RetargeterSpec("ik", "Keypoint IK (Pinocchio, hard joint limits) seeded by the joint map",
-                                   ik_retargeter, IKParams)
+    yield gaitstack.RetargeterSpec(
+        "joint-map",
+        "Per-joint map q = k_s q_s + k_0 through the robot's mapping file, truncated to limits",
+        joint_map_retargeter,
+        JointMapParams,
+    )
+    yield gaitstack.RetargeterSpec(
+        "ik", "Keypoint IK (Pinocchio, hard joint limits) seeded by the joint map", ik_retargeter, IKParams
+    )
 
 
 @gaitstack.hookimpl

@@ -83,7 +83,9 @@ class CleaningReport:
     flagged_frames: int
 
 
-def clean_clip(clip: MotionClip, mode: Mode = "deviation", min_threshold: float = 0.3) -> tuple[MotionClip, CleaningReport]:
+def clean_clip(
+    clip: MotionClip, mode: Mode = "deviation", min_threshold: float = 0.3
+) -> tuple[MotionClip, CleaningReport]:
     x = clip_channels(clip)
     flags = detect_outliers(x, mode, min_threshold)
     cleaned = with_channels(clip, correct_outliers(x, flags))
@@ -92,8 +94,9 @@ def clean_clip(clip: MotionClip, mode: Mode = "deviation", min_threshold: float 
     return replace(cleaned, notes=clip.notes + (note,)), report
 
 
-def inject_spikes(clip: MotionClip, rng: np.random.Generator, count: int = 10, magnitude: float = 0.6
-                  ) -> tuple[MotionClip, np.ndarray]:
+def inject_spikes(
+    clip: MotionClip, rng: np.random.Generator, count: int = 10, magnitude: float = 0.6
+) -> tuple[MotionClip, np.ndarray]:
     """Add ``count`` spikes of +-``magnitude`` [rad] to random rotation channels of random interior
     frames; returns the clip and the (T, C) bool mask of the spiked samples."""
     x = clip_channels(clip)

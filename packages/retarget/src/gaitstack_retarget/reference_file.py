@@ -44,10 +44,18 @@ def save_reference(result: RetargetResult, robot: str, path: Path | str) -> Path
     ang = np.vstack([ang, ang[-1:]]) if len(ang) else np.zeros((1, 3))
     path.parent.mkdir(parents=True, exist_ok=True)
     np.savez_compressed(
-        path, format=np.array(FORMAT), robot=np.array(robot), fps=np.array(result.fps),
-        joint_names=np.array(result.joint_names), root_pos=result.root_pos, root_quat=result.root_quat, q=result.q,
-        root_lin_vel=np.gradient(result.root_pos, dt, axis=0), root_ang_vel=ang,
-        qd=np.gradient(result.q, dt, axis=0), foot_contact=result.foot_contact,
+        path,
+        format=np.array(FORMAT),
+        robot=np.array(robot),
+        fps=np.array(result.fps),
+        joint_names=np.array(result.joint_names),
+        root_pos=result.root_pos,
+        root_quat=result.root_quat,
+        q=result.q,
+        root_lin_vel=np.gradient(result.root_pos, dt, axis=0),
+        root_ang_vel=ang,
+        qd=np.gradient(result.q, dt, axis=0),
+        foot_contact=result.foot_contact,
         metrics_json=np.array(json.dumps(result.metrics, default=float)),
     )
     return path
@@ -76,16 +84,35 @@ def load_reference(path: Path | str) -> Reference:
         f = np.load(path, allow_pickle=False)
     except Exception as exc:
         raise GaitstackError(f"not an .npz reference: {exc}", where=str(path)) from None
-    required = ("format", "robot", "fps", "joint_names", "root_pos", "root_quat", "q", "qd", "root_lin_vel",
-                "root_ang_vel", "foot_contact", "metrics_json")
+    required = (
+        "format",
+        "robot",
+        "fps",
+        "joint_names",
+        "root_pos",
+        "root_quat",
+        "q",
+        "qd",
+        "root_lin_vel",
+        "root_ang_vel",
+        "foot_contact",
+        "metrics_json",
+    )
     missing = [k for k in required if k not in f.files]
     if missing:
         raise GaitstackError(f"reference lacks arrays {missing}", where=str(path), choices=required)
     if str(f["format"]) != FORMAT:
         raise GaitstackError(f"unknown reference format '{f['format']}'", where=str(path), fix=f"Expected {FORMAT}")
     t, n = f["q"].shape
-    shapes = {"root_pos": (t, 3), "root_quat": (t, 4), "qd": (t, n), "root_lin_vel": (t, 3), "root_ang_vel": (t, 3),
-              "foot_contact": (t, 2), "joint_names": (n,)}
+    shapes = {
+        "root_pos": (t, 3),
+        "root_quat": (t, 4),
+        "qd": (t, n),
+        "root_lin_vel": (t, 3),
+        "root_ang_vel": (t, 3),
+        "foot_contact": (t, 2),
+        "joint_names": (n,),
+    }
     for key, shape in shapes.items():
         if f[key].shape != shape:
             raise GaitstackError(f"'{key}' has shape {f[key].shape}, expected {shape}", where=str(path))
@@ -94,8 +121,16 @@ def load_reference(path: Path | str) -> Reference:
             raise GaitstackError(f"'{key}' holds NaN or inf", where=str(path))
     if not np.allclose(np.linalg.norm(f["root_quat"], axis=1), 1.0, atol=1e-6):
         raise GaitstackError("root_quat rows are not unit quaternions", where=str(path))
-    return Reference(str(f["robot"]), float(f["fps"]), tuple(str(s) for s in f["joint_names"]), f["root_pos"],
-                     f["root_quat"], f["q"], f["qd"], f["root_lin_vel"], f["root_ang_vel"], f["foot_contact"],
-                     json.loads(str(f["metrics_json"])))
-
-
+    return Reference(
+        str(f["robot"]),
+        float(f["fps"]),
+        tuple(str(s) for s in f["joint_names"]),
+        f["root_pos"],
+        f["root_quat"],
+        f["q"],
+        f["qd"],
+        f["root_lin_vel"],
+        f["root_ang_vel"],
+        f["foot_contact"],
+        json.loads(str(f["metrics_json"])),
+    )

@@ -54,11 +54,16 @@ def add_retarget_command(app: typer.Typer) -> None:
         if video:
             import mujoco
 
-
             model = mujoco.MjModel.from_xml_path(str(robot_desc.mjcf_path))
-            qpos_adr = [model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, j)]
-                        for j in robot_desc.joint_names]
+            qpos_adr = [
+                model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, j)]
+                for j in robot_desc.joint_names
+            ]
             render_playback(result, robot_desc.mjcf_path, out.with_suffix(".mp4"), qpos_adr, result.fps)
-        typer.echo(json.dumps({k: result.metrics[k] for k in ("joint_limit_violations", "rms_keypoint_error_m",
-                                                                "time_per_frame_s")}, default=float))
+        typer.echo(
+            json.dumps(
+                {k: result.metrics[k] for k in ("joint_limit_violations", "rms_keypoint_error_m", "time_per_frame_s")},
+                default=float,
+            )
+        )
         typer.echo(f"reference: {path}; plot: {plot}")

@@ -45,8 +45,9 @@ class RetargetResult:
     metrics: dict = field(default_factory=dict)
 
 
-def stance_mask(ankles: np.ndarray, fps: float, height: float, height_margin: float = 0.03,
-                speed: float = 0.3) -> np.ndarray:
+def stance_mask(
+    ankles: np.ndarray, fps: float, height: float, height_margin: float = 0.03, speed: float = 0.3
+) -> np.ndarray:
     """(T, n_feet) bool: ankle within ``height_margin`` of its lowest and slower than ``speed`` [m/s]."""
     vel = np.gradient(ankles[..., :2], 1.0 / fps, axis=0)
     return (ankles[..., 2] < height + height_margin) & (np.linalg.norm(vel, axis=-1) < speed)
@@ -57,8 +58,14 @@ def _intervals(mask: np.ndarray) -> list[tuple[int, int]]:
     return list(zip(edges[::2], edges[1::2]))
 
 
-def retarget(clip: MotionClip, robot: RobotDescription, method: Method = "ik", *, mapping_path: Path | None = None,
-             foot_lock: bool = False) -> RetargetResult:
+def retarget(
+    clip: MotionClip,
+    robot: RobotDescription,
+    method: Method = "ik",
+    *,
+    mapping_path: Path | None = None,
+    foot_lock: bool = False,
+) -> RetargetResult:
     mapping = JointMapping.from_file(mapping_path or robot.folder / "retarget" / "deepmimic.toml", robot)
     mapping.check_source(clip)
     kin = RobotKinematics(robot)
@@ -112,9 +119,20 @@ def retarget(clip: MotionClip, robot: RobotDescription, method: Method = "ik", *
     quat_out = np.array([p[1] for p in parts])
     joints_out = np.array([p[2] for p in parts])
     violations = int(((joints_out < kin.limits[:, 0] - 1e-9) | (joints_out > kin.limits[:, 1] + 1e-9)).sum())
-    rms = {g: float(np.sqrt(np.mean(np.sum((robot_kp[:, [names.index(f) for f in frames]]
-                                            - targets[:, [names.index(f) for f in frames]]) ** 2, axis=-1))))
-           for g, frames in spec.groups.items()}
+    rms = {
+        g: float(
+            np.sqrt(
+                np.mean(
+                    np.sum(
+                        (robot_kp[:, [names.index(f) for f in frames]] - targets[:, [names.index(f) for f in frames]])
+                        ** 2,
+                        axis=-1,
+                    )
+                )
+            )
+        )
+        for g, frames in spec.groups.items()
+    }
     # sliding: sole speed between consecutive frames that are both in stance (no boundary smearing)
     step = np.linalg.norm(np.diff(soles[..., :2], axis=0), axis=-1) * clip.fps  # (T-1, 2) [m/s]
     both = contact[1:] & contact[:-1]
@@ -134,5 +152,6 @@ def retarget(clip: MotionClip, robot: RobotDescription, method: Method = "ik", *
         "max_head_height_m": float(head[:, 2].max()),
         "notes": list(clip.notes),
     }
-    return RetargetResult(method, clip.fps, robot.joint_names, root_out, quat_out, joints_out, contact, names,
-                          targets, robot_kp, metrics)
+    return RetargetResult(
+        method, clip.fps, robot.joint_names, root_out, quat_out, joints_out, contact, names, targets, robot_kp, metrics
+    )

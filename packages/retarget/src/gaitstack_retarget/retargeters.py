@@ -29,7 +29,9 @@ class Retargeter:
         from gaitstack_retarget.retarget_pipeline import retarget
 
         mapping = Path(self.params.mapping) if self.params.mapping else None
-        return retarget(clip, robot, self.name, mapping_path=mapping, foot_lock=getattr(self.params, "foot_lock", False))
+        return retarget(
+            clip, robot, self.name, mapping_path=mapping, foot_lock=getattr(self.params, "foot_lock", False)
+        )
 
 
 def joint_map_retargeter(params: JointMapParams | None = None) -> Retargeter:

@@ -17,13 +17,18 @@ class RobotKinematics:
         names = list(self.model.names)[1:]
         self.q_index = np.array([self.model.joints[names.index(j) + 1].idx_q for j in robot.joint_names])
         self.v_index = np.array([self.model.joints[names.index(j) + 1].idx_v for j in robot.joint_names])
-        self.limits = np.column_stack([self.model.lowerPositionLimit[self.q_index],
-                                       self.model.upperPositionLimit[self.q_index]])  # (n, 2) [rad]
+        self.limits = np.column_stack(
+            [self.model.lowerPositionLimit[self.q_index], self.model.upperPositionLimit[self.q_index]]
+        )  # (n, 2) [rad]
 
     def frame_id(self, name: str) -> int:
         if not self.model.existFrame(name):
-            raise GaitstackError(f"robot '{self.robot.name}' has no frame '{name}'", where="mapping keypoints",
-                                 choices=[f.name for f in self.model.frames], got=name)
+            raise GaitstackError(
+                f"robot '{self.robot.name}' has no frame '{name}'",
+                where="mapping keypoints",
+                choices=[f.name for f in self.model.frames],
+                got=name,
+            )
         return self.model.getFrameId(name)
 
     def configuration(self, root_pos: np.ndarray, root_wxyz: np.ndarray, joints: np.ndarray) -> np.ndarray:

@@ -18,14 +18,26 @@ from gaitstack_reward_machines.reward_machine import RewardMachine, VectorReward
 
 
 class RewardMachineWrapper(gym.Wrapper):
-    def __init__(self, env: gym.Env, machine: RewardMachine, *, contact_key: str = "foot_contact",
-                 min_dwell: int = 10, mode: Literal["bonus", "potential"] = "bonus", bonus: float = 400.0,
-                 gamma: float = 0.99, reward_scale: float = 1.0) -> None:
+    def __init__(
+        self,
+        env: gym.Env,
+        machine: RewardMachine,
+        *,
+        contact_key: str = "foot_contact",
+        min_dwell: int = 10,
+        mode: Literal["bonus", "potential"] = "bonus",
+        bonus: float = 400.0,
+        gamma: float = 0.99,
+        reward_scale: float = 1.0,
+    ) -> None:
         super().__init__(env)
         space = env.observation_space
         if not isinstance(space, gym.spaces.Box) or len(space.shape) != 1:
-            raise GaitstackError("the reward-machine wrapper needs a flat Box observation space",
-                                 where="RewardMachineWrapper", fix="Flatten the observation first")
+            raise GaitstackError(
+                "the reward-machine wrapper needs a flat Box observation space",
+                where="RewardMachineWrapper",
+                fix="Flatten the observation first",
+            )
         extra = len(machine.states) + 1
         low = np.concatenate([space.low, np.zeros(extra)]).astype(space.dtype)
         high = np.concatenate([space.high, np.ones(extra)]).astype(space.dtype)
@@ -37,12 +49,18 @@ class RewardMachineWrapper(gym.Wrapper):
 
     def _contacts(self, info: dict[str, Any]) -> np.ndarray:
         if self.contact_key not in info:
-            raise GaitstackError(f"the environment's info lacks '{self.contact_key}'", where="RewardMachineWrapper",
-                                 choices=list(info), fix="Report the foot contacts in info")
+            raise GaitstackError(
+                f"the environment's info lacks '{self.contact_key}'",
+                where="RewardMachineWrapper",
+                choices=list(info),
+                fix="Report the foot contacts in info",
+            )
         contacts = np.asarray(info[self.contact_key], dtype=bool).reshape(1, -1)
         if contacts.shape[1] != len(self.machine.propositions):
-            raise GaitstackError(f"{contacts.shape[1]} contacts for {len(self.machine.propositions)} propositions",
-                                 where="RewardMachineWrapper")
+            raise GaitstackError(
+                f"{contacts.shape[1]} contacts for {len(self.machine.propositions)} propositions",
+                where="RewardMachineWrapper",
+            )
         return contacts
 
     def _augment(self, obs: np.ndarray) -> np.ndarray:

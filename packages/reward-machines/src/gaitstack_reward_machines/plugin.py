@@ -16,6 +16,8 @@ MACHINE_DIR = Path(__file__).parent / "machines"
 def gaitstack_reward_machines():
     for path in sorted(MACHINE_DIR.glob("*.toml")):
         yield gaitstack.RewardMachineSpec(
-            path.stem, f"contact-pattern machine for the {path.stem}",
-            factory=lambda p, _path=path: RewardMachine.from_file(_path), params=NoParams,
+            path.stem,
+            f"contact-pattern machine for the {path.stem}",
+            factory=lambda p, _path=path: RewardMachine.from_file(_path),
+            params=NoParams,
         )

@@ -71,8 +71,11 @@ def _evaluate(node: ast.AST, values: dict[str, bool], where: str) -> bool:
         return values[node.id]
     if isinstance(node, ast.Constant) and isinstance(node.value, bool):
         return node.value
-    raise GaitstackError(f"unsupported expression '{ast.unparse(node)}'", where=where,
-                         fix="Use proposition names with and, or, not and parentheses")
+    raise GaitstackError(
+        f"unsupported expression '{ast.unparse(node)}'",
+        where=where,
+        fix="Use proposition names with and, or, not and parentheses",
+    )
 
 
 @dataclass(frozen=True)
@@ -105,8 +108,11 @@ class RewardMachine:
         states = tuple(spec.states)
         props = tuple(spec.propositions)
         if len(props) > 12:
-            raise GaitstackError(f"{len(props)} propositions: the tables would have 2^{len(props)} columns",
-                                 where=f"{source}: propositions", fix="Use at most 12")
+            raise GaitstackError(
+                f"{len(props)} propositions: the tables would have 2^{len(props)} columns",
+                where=f"{source}: propositions",
+                fix="Use at most 12",
+            )
 
         def state(name: str, where: str) -> int:
             if name not in states:
@@ -130,8 +136,11 @@ class RewardMachine:
             for v, values in enumerate(valuations):
                 if _evaluate(tree, values, f"{where}.when"):
                     if claimed[u, v] and next_state[u, v] != u2:
-                        raise GaitstackError(f"condition overlaps an earlier transition out of '{t.from_}'",
-                                             where=f"{where}.when", fix="Make the conditions out of a state exclusive")
+                        raise GaitstackError(
+                            f"condition overlaps an earlier transition out of '{t.from_}'",
+                            where=f"{where}.when",
+                            fix="Make the conditions out of a state exclusive",
+                        )
                     next_state[u, v], reward[u, v], claimed[u, v] = u2, t.reward, True
         return cls(spec.name, props, states, initial, accepting, next_state, reward, source)
 
@@ -166,11 +175,20 @@ class VectorRewardMachine:
     an aliengo control step there, against 0.4% per environment at B = 64.
     """
 
-    def __init__(self, machine: RewardMachine, batch: int, *, min_dwell: int = 10,
-                 mode: Literal["bonus", "potential"] = "bonus", bonus: float = 400.0, gamma: float = 0.99) -> None:
+    def __init__(
+        self,
+        machine: RewardMachine,
+        batch: int,
+        *,
+        min_dwell: int = 10,
+        mode: Literal["bonus", "potential"] = "bonus",
+        bonus: float = 400.0,
+        gamma: float = 0.99,
+    ) -> None:
         if mode not in ("bonus", "potential"):
-            raise GaitstackError(f"unknown reward mode '{mode}'", where="reward machine mode",
-                                 choices=("bonus", "potential"), got=mode)
+            raise GaitstackError(
+                f"unknown reward mode '{mode}'", where="reward machine mode", choices=("bonus", "potential"), got=mode
+            )
         self.machine, self.min_dwell, self.mode, self.bonus, self.gamma = machine, min_dwell, mode, bonus, gamma
         self._values = machine.values(gamma) if mode == "potential" else None
         self.s = MachineBatchState(np.full(batch, machine.initial), np.zeros(batch, dtype=np.int64))

@@ -11,8 +11,9 @@ import numpy as np
 G = 9.81
 
 
-def distance_minus_deviation(base_pos: np.ndarray, w_y: float = 1.0, w_z: float = 1.0, fell: bool = False,
-                             fall_penalty: float = -100.0) -> float:
+def distance_minus_deviation(
+    base_pos: np.ndarray, w_y: float = 1.0, w_z: float = 1.0, fell: bool = False, fall_penalty: float = -100.0
+) -> float:
     """x_T - x_0 - w_y mean|y_t - y_0| - w_z mean|z_t - z_0|  [m]."""
     if fell:
         return fall_penalty
@@ -20,21 +21,33 @@ def distance_minus_deviation(base_pos: np.ndarray, w_y: float = 1.0, w_z: float 
     return float(d[-1, 0] - w_y * np.abs(d[:, 1]).mean() - w_z * np.abs(d[:, 2]).mean())
 
 
-def distance_over_time(base_pos: np.ndarray, base_vel: np.ndarray, dt: float, w_lateral: float = 1.0,
-                       w_vertical: float = 1.0, w_velocity_change: float = 0.1, fell: bool = False,
-                       fall_penalty: float = -100.0) -> float:
+def distance_over_time(
+    base_pos: np.ndarray,
+    base_vel: np.ndarray,
+    dt: float,
+    w_lateral: float = 1.0,
+    w_vertical: float = 1.0,
+    w_velocity_change: float = 0.1,
+    fell: bool = False,
+    fall_penalty: float = -100.0,
+) -> float:
     """(x_T - x_0) / T - w_lat mean(y - y0)^2 - w_vert mean(z - z0)^2 - w_dv mean|v_t - v_t-1|  [m/s]."""
     if fell:
         return fall_penalty
     d = base_pos - base_pos[0]
     duration = max(dt * (len(base_pos) - 1), dt)
     dv = np.linalg.norm(np.diff(base_vel, axis=0), axis=1).mean() if len(base_vel) > 1 else 0.0
-    return float(d[-1, 0] / duration - w_lateral * np.mean(d[:, 1] ** 2) - w_vertical * np.mean(d[:, 2] ** 2)
-                 - w_velocity_change * dv)
+    return float(
+        d[-1, 0] / duration
+        - w_lateral * np.mean(d[:, 1] ** 2)
+        - w_vertical * np.mean(d[:, 2] ** 2)
+        - w_velocity_change * dv
+    )
 
 
-def orientation_penalized(base_pos: np.ndarray, rpy: np.ndarray, w_orientation: float = 1.0, fell: bool = False,
-                          fall_penalty: float = -100.0) -> float:
+def orientation_penalized(
+    base_pos: np.ndarray, rpy: np.ndarray, w_orientation: float = 1.0, fell: bool = False, fall_penalty: float = -100.0
+) -> float:
     """x_T - x_0 - w_o mean(roll^2 + pitch^2)."""
     if fell:
         return fall_penalty

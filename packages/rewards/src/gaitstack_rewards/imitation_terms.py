@@ -47,7 +47,9 @@ class SigmaParams(Params):
     sigma: float = Field(0.5, gt=0, description="width of the exponential kernel (units of the quantity)")
 
 
-def joint_error_potential(q: np.ndarray, q_ref: np.ndarray, groups: dict[str, np.ndarray], p: PotentialParams) -> np.ndarray:
+def joint_error_potential(
+    q: np.ndarray, q_ref: np.ndarray, groups: dict[str, np.ndarray], p: PotentialParams
+) -> np.ndarray:
     e = q - q_ref
     total = np.zeros(len(q))
     for key, weight in ((p.legs, p.l_legs), (p.arms, p.l_arms), (p.waist, p.l_waist)):
@@ -59,8 +61,12 @@ def joint_error_potential(q: np.ndarray, q_ref: np.ndarray, groups: dict[str, np
 
 def make_tracking(p: PotentialParams):
     def imitation_tracking(b: RewardBatch) -> np.ndarray:
-        phi = joint_error_potential(b.need("q", "imitation_tracking"), b.need("q_ref", "imitation_tracking"),
-                                    b.need("groups", "imitation_tracking"), p)
+        phi = joint_error_potential(
+            b.need("q", "imitation_tracking"),
+            b.need("q_ref", "imitation_tracking"),
+            b.need("groups", "imitation_tracking"),
+            p,
+        )
         return np.exp(-phi)
 
     return imitation_tracking
@@ -69,9 +75,12 @@ def make_tracking(p: PotentialParams):
 def make_shaping(p: ShapingParams):
     def imitation_shaping(b: RewardBatch) -> np.ndarray:
         groups = b.need("groups", "imitation_shaping")
-        phi_prev = joint_error_potential(b.need("q_prev", "imitation_shaping"), b.need("q_ref_prev", "imitation_shaping"),
-                                         groups, p)
-        phi_now = joint_error_potential(b.need("q", "imitation_shaping"), b.need("q_ref", "imitation_shaping"), groups, p)
+        phi_prev = joint_error_potential(
+            b.need("q_prev", "imitation_shaping"), b.need("q_ref_prev", "imitation_shaping"), groups, p
+        )
+        phi_now = joint_error_potential(
+            b.need("q", "imitation_shaping"), b.need("q_ref", "imitation_shaping"), groups, p
+        )
         return phi_prev - p.gamma * phi_now
 
     return imitation_shaping
@@ -81,7 +90,7 @@ def make_leg_distance(p: LegDistanceParams):
     def leg_distance(b: RewardBatch) -> np.ndarray:
         pos = b.need("foot_pos", "leg_distance")
         gap = np.abs(pos[:, p.left, 1] - pos[:, p.right, 1])
-        return -np.maximum(0.0, p.d_min - gap) ** 2
+        return -(np.maximum(0.0, p.d_min - gap) ** 2)
 
     return leg_distance
 

@@ -111,10 +111,18 @@ def terminal(b: RewardBatch) -> np.ndarray:
 
 
 LOCOMOTION_TERMS = {
-    "lin_vel_xy_tracking": (lin_vel_xy_tracking, 10.0, "exp(-scale |v_d,xy - v_xy|^2), scale 0.8 s^2/m^2 by default",
-                            TrackingScaleParams),
-    "ang_vel_z_tracking": (ang_vel_z_tracking, 0.0, "exp(-scale (omega_d - omega_z)^2), scale 4 s^2/rad^2 by "
-                           "default", YawTrackingScaleParams),
+    "lin_vel_xy_tracking": (
+        lin_vel_xy_tracking,
+        10.0,
+        "exp(-scale |v_d,xy - v_xy|^2), scale 0.8 s^2/m^2 by default",
+        TrackingScaleParams,
+    ),
+    "ang_vel_z_tracking": (
+        ang_vel_z_tracking,
+        0.0,
+        "exp(-scale (omega_d - omega_z)^2), scale 4 s^2/rad^2 by default",
+        YawTrackingScaleParams,
+    ),
     "yaw": (yaw, -10.0, "yaw_error^2 [rad^2]", NoParams),
     "ang_vel_z": (ang_vel_z, -0.1, "omega_z^2 [rad^2/s^2]", NoParams),
     "ang_vel_xy": (ang_vel_xy, -0.001, "|omega_xy|^2 [rad^2/s^2]", NoParams),

@@ -65,8 +65,12 @@ class RewardBatch:
         value = getattr(self, name)
         if value is None:
             have = [f.name for f in fields(self) if getattr(self, f.name) is not None]
-            raise GaitstackError(f"reward term '{term}' needs '{name}', which the batch does not provide",
-                                 where=f"reward term {term}", choices=have, fix="Fill it in the environment's batch")
+            raise GaitstackError(
+                f"reward term '{term}' needs '{name}', which the batch does not provide",
+                where=f"reward term {term}",
+                choices=have,
+                fix="Fill it in the environment's batch",
+            )
         return value
 
     @property

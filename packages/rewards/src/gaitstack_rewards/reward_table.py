@@ -32,8 +32,13 @@ class RewardTable:
             if name not in specs:
                 from gaitstack import RegistryError
 
-                raise RegistryError(f"unknown reward term '{name}'", where=f"{where}.{name}", choices=specs, got=name,
-                                    fix="Run 'gaitstack components reward_terms' to list them")
+                raise RegistryError(
+                    f"unknown reward term '{name}'",
+                    where=f"{where}.{name}",
+                    choices=specs,
+                    got=name,
+                    fix="Run 'gaitstack components reward_terms' to list them",
+                )
             spec = specs[name]
             try:
                 parsed = TermEntry(weight=entry) if isinstance(entry, (int, float)) else TermEntry.model_validate(entry)

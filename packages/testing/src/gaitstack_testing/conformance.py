@@ -114,9 +114,13 @@ def check_component(
 
 
 def check_components(
-    *, robot: str = "a1", kinds: Iterable[str] = ("robots", "terrains", "controllers", "tasks"),
-    params: dict[tuple[str, str], dict[str, Any]] | None = None, only_providers: set[str] | None = None,
-    duration: float = 0.3, robots: dict[tuple[str, str], str] | None = None,
+    *,
+    robot: str = "a1",
+    kinds: Iterable[str] = ("robots", "terrains", "controllers", "tasks"),
+    params: dict[tuple[str, str], dict[str, Any]] | None = None,
+    only_providers: set[str] | None = None,
+    duration: float = 0.3,
+    robots: dict[tuple[str, str], str] | None = None,
 ) -> ConformanceReport:
     """Check every registered component of ``kinds`` (optionally only those of some providers).
     ``robots`` names another robot for components made for one (``{("controllers", "rhex-clock"): "rhex"}``)."""
@@ -128,7 +132,13 @@ def check_components(
         for name, spec in sorted(registry.specs(kind).items()):
             if only_providers is not None and spec.provider not in only_providers:
                 continue
-            report.results.append(check_component(
-                kind, name, robot=robots.get((kind, name), robot), params=params.get((kind, name)), duration=duration,
-            ))
+            report.results.append(
+                check_component(
+                    kind,
+                    name,
+                    robot=robots.get((kind, name), robot),
+                    params=params.get((kind, name)),
+                    duration=duration,
+                )
+            )
     return report

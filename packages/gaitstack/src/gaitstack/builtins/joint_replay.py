@@ -46,7 +46,9 @@ def load_trajectory(path: Path) -> tuple[tuple[str, ...], np.ndarray, np.ndarray
         with np.load(path, allow_pickle=False) as f:
             for key in ("joint_names", "q"):
                 if key not in f:
-                    raise GaitstackError(f"trajectory file has no '{key}' array", where=str(path), choices=f.files, got=key)
+                    raise GaitstackError(
+                        f"trajectory file has no '{key}' array", where=str(path), choices=f.files, got=key
+                    )
             names = tuple(str(n) for n in f["joint_names"])
             q = np.asarray(f["q"], dtype=float)
             if "t" in f:
@@ -62,8 +64,9 @@ def load_trajectory(path: Path) -> tuple[tuple[str, ...], np.ndarray, np.ndarray
         table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
         names, t, q = tuple(h.strip() for h in header[1:]), table[:, 0], table[:, 1:]
     if q.ndim != 2 or q.shape != (len(t), len(names)) or len(t) < 2:
-        raise GaitstackError(f"trajectory has q of shape {q.shape} for {len(names)} joints and {len(t)} times",
-                             where=str(path))
+        raise GaitstackError(
+            f"trajectory has q of shape {q.shape} for {len(names)} joints and {len(t)} times", where=str(path)
+        )
     if np.any(np.diff(t) <= 0):
         raise GaitstackError("trajectory times must increase strictly", where=str(path))
     return names, t, q
@@ -81,8 +84,10 @@ class JointReplay(Controller):
         unknown = [n for n in self._names if n not in robot.joint_names]
         if unknown:
             raise GaitstackError(
-                f"trajectory names joints the robot does not have: {unknown}", where="controller.params.file",
-                choices=robot.joint_names, got=unknown[0],
+                f"trajectory names joints the robot does not have: {unknown}",
+                where="controller.params.file",
+                choices=robot.joint_names,
+                got=unknown[0],
             )
         self._columns = np.array([robot.joint_names.index(n) for n in self._names])
         self._hold = robot.pose(self.params.hold_pose)

@@ -23,18 +23,25 @@ def gaitstack_terrains():
     yield TerrainSpec("stairs", "A staircase: step height, depth, count, up or down", Stairs, StairsParams)
     yield TerrainSpec("box", "A box obstacle or platform", BoxObstacle, BoxParams)
     yield TerrainSpec("overhead-bar", "A bar overhead that leaves a narrow passage", OverheadBar, OverheadBarParams)
-    yield TerrainSpec("heightfield", "Rough ground or x/y waves as a MuJoCo heightfield", Heightfield, HeightfieldParams)
+    yield TerrainSpec(
+        "heightfield", "Rough ground or x/y waves as a MuJoCo heightfield", Heightfield, HeightfieldParams
+    )
 
 
 @gaitstack.hookimpl
 def gaitstack_controllers():
     yield ControllerSpec("pd-hold", "Hold a named robot.toml pose under joint PD", PDHold, PDHoldParams)
-    yield ControllerSpec("joint-replay", "Play a joint trajectory file (.npz/.csv) under joint PD",
-                         JointReplay, JointReplayParams)
+    yield ControllerSpec(
+        "joint-replay", "Play a joint trajectory file (.npz/.csv) under joint PD", JointReplay, JointReplayParams
+    )
 
 
 @gaitstack.hookimpl
 def gaitstack_tasks():
     yield TaskSpec("stand", "Zero command; success if the robot stays up, in place, at height", Stand, StandParams)
-    yield TaskSpec("track-velocity", "Stand, then follow velocity commands; scores tracking error",
-                   TrackVelocity, TrackVelocityParams)
+    yield TaskSpec(
+        "track-velocity",
+        "Stand, then follow velocity commands; scores tracking error",
+        TrackVelocity,
+        TrackVelocityParams,
+    )

@@ -54,8 +54,11 @@ class TrackVelocity(Task):
     def __init__(self, params: TrackVelocityParams) -> None:
         self.params = params
         self.duration = params.duration
-        segments = params.schedule or [CommandSegment(duration=params.duration, vx=params.command[0],
-                                                      vy=params.command[1], yaw_rate=params.command[2])]
+        segments = params.schedule or [
+            CommandSegment(
+                duration=params.duration, vx=params.command[0], vy=params.command[1], yaw_rate=params.command[2]
+            )
+        ]
         self._starts = np.cumsum([params.stand_time] + [s.duration for s in segments[:-1]])  # (k,) [s]
         self._commands = [VelocityCommand(s.vx, s.vy, s.yaw_rate) for s in segments]
         self._t0 = 0.0

@@ -37,7 +37,8 @@ class CommandApplier:
             if np.shape(value) != (n,):
                 raise GaitstackError(
                     f"controller returned JointCommand.{field} of shape {np.shape(value)}, expected ({n},)",
-                    where="controller", fix=f"Give one value per actuated joint: {', '.join(self._names)}",
+                    where="controller",
+                    fix=f"Give one value per actuated joint: {', '.join(self._names)}",
                 )
 
     def apply(self, data: mujoco.MjData, command: JointCommand) -> None:
@@ -53,8 +54,10 @@ class CommandApplier:
             model.actuator_biasprm[self._act, 1] = -kp
             model.actuator_biasprm[self._act, 2] = -kd
             self._gain_key = key
-        if np.shape(command.q) != self._gain.shape or np.shape(command.qd) != self._gain.shape or (
-            np.shape(command.tau_ff) != self._gain.shape
+        if (
+            np.shape(command.q) != self._gain.shape
+            or np.shape(command.qd) != self._gain.shape
+            or (np.shape(command.tau_ff) != self._gain.shape)
         ):
             self._check(command)
         data.ctrl[self._act] = (kp * command.q + kd * command.qd + command.tau_ff) / self._gain

@@ -54,8 +54,17 @@ class Recorder:
     ) -> None:
         n, f = len(joint_names), len(foot_names)
         shapes = {
-            "t": (), "base_pos": (3,), "base_quat": (4,), "base_lin_vel": (3,), "base_ang_vel": (3,),
-            "q": (n,), "qd": (n,), "tau": (n,), "q_ref": (n,), "tau_ff": (n,), "command": (3,),
+            "t": (),
+            "base_pos": (3,),
+            "base_quat": (4,),
+            "base_lin_vel": (3,),
+            "base_ang_vel": (3,),
+            "q": (n,),
+            "qd": (n,),
+            "tau": (n,),
+            "q_ref": (n,),
+            "tau_ff": (n,),
+            "command": (3,),
             "foot_pos": (f, 3),
         }
         arrays = {k: np.zeros((capacity, *s)) for k, s in shapes.items()}

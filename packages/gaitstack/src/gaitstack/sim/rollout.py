@@ -67,10 +67,19 @@ class ConstantCommand(Task):
         return {"success": not fell}
 
 
-def rollout(world: World, controller: Controller, *, control_dt: float, duration: float | None = None,
-            task: Task | None = None, command: VelocityCommand | None = None, detect_falls: bool = True,
-            data: mujoco.MjData | None = None,
-            on_tick: Callable[[int, int, mujoco.MjData], None] | None = None, seed: int = 0) -> RolloutResult:
+def rollout(
+    world: World,
+    controller: Controller,
+    *,
+    control_dt: float,
+    duration: float | None = None,
+    task: Task | None = None,
+    command: VelocityCommand | None = None,
+    detect_falls: bool = True,
+    data: mujoco.MjData | None = None,
+    on_tick: Callable[[int, int, mujoco.MjData], None] | None = None,
+    seed: int = 0,
+) -> RolloutResult:
     """Simulate ``controller`` on ``world`` at ``control_dt`` [s] (a multiple of the world's physics
     step) under ``task``, or under the constant ``command`` (default zero) for ``duration`` [s].
     ``data``: a start state (default ``world.make_data()``). Ends at the duration, the task's
@@ -81,8 +90,17 @@ def rollout(world: World, controller: Controller, *, control_dt: float, duration
             raise TypeError("rollout needs a task or a duration")
         task = ConstantCommand(duration, command)
     physics_dt = float(world.model.opt.timestep)
-    result = run_loop(world, controller, task, physics_dt=physics_dt, control_dt=control_dt,
-                      detect_falls=detect_falls, on_tick=on_tick, data=data, seed=seed)
+    result = run_loop(
+        world,
+        controller,
+        task,
+        physics_dt=physics_dt,
+        control_dt=control_dt,
+        detect_falls=detect_falls,
+        on_tick=on_tick,
+        data=data,
+        seed=seed,
+    )
     rec = result.recording
     simulated = float(rec.t[-1] - rec.t[0]) if rec.n else 0.0
     return RolloutResult(rec, result.fell, result.fall_reason, simulated, result.data)

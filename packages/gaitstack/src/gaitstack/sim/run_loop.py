@@ -47,7 +47,8 @@ def steps_per_tick(physics_dt: float, control_dt: float) -> int:
 
         raise GaitstackError(
             f"control_dt ({control_dt}) must be a whole multiple of physics_dt ({physics_dt})",
-            where="run.control_dt", fix="Choose e.g. physics_dt = 0.001 and control_dt = 0.002",
+            where="run.control_dt",
+            fix="Choose e.g. physics_dt = 0.001 and control_dt = 0.002",
         )
     return steps
 

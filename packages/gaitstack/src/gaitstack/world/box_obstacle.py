@@ -13,9 +13,7 @@ from gaitstack.world.terrain import SurfaceParams, Terrain, add_static_box
 
 class BoxParams(SurfaceParams):
     position: tuple[float, float] = Field((2.0, 0.0), description="centre (x, y) [m]")
-    size: tuple[float, float, float] = Field(
-        (0.4, 0.4, 0.3), description="full size (length x, width y, height z) [m]"
-    )
+    size: tuple[float, float, float] = Field((0.4, 0.4, 0.3), description="full size (length x, width y, height z) [m]")
     yaw: float = Field(0.0, description="rotation about z [deg]")
     z_bottom: float = Field(0.0, description="height of the box's bottom face [m]")
 
@@ -36,8 +34,13 @@ class BoxObstacle(Terrain):
         p = self.params
         lx, ly, lz = p.size
         add_static_box(
-            spec, f"{prefix}box", (p.position[0], p.position[1], p.z_bottom + lz / 2),
-            (lx / 2, ly / 2, lz / 2), p.friction, yaw=math.radians(p.yaw), rgba=(0.7, 0.45, 0.3, 1.0),
+            spec,
+            f"{prefix}box",
+            (p.position[0], p.position[1], p.z_bottom + lz / 2),
+            (lx / 2, ly / 2, lz / 2),
+            p.friction,
+            yaw=math.radians(p.yaw),
+            rgba=(0.7, 0.45, 0.3, 1.0),
         )
 
     def height_at(self, x: float, y: float) -> float:

@@ -70,14 +70,16 @@ def load_robot_spec(robot: RobotDescription) -> mujoco.MjSpec:
     path = robot.mjcf_path
     if not path.is_file():
         raise RobotModelError(
-            f"MJCF file '{path.name}' named in robot.toml does not exist", where=str(robot.folder),
+            f"MJCF file '{path.name}' named in robot.toml does not exist",
+            where=str(robot.folder),
             fix="Fix 'mjcf' in robot.toml",
         )
     try:
         return mujoco.MjSpec.from_file(str(path))
     except Exception as exc:
         raise RobotModelError(
-            f"MJCF does not compile: {str(exc).strip()}", where=str(path),
+            f"MJCF does not compile: {str(exc).strip()}",
+            where=str(path),
             fix="Open it with 'python -m mujoco.viewer' or fix the element named above",
         ) from None
 
@@ -89,8 +91,11 @@ def _configure_pd_actuators(spec: mujoco.MjSpec, robot: RobotDescription) -> Non
         actuator = by_joint.get(joint)
         if actuator is None:
             raise RobotModelError(
-                f"joint '{joint}' of robot.toml has no actuator in the MJCF", where=str(robot.mjcf_path),
-                choices=by_joint, got=joint, fix="Add <motor joint=\"...\"/> for it under <actuator>",
+                f"joint '{joint}' of robot.toml has no actuator in the MJCF",
+                where=str(robot.mjcf_path),
+                choices=by_joint,
+                got=joint,
+                fix='Add <motor joint="..."/> for it under <actuator>',
             )
         actuator.gaintype = mujoco.mjtGain.mjGAIN_FIXED
         actuator.biastype = mujoco.mjtBias.mjBIAS_AFFINE
@@ -104,18 +109,26 @@ def _configure_pd_actuators(spec: mujoco.MjSpec, robot: RobotDescription) -> Non
 
 def _add_scene(spec: mujoco.MjSpec, robot: RobotDescription) -> None:
     spec.worldbody.add_light(
-        name="gaitstack_sun", pos=[0, 0, 6], dir=[0.2, 0.2, -1], castshadow=False,
-        type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, diffuse=[0.8, 0.8, 0.8],
+        name="gaitstack_sun",
+        pos=[0, 0, 6],
+        dir=[0.2, 0.2, -1],
+        castshadow=False,
+        type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
+        diffuse=[0.8, 0.8, 0.8],
     )
     spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
     base = spec.body(robot.config.base_body)
     if base is None:
         raise RobotModelError(
-            f"base_body '{robot.config.base_body}' is not a body of the MJCF", where=str(robot.folder / "robot.toml"),
-            choices=[b.name for b in spec.bodies if b.name], got=robot.config.base_body,
+            f"base_body '{robot.config.base_body}' is not a body of the MJCF",
+            where=str(robot.folder / "robot.toml"),
+            choices=[b.name for b in spec.bodies if b.name],
+            got=robot.config.base_body,
         )
     spec.worldbody.add_camera(
-        name="gaitstack_track", mode=mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM, pos=[0.0, -2.2, 0.9],
+        name="gaitstack_track",
+        mode=mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM,
+        pos=[0.0, -2.2, 0.9],
         xyaxes=[1, 0, 0, 0, 0.4, 1],
     )
     spec.visual.global_.offwidth = max(spec.visual.global_.offwidth, 640)
@@ -127,15 +140,19 @@ def _indices(model: mujoco.MjModel, robot: RobotDescription) -> RobotIndices:
         i = mujoco.mj_name2id(model, kind, name)
         if i < 0:
             raise RobotModelError(
-                f"{what} '{name}' named in robot.toml is not in the MJCF", where=str(robot.folder / "robot.toml"),
+                f"{what} '{name}' named in robot.toml is not in the MJCF",
+                where=str(robot.folder / "robot.toml"),
             )
         return i
 
     base = ident(mujoco.mjtObj.mjOBJ_BODY, robot.config.base_body, "base body")
-    free = [j for j in range(model.njnt) if model.jnt_bodyid[j] == base and model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE]
+    free = [
+        j for j in range(model.njnt) if model.jnt_bodyid[j] == base and model.jnt_type[j] == mujoco.mjtJoint.mjJNT_FREE
+    ]
     if not free:
         raise RobotModelError(
-            f"base body '{robot.config.base_body}' has no free joint", where=str(robot.mjcf_path),
+            f"base body '{robot.config.base_body}' has no free joint",
+            where=str(robot.mjcf_path),
             fix="Add <freejoint/> to the base body",
         )
     joints = [ident(mujoco.mjtObj.mjOBJ_JOINT, j, "joint") for j in robot.joint_names]
@@ -191,15 +208,15 @@ def build_world(
         model = spec.compile()
     except Exception as exc:
         raise RobotModelError(
-            f"the world does not compile: {str(exc).strip()}", where=f"robot '{robot.name}' with terrain "
-            f"{[n for n, _ in terrains]}",
+            f"the world does not compile: {str(exc).strip()}",
+            where=f"robot '{robot.name}' with terrain {[n for n, _ in terrains]}",
         ) from None
     indices = _indices(model, robot)
     terrain_of_geom = np.full(model.ngeom, -1, dtype=np.intp)
     for g in range(model.ngeom):
         name = model.geom(g).name
         if name.startswith("terrain") and "_" in name:
-            head = name.split("_", 1)[0][len("terrain"):]
+            head = name.split("_", 1)[0][len("terrain") :]
             if head.isdigit():
                 terrain_of_geom[g] = int(head)
     world = World(model, robot, indices, list(terrains), np.zeros(model.nq), spec, terrain_of_geom)

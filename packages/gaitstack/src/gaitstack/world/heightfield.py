@@ -59,8 +59,11 @@ class Heightfield(Terrain):
         p = self.params
         xs, ys = self._grid
         if p.mode == "waves":
-            h = p.amplitude * (np.sin(2 * np.pi * xs / p.wavelength_x)[None, :]
-                               + np.sin(2 * np.pi * ys / p.wavelength_y)[:, None]) + 2 * p.amplitude
+            h = (
+                p.amplitude
+                * (np.sin(2 * np.pi * xs / p.wavelength_x)[None, :] + np.sin(2 * np.pi * ys / p.wavelength_y)[:, None])
+                + 2 * p.amplitude
+            )
         else:
             noise = rng.standard_normal((len(ys), len(xs)))
             from scipy.ndimage import gaussian_filter  # here: scipy.ndimage costs 0.4 s at import
@@ -83,13 +86,21 @@ class Heightfield(Terrain):
         scale = top if top > 0 else 1e-6
         nrow, ncol = h.shape
         spec.add_hfield(
-            name=f"{prefix}hfield", size=[p.size[0] / 2, p.size[1] / 2, scale, 0.1],
-            nrow=nrow, ncol=ncol, userdata=(h / scale).ravel().tolist(),
+            name=f"{prefix}hfield",
+            size=[p.size[0] / 2, p.size[1] / 2, scale, 0.1],
+            nrow=nrow,
+            ncol=ncol,
+            userdata=(h / scale).ravel().tolist(),
         )
         spec.worldbody.add_geom(
-            name=f"{prefix}hfield", type=mujoco.mjtGeom.mjGEOM_HFIELD, hfieldname=f"{prefix}hfield",
-            pos=[p.center[0], p.center[1], 0.0], friction=friction_triple(p.friction),
-            priority=TERRAIN_PRIORITY, **TERRAIN_GEOM_DEFAULTS, rgba=[0.5, 0.55, 0.45, 1.0],
+            name=f"{prefix}hfield",
+            type=mujoco.mjtGeom.mjGEOM_HFIELD,
+            hfieldname=f"{prefix}hfield",
+            pos=[p.center[0], p.center[1], 0.0],
+            friction=friction_triple(p.friction),
+            priority=TERRAIN_PRIORITY,
+            **TERRAIN_GEOM_DEFAULTS,
+            rgba=[0.5, 0.55, 0.45, 1.0],
         )
 
     def height_at(self, x: float, y: float) -> float:

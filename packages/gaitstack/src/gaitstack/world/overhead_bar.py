@@ -29,6 +29,10 @@ class OverheadBar(Terrain):
     def add_to(self, spec: mujoco.MjSpec, rng: np.random.Generator, prefix: str) -> None:
         p = self.params
         add_static_box(
-            spec, f"{prefix}bar", (p.x, 0.0, p.clearance + p.thickness / 2),
-            (p.depth / 2, p.width / 2, p.thickness / 2), p.friction, rgba=(0.8, 0.2, 0.2, 1.0),
+            spec,
+            f"{prefix}bar",
+            (p.x, 0.0, p.clearance + p.thickness / 2),
+            (p.depth / 2, p.width / 2, p.thickness / 2),
+            p.friction,
+            rgba=(0.8, 0.2, 0.2, 1.0),
         )

@@ -61,7 +61,10 @@ class Slope(Terrain):
                 x0, x1 = p.start_x - p.plateau, p.start_x
             top = self.rise
             add_static_box(
-                spec, f"{prefix}plateau", ((x0 + x1) / 2, 0.0, top / 2), ((x1 - x0) / 2, half_w, top / 2),
+                spec,
+                f"{prefix}plateau",
+                ((x0 + x1) / 2, 0.0, top / 2),
+                ((x1 - x0) / 2, half_w, top / 2),
                 p.friction,
             )
 

@@ -53,8 +53,11 @@ class Stairs(Terrain):
         half_w = self.params.width / 2
         for i, (x0, x1, top) in enumerate(self._blocks):
             add_static_box(
-                spec, f"{prefix}step{i}", ((x0 + x1) / 2, 0.0, top / 2),
-                ((x1 - x0) / 2, half_w, top / 2), self.params.friction,
+                spec,
+                f"{prefix}step{i}",
+                ((x0 + x1) / 2, 0.0, top / 2),
+                ((x1 - x0) / 2, half_w, top / 2),
+                self.params.friction,
             )
 
     def height_at(self, x: float, y: float) -> float:
