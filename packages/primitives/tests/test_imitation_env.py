@@ -191,13 +191,69 @@ def test_resumed_imitation_training_continues_the_same_run(imitation_run):
 
     out, first = imitation_run
     state = out / "state"
-    assert sorted(p.name for p in state.iterdir()) == ["normalizer.npz", "state.json", "tensors.safetensors"]
-    before = (state / "state.json").read_text()
+    assert sorted(p.name for p in state.iterdir()) == [
+        "learning_curve.csv.gz",
+        "normalizer.npz",
+        "state.json",
+        "tensors.safetensors",
+    ]
+    from gaitstack_primitives.learning_curve_csv import read_learning_curve
+
+    old_curve = read_learning_curve(state / "learning_curve.csv.gz")
     text = IMITATION_TRAIN.format(total=106496, state=state, library=out / "library")
     more = api.run_job(api.loads_manifest(text), out=out / "run-elsewhere")  # a new out folder: only state_dir
     assert more["resumed_from"] == first["timesteps"] and more["timesteps"] >= 106496
-    import json
-
-    old_curve, new_curve = json.loads(before)["curve"], json.loads((state / "state.json").read_text())["curve"]
+    new_curve = read_learning_curve(state / "learning_curve.csv.gz")
     assert new_curve[: len(old_curve)] == old_curve and len(new_curve) > len(old_curve)
     assert new_curve[len(old_curve)]["timesteps"] == old_curve[-1]["timesteps"] + 16 * 64
+
+
+@pytest.mark.slow
+def test_imitation_primitive_plays_in_a_fresh_run_like_the_torch_policy_in_training(imitation_run):
+    """The ONNX primitive under the `primitive` controller (phase clock, reference targets, the
+    method's observation) traces the base path of the torch policy in its training environment."""
+    import gaitstack
+    from gaitstack_primitives.gait_library import find_primitive
+    from gaitstack_primitives.train_job import model_from_state
+
+    out, _ = imitation_run
+    folder = out / "library" / "humanoid22-tiny"
+    assert (folder / "reference.npz").is_file()
+    prim = find_primitive(str(folder))
+    assert prim.meta["transition_pose"] is None and prim.meta["discount"]["gamma"] == 0.99
+    model = model_from_state(out / "state", n_envs=1)[0]
+    env = LocomotionEnv(
+        prim.env_params(
+            init_noise=0.0,
+            imitation={**prim.env_params().imitation.model_dump(), "reference_init": 0.0},
+            commands={"mode": "fixed", "fixed": (0.8, 0.0, 0.0)},
+        )
+    )
+    obs, _ = env.reset(seed=0)
+    xs = []
+    for _ in range(25):
+        action, _ = model.predict(prim.normalize(obs), deterministic=True)
+        obs, _, term, _, _ = env.step(action)
+        xs.append(env.batch.qpos[0, :3].copy())
+        if term:
+            break
+    text = f"""
+name = "replay"
+[robot]
+name = "humanoid22"
+[controller]
+name = "primitive"
+params = {{ name = "{folder}" }}
+[task]
+name = "track-velocity"
+params = {{ duration = 0.5, stand_time = 0.0, command = [0.8, 0.0, 0.0] }}
+[run]
+physics_dt = 0.002
+control_dt = 0.02
+detect_falls = false
+"""
+    run = gaitstack.run(gaitstack.loads_manifest(text), write=False)
+    walked = run.recording.base_pos[1 : len(xs) + 1]
+    assert np.max(np.abs(walked - np.array(xs)[: len(walked)])) < 0.01
+    phase = np.asarray(run.recording.extra["phase"])
+    assert phase[0] > 0 and np.all(np.diff(phase[: len(phase) // 2]) > 0)  # the clock runs from 0

@@ -95,7 +95,12 @@ def test_tiny_training_raises_the_mean_episode_return(trained):
         assert (folder / name).is_file()
     assert not list(folder.glob("*.zip")) and not list(folder.glob("*.pkl"))  # no pickles in a primitive
     state = trained[0] / "run" / "checkpoint"
-    assert sorted(p.name for p in state.iterdir()) == ["normalizer.npz", "state.json", "tensors.safetensors"]
+    assert sorted(p.name for p in state.iterdir()) == [
+        "learning_curve.csv.gz",
+        "normalizer.npz",
+        "state.json",
+        "tensors.safetensors",
+    ]
     assert (trained[0] / "run" / "tb").is_dir()
     std = [float(r[header.index("action_std")]) for r in rows]
     assert max(std) <= 0.3 + 1e-6 < np.exp(-1.0)  # capped below log_std_init's 0.37 at every rollout

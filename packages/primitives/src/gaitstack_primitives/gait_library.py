@@ -79,6 +79,15 @@ class Primitive:
         }
         if rm:
             values["min_dwell"] = rm["min_dwell"]
+        ref = meta.get("reference")
+        if ref:
+            values["reference"] = ref["source"]
+            values["observation"] = meta["observation"].get("layout", "locomotion")
+            values["imitation"] = {
+                "residual": ref["residual"],
+                "cadence_exponent": ref["cadence_exponent"],
+                "rate_range": tuple(ref["rate_range"]),
+            }
         return LocomotionEnvParams(**(values | overrides))
 
     def normalize(self, obs: np.ndarray) -> np.ndarray:

@@ -2,7 +2,7 @@
 
 Training writes a primitive into its run folder (``<out>/library/<name>/``); ``add`` promotes it into
 a gait library: it copies only what running needs, ``policy.onnx`` (normaliser inside the graph)
-and ``primitive.json``, after checking that the two describe the same policy. The library is
+and ``primitive.json`` (and ``reference.npz``, the reference cycle, for imitation primitives), after checking that the two describe the same policy. The library is
 ``--library DIR``, else the first folder of ``GAITSTACK_PRIMITIVE_PATH``.
 """
 
@@ -55,7 +55,8 @@ def add_primitive(run: Path, library: Path, force: bool = False) -> Path:
             f"the library already holds '{meta['name']}'", where=str(dest), fix="Pass --force to replace it"
         )
     dest.mkdir(parents=True, exist_ok=True)
-    for name in LIBRARY_FILES:
+    extra = [meta["reference"]["file"]] if meta.get("reference") else []
+    for name in (*LIBRARY_FILES, *extra):
         shutil.copy2(src / name, dest / name)
     return dest
 

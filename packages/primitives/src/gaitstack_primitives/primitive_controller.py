@@ -8,6 +8,13 @@ gains. The run's control period must be the primitive's (``physics_dt * decimati
 A primitive trained with heading hold (primitive.json ``heading.gain`` > 0) gets the same heading
 correction in its yaw-rate command (:func:`~.observation.observed_command`), the commanded heading
 starting at the robot's heading when the controller is reset.
+
+Reference-trained (imitation) primitives replay their reference cycle (``reference.npz`` in the
+library entry): a phase clock starts at 0 when the controller is reset and advances every tick at
+the rate the training used, ``clip((vx_d / v_ref) ** cadence_exponent, *rate_range)``; the
+observation is the ``imitation`` layout (commands vx and yaw rate, q, qdot, previous action, base
+angular velocity, base quaternion, phase) and the target is ``q_ref(phase) + s a``, the same order
+of operations as :meth:`~.locomotion_batch.LocomotionBatch.step`. ``signals`` records the phase.
 """
 
 from __future__ import annotations
@@ -17,7 +24,12 @@ from gaitstack import ControlContext, Controller, GaitstackError, JointCommand, 
 from pydantic import Field
 
 from gaitstack_primitives.gait_library import find_primitive
-from gaitstack_primitives.observation import ObservationSpec, build_observation, observed_command
+from gaitstack_primitives.observation import (
+    ObservationSpec,
+    build_imitation_observation,
+    build_observation,
+    observed_command,
+)
 
 
 class PrimitiveParams(Params):
@@ -43,7 +55,9 @@ class PrimitiveController(Controller):
                 fix=f"Use a primitive trained for '{robot.name}', or set robot.name = \"{meta['robot']}\"",
             )
         obs = meta["observation"]
-        self.spec = ObservationSpec(obs["n_joints"], obs["machine_states"], obs["phase"])
+        self.spec = ObservationSpec(
+            obs["n_joints"], obs["machine_states"], obs["phase"], obs.get("layout", "locomotion")
+        )
         self.policy = OnnxPolicy(prim.onnx_path)
         if self.policy.obs_size != self.spec.size:
             raise GaitstackError(
@@ -51,11 +65,9 @@ class PrimitiveController(Controller):
                 f"primitive.json describes {self.spec.size}",
                 where=str(prim.folder),
             )
+        self.reference = None
         if self.spec.phase:
-            raise GaitstackError(
-                f"primitive '{prim.name}' tracks a reference clip; the controller does not replay clip phases yet",
-                where="controller.params.name",
-            )
+            self._load_reference(prim)
         if abs(context.control_dt - meta["control_dt"]) > 1e-9:
             raise GaitstackError(
                 f"primitive '{prim.name}' acts every {meta['control_dt']} s, the run's control_dt is "
@@ -92,7 +104,57 @@ class PrimitiveController(Controller):
         self._first = True
         self.last_action = np.zeros(n)
 
+    def _load_reference(self, prim) -> None:
+        info = prim.meta.get("reference")
+        path = prim.folder / info["file"] if info else None
+        if path is None or not path.is_file():
+            raise GaitstackError(
+                f"primitive '{prim.name}' tracks a reference motion but its folder has no "
+                f"{info['file'] if info else 'reference entry in primitive.json'}",
+                where=str(prim.folder),
+                fix="Promote it again with `gaitstack primitives add RUN`",
+            )
+        with np.load(path, allow_pickle=False) as z:
+            self.reference = np.asarray(z["q"], dtype=float)  # (K, n) on the control grid
+        self.ref_info = info
+        self.phase_s = 0.0
+
+    def _phase_rate(self, vx: float) -> float:
+        info = self.ref_info
+        if info["cadence_exponent"] == 0.0 or info["speed"] < 0.05:
+            return 1.0
+        lo, hi = info["rate_range"]
+        return float(np.clip((max(vx, 0.0) / info["speed"]) ** info["cadence_exponent"], lo, hi))
+
+    def _reference_index(self) -> int:
+        period, k = self.ref_info["period_s"], len(self.reference)
+        return int(np.floor(np.mod(self.phase_s, period) / period * k)) % k
+
+    def _compute_imitation(self, state: RobotState, command: VelocityCommand) -> JointCommand:
+        cmd = np.array([[command.vx, command.vy, command.yaw_rate]])
+        phase = np.array([2.0 * np.pi * np.mod(self.phase_s, self.ref_info["period_s"]) / self.ref_info["period_s"]])
+        obs = build_imitation_observation(
+            state.q[None, :],
+            self.q_default,
+            state.qd[None, :],
+            state.base_ang_vel[None],
+            state.base_quat[None],
+            self.a1,
+            cmd,
+            phase,
+        )
+        a = np.clip(self.policy(obs)[0].astype(float), -1.0, 1.0)
+        self.a2, self.a1 = self.a1, a[None, :]
+        self.last_action = a
+        self.phase_s += self.control_dt * self._phase_rate(command.vx)
+        base = self.reference[self._reference_index()] if self.ref_info["residual"] else self.q_default
+        q = base + self.scale * a
+        zeros = np.zeros_like(q)
+        return JointCommand(q, zeros, self.kp, self.kd, zeros)
+
     def compute(self, state: RobotState, command: VelocityCommand) -> JointCommand:
+        if self.reference is not None:
+            return self._compute_imitation(state, command)
         if not self._first:
             self.heading += command.yaw_rate * self.control_dt
             if self.vrm is not None:
@@ -129,6 +191,8 @@ class PrimitiveController(Controller):
 
     def signals(self) -> dict:
         out = {"action": self.last_action.copy()}
+        if self.reference is not None:
+            out["phase"] = float(np.mod(self.phase_s, self.ref_info["period_s"]) / self.ref_info["period_s"])
         if self.vrm is not None:
             out["machine_state"] = int(self.vrm.s.state[0])
         return out

@@ -154,6 +154,17 @@ class TrainPrimitiveParams(Params):
     total_timesteps: int = Field(20_000_000, ge=1, description="samples of the full run")
     checkpoint_every: int = Field(200_000, ge=1, description="samples between checkpoints")
     gait: str = Field("", description="label of the gait (defaults to the reward machine's name)")
+    transition_pose: str | None = Field(
+        None,
+        description="robot.toml pose a gait scheduler passes through when it switches into or out of this "
+        "primitive ('stand' for walk and run, 'crouch' for slope, stairs and crouch); recorded in primitive.json",
+    )
+    gamma_reference: dict[str, float] | None = Field(
+        None,
+        description="the discount of the method this training reproduces, as {gamma, control_hz} (e.g. "
+        "{gamma = 0.994, control_hz = 1000}); primitive.json records it beside this run's gamma and the gamma of "
+        "the same time horizon at this run's control rate, gamma_ref ** (f_ref / f)",
+    )
     library: str | None = Field(
         None, description="gait-library folder to write the primitive into (default <out>/library)"
     )
@@ -278,6 +289,44 @@ class TrainPrimitive(Job):
         }
         return metrics
 
+    def _discount(self, control_dt: float) -> dict[str, float]:
+        """This run's gamma, its time horizon, and the method's gamma with the same horizon here."""
+        gamma = self.p.ppo.gamma
+        out = {"gamma": gamma, "control_hz": 1.0 / control_dt, "horizon_s": control_dt / (1.0 - gamma)}
+        ref = self.p.gamma_reference
+        if ref:
+            g, f = float(ref["gamma"]), float(ref["control_hz"])
+            out.update(
+                {
+                    "method_gamma": g,
+                    "method_control_hz": f,
+                    "method_horizon_s": 1.0 / (f * (1.0 - g)),
+                    "method_gamma_at_this_rate": g ** (f * control_dt),
+                }
+            )
+        return out
+
+    @staticmethod
+    def _write_reference(batch, env_params: LocomotionEnvParams, folder: Path) -> dict:
+        """The reference cycle on the control grid as ``reference.npz`` (the controller replays it; no
+        pickle), and the imitation settings the controller needs, for primitive.json."""
+        ref = batch.reference
+        np.savez_compressed(
+            folder / "reference.npz", q=ref.q, foot_contact=ref.foot_contact, root_height=ref.root_height
+        )
+        im = env_params.imitation
+        return {
+            "file": "reference.npz",
+            "source": env_params.reference,
+            "period_s": ref.period_s,
+            "speed": ref.speed,
+            "samples": ref.samples,
+            "control_dt": ref.control_dt,
+            "residual": im.residual,
+            "cadence_exponent": im.cadence_exponent,
+            "rate_range": list(im.rate_range),
+        }
+
     def _export(
         self,
         folder: Path,
@@ -323,6 +372,8 @@ class TrainPrimitive(Job):
             "control_dt": batch.control_dt,
             "physics_dt": env_params.physics_dt,
             "heading": {"gain": env_params.heading_gain, "rate_limit": env_params.heading_rate_limit},
+            "transition_pose": self.p.transition_pose,
+            "discount": self._discount(batch.control_dt),
             "normalizer": {
                 "mean": mean.tolist(),
                 "var": var.tolist(),
@@ -338,6 +389,8 @@ class TrainPrimitive(Job):
                 + (f" --budget {budget}" if budget else ""),
             },
         }
+        if batch.reference is not None:
+            meta["reference"] = self._write_reference(batch, env_params, folder)
         (folder / "primitive.json").write_text(json.dumps(meta, indent=1) + "\n")
         (folder / "train.toml").write_text(manifest.text or "")
         write_learning_curve(state["curve"], folder / "learning_curve.csv")
