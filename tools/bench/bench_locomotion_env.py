@@ -2,6 +2,10 @@
 same model and decimation, and PPO end-to-end samples per second.
 
     uv run python tools/bench/bench_locomotion_env.py [--robot aliengo] [--ppo-samples 40000]
+    uv run python tools/bench/bench_locomotion_env.py --manifest integration/manifests/train-humanoid22-walk.toml
+
+With ``--manifest`` the environment and the PPO settings are a training manifest's (the humanoid
+imitation environment, for one); otherwise the aliengo trot environment of issue 5.
 
 Side by side in one run (ratios of alternating env and bare blocks, median over rounds), one
 process, torch pinned to one thread. "bare" steps copies of the
@@ -32,9 +36,19 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=60, help="control steps per block")
     parser.add_argument("--rounds", type=int, default=7, help="alternating env / bare blocks per batch size")
     parser.add_argument("--ppo-samples", type=int, default=40960)
+    parser.add_argument("--manifest", default=None, help="a train-primitive manifest: its env and PPO settings")
     args = parser.parse_args()
     torch.set_num_threads(1)
-    params = LocomotionEnvParams(robot=args.robot, reward_machine="trot")
+    ppo_params = None
+    if args.manifest:
+        import gaitstack
+
+        manifest = gaitstack.load_manifest(args.manifest)
+        params = manifest.task.params.env.model_copy(update={"robot": manifest.robot.spec.name})
+        ppo_params = manifest.task.params.ppo
+        args.robot = params.robot
+    else:
+        params = LocomotionEnvParams(robot=args.robot, reward_machine="trot")
     print(
         f"machine: {platform.machine()}, {platform.python_version()}, MuJoCo {mujoco.__version__}; robot "
         f"{args.robot}, physics {params.physics_dt} s x decimation {params.decimation}"
@@ -75,7 +89,8 @@ def main() -> None:
         # measured that drift, not the env's overhead
         ratios, env_rates, bare_rates = [], [], []
         for _ in range(args.rounds):
-            actions = rng.uniform(-0.2, 0.2, (args.steps, envs, 12)).astype(np.float32)  # as SB3 sends them
+            n_act = env.batch.n if envs == 1 else batch.n
+            actions = rng.uniform(-0.2, 0.2, (args.steps, envs, n_act)).astype(np.float32)  # as SB3 sends them
             start = time.perf_counter()
             env_block(actions)
             t_env = time.perf_counter() - start
@@ -99,6 +114,21 @@ def main() -> None:
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
+    if ppo_params is not None:
+        from gaitstack_primitives.train_job import build_ppo
+
+        venv = VecNormalize(LocomotionVecEnv(params, ppo_params.n_envs, seed=0), gamma=ppo_params.gamma)
+        model = build_ppo(ppo_params, venv, 0)
+        model.learn(ppo_params.n_envs * ppo_params.n_steps)
+        start = time.perf_counter()
+        model.learn(args.ppo_samples, reset_num_timesteps=False)
+        wall = time.perf_counter() - start
+        print(
+            f"\nPPO end to end (the manifest's settings: {ppo_params.n_envs} envs x {ppo_params.n_steps} steps, "
+            f"minibatch {ppo_params.batch_size}, {ppo_params.n_epochs} epochs, MLP {ppo_params.net_arch}): "
+            f"{args.ppo_samples / wall:.0f} samples/s ({args.ppo_samples} samples in {wall:.1f} s)"
+        )
+        return
     venv = VecNormalize(LocomotionVecEnv(params, 64, seed=0), gamma=0.99)
     model = PPO(
         "MlpPolicy",
