@@ -55,13 +55,15 @@ def test_every_manifest_in_integration_validates():
 
     manifests = sorted((ROOT / "integration/manifests").glob("*.toml"))
     assert manifests
-    shared = (ROOT / ".." / "shared" / "data").is_dir()
+    import gaitstack
+
+    shared = gaitstack.data_dir() is not None and gaitstack.data_dir().is_dir()
     cwd = os.getcwd()
     os.chdir(ROOT)  # manifests name files relative to the repository root
     try:
         for path in manifests:
-            if "../shared/data" in path.read_text() and not shared:
-                continue  # needs the real data next to the checkout (see ../shared/data/SOURCES.md)
+            if "${GAITSTACK_DATA}" in path.read_text() and not shared:
+                continue  # needs the real data (GAITSTACK_DATA unset)
             load_manifest(path)
     finally:
         os.chdir(cwd)

@@ -1,6 +1,6 @@
 """gaitstack's RRT family side by side with OMPL on the same inflated grids and queries.
 
-Maps: the three real maps in ../shared/data/maps (when present) and 5 generated ones; 10 start/goal
+Maps: the three real maps in $GAITSTACK_DATA/maps (when set) and 5 generated ones; 10 start/goal
 queries per map, drawn among free cells with a grid path between them (so every query is solvable).
 Robot radius 0.1 m (the maps' own scale). OMPL plans in a 2-D real vector space over the map with a
 validity checker on the *same* inflated grid (a Python callback), checking resolution equal to our
@@ -19,6 +19,7 @@ import sys
 import time
 from pathlib import Path
 
+import gaitstack
 import numpy as np
 from gaitstack_planner_rrt.dwa import DWA
 from gaitstack_planner_rrt.generated_maps import random_rooms_map
@@ -94,7 +95,7 @@ def main() -> None:
     parser.add_argument("--queries", type=int, default=10)
     args = parser.parse_args()
     maps = []
-    shared = ROOT / ".." / "shared" / "data" / "maps"
+    shared = (gaitstack.data_dir() or Path("/nonexistent-GAITSTACK_DATA")) / "maps"
     for rel in REAL:
         if (shared / rel).is_file():
             maps.append((rel.split("/")[0], load_map(shared / rel)))

@@ -2,7 +2,7 @@
 
     uv run python tools/retarget/retarget_report.py
 
-Needs ../shared/data/mocap/deepmimic. Keypoint errors are RMS over frames and keypoints of each group
+Needs $GAITSTACK_DATA/mocap/deepmimic. Keypoint errors are RMS over frames and keypoints of each group
 against the scaled, ground-aligned source; sliding and hovering are measured on the robot's soles
 over stance frames detected on the source (both frames of a pair in stance).
 """
@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import gaitstack
 import numpy as np
 from gaitstack.robot import RobotDescription
 from gaitstack_retarget.deepmimic_loader import load_deepmimic
@@ -24,7 +25,7 @@ CLIPS = {
     "run": "humanoid3d_run.txt",
     "crouched walk": "humanoid3d_stealthy_walk.txt",
 }
-SHARED = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "mocap" / "deepmimic"
+SHARED = (gaitstack.data_dir() or Path("/nonexistent-GAITSTACK_DATA")) / "mocap" / "deepmimic"
 
 
 def fmt(v, scale, digits=1):

@@ -150,3 +150,15 @@ def test_mutated_manifests_never_crash(testbot, manifest_text, path, action, val
         validate_manifest(raw)
     except GaitstackError as exc:
         assert exc.message and "\n" not in exc.what
+
+
+def test_data_variable_expands_in_manifest_paths_and_its_absence_is_named(testbot, manifest_text, monkeypatch, tmp_path):
+    from gaitstack.data_paths import DATA_VARIABLE
+
+    extra = 'description = "${GAITSTACK_DATA}/maps/x.yaml"'
+    text = manifest_text().replace('name = "test"', f'name = "test"\n{extra}')
+    monkeypatch.delenv(DATA_VARIABLE, raising=False)
+    with pytest.raises(ManifestError, match=r"description: .*GAITSTACK_DATA.*not set.*export GAITSTACK_DATA="):
+        loads_manifest(text)
+    monkeypatch.setenv(DATA_VARIABLE, str(tmp_path))
+    assert loads_manifest(text).model.description == f"{tmp_path}/maps/x.yaml"

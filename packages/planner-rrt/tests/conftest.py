@@ -1,15 +1,16 @@
-"""Maps for the planner tests: generated ones (always), the real ones from ../shared/data (skipped
+"""Maps for the planner tests: generated ones (always), the real ones from GAITSTACK_DATA (skipped
 with a reason when absent)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+import gaitstack
 import numpy as np
 import pytest
 from PIL import Image
 
-SHARED_MAPS = Path(__file__).resolve().parents[3] / ".." / "shared" / "data" / "maps"
+SHARED_MAPS = (gaitstack.data_dir() or Path("/nonexistent-GAITSTACK_DATA")) / "maps"  # GAITSTACK_DATA
 REAL_MAPS = {
     "turtlebot3_world": "turtlebot3_world/map.yaml",
     "nav2_depot": "nav2_depot/depot.yaml",
@@ -60,7 +61,9 @@ def real_map():
     def get(name: str) -> Path:
         path = SHARED_MAPS / REAL_MAPS[name]
         if not path.is_file():
-            pytest.skip(f"real map {name} not present at {path} (../shared/data is absent in a plain checkout)")
+            pytest.skip(
+                f"real map {name} not present at {path} (set GAITSTACK_DATA to the folder holding maps/ to run it)"
+            )
         return path
 
     return get

@@ -5,6 +5,7 @@ from __future__ import annotations
 import textwrap
 from pathlib import Path
 
+import gaitstack
 import numpy as np
 import pytest
 from gaitstack.errors import GaitstackError
@@ -13,7 +14,7 @@ from gaitstack_retarget.bvh_loader import load_bvh
 from gaitstack_retarget.deepmimic_loader import load_deepmimic
 from gaitstack_retarget.motion_clip import MotionClip, Skeleton
 
-SHARED = Path(__file__).resolve().parents[3] / ".." / "shared" / "data" / "mocap" / "deepmimic"
+SHARED = (gaitstack.data_dir() or Path("/nonexistent-GAITSTACK_DATA")) / "mocap" / "deepmimic"  # GAITSTACK_DATA
 
 BVH = textwrap.dedent("""\
     HIERARCHY

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import gaitstack
 import mujoco
 import numpy as np
 import pytest
@@ -19,7 +20,7 @@ from gaitstack_retarget.robot_kinematics import RobotKinematics
 from gaitstack_robots import robot_folder
 from scipy.spatial.transform import Rotation
 
-SHARED = Path(__file__).resolve().parents[3] / ".." / "shared" / "data" / "mocap" / "deepmimic"
+SHARED = (gaitstack.data_dir() or Path("/nonexistent-GAITSTACK_DATA")) / "mocap" / "deepmimic"  # GAITSTACK_DATA
 ROBOT = RobotDescription.from_folder(robot_folder("humanoid22"))
 MAPPING = JointMapping.from_file(robot_folder("humanoid22") / "retarget" / "deepmimic.toml", ROBOT)
 DM_NAMES = (

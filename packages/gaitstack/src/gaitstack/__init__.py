@@ -93,6 +93,9 @@ _LAZY = {
     # the registry and plugins
     "get_registry": "gaitstack.registry",
     "get_plugin_manager": "gaitstack.plugin_manager",
+    # third-party data (GAITSTACK_DATA)
+    "data_dir": "gaitstack.data_paths",
+    "DATA_VARIABLE": "gaitstack.data_paths",
     # command line (lifecycle hook gaitstack_cli)
     "add_job_command": "gaitstack.cli",
     "parse_overrides": "gaitstack.cli",
@@ -103,6 +106,7 @@ if TYPE_CHECKING:  # the lazy names, for type checkers and editors
     from gaitstack.api import build, load_manifest, loads_manifest, run, run_job
     from gaitstack.cli import add_job_command, console, parse_overrides
     from gaitstack.controller import ControlContext, Controller
+    from gaitstack.data_paths import DATA_VARIABLE, data_dir
     from gaitstack.job import Job, JobContext
     from gaitstack.manifest import Manifest, validate_manifest
     from gaitstack.pinocchio_model import build_pinocchio_model, mujoco_to_pinocchio_q

@@ -33,6 +33,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, create_model
 
 from gaitstack.component_refs import ComponentRef, resolve_component_refs
+from gaitstack.data_paths import expand_data_paths
 from gaitstack.errors import ManifestError
 from gaitstack.params_errors import params_error
 from gaitstack.registry import Registry, get_registry
@@ -126,6 +127,7 @@ def validate_manifest(
 ) -> Manifest:
     """Validate a parsed manifest in two phases; raise ManifestError on the first problem."""
     registry = registry or get_registry()
+    raw = expand_data_paths(raw, source)
     try:
         skeleton = ManifestModel.model_validate(raw)
     except ValidationError as exc:
