@@ -123,3 +123,23 @@ def test_error_messages_keep_units_in_brackets(manifest_file, capsys):
 def test_usage_errors_exit_2_without_traceback(args, capsys):
     code, out, err = run_cli(args, capsys)
     assert code == 2 and "Traceback" not in out + err and err.strip()
+
+
+def test_run_folder_records_what_ran_and_its_manifest_reproduces_the_run(manifest_file, tmp_path, capsys):
+    import json
+    import tomllib
+
+    first, second = tmp_path / "first", tmp_path / "second"
+    args = ["run", str(manifest_file), "--out", str(first), "--set", "task.params.duration=0.3", "-q"]
+    assert run_cli(args, capsys)[0] == 0
+    effective = tomllib.loads((first / "manifest.toml").read_text())
+    assert effective["task"]["params"]["duration"] == 0.3  # the override, not the file's 0.5
+    assert tomllib.loads((first / "manifest.original.toml").read_text())["task"]["params"]["duration"] == 0.5
+    record = json.loads((first / "run.json").read_text())
+    assert record["overrides"] == {"task.params.duration": 0.3} and "--set" in record["command"]
+    assert any(p["name"] == "builtins" and p["version"] for p in record["plugins"])
+    assert run_cli(["run", str(first / "manifest.toml"), "--out", str(second), "-q"], capsys)[0] == 0
+    timing = {"realtime_factor", "wall_time_s"}
+    a, b = (json.loads((d / "metrics.json").read_text()) for d in (first, second))
+    assert {k: v for k, v in a.items() if k not in timing} == {k: v for k, v in b.items() if k not in timing}
+    assert a["duration_s"] == pytest.approx(0.3, abs=0.01)

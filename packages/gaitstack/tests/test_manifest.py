@@ -152,7 +152,9 @@ def test_mutated_manifests_never_crash(testbot, manifest_text, path, action, val
         assert exc.message and "\n" not in exc.what
 
 
-def test_data_variable_expands_in_manifest_paths_and_its_absence_is_named(testbot, manifest_text, monkeypatch, tmp_path):
+def test_data_variable_expands_in_manifest_paths_and_its_absence_is_named(
+    testbot, manifest_text, monkeypatch, tmp_path
+):
     from gaitstack.data_paths import DATA_VARIABLE
 
     extra = 'description = "${GAITSTACK_DATA}/maps/x.yaml"'

@@ -46,13 +46,13 @@ def load_manifest(path: str | Path, overrides: dict[str, Any] | None = None) -> 
         return _manifest.load_manifest(path)  # raises the missing-file error
     text = path.read_text()
     raw = apply_overrides(_manifest.parse_toml(text, str(path)), overrides)
-    return _manifest.validate_manifest(raw, source=str(path), text=text, path=path)
+    return _manifest.validate_manifest(raw, source=str(path), text=text, path=path, overrides=overrides)
 
 
 def loads_manifest(text: str, overrides: dict[str, Any] | None = None) -> Manifest:
     """Validate a manifest given as TOML text."""
     raw = apply_overrides(_manifest.parse_toml(text), overrides)
-    return _manifest.validate_manifest(raw, text=text)
+    return _manifest.validate_manifest(raw, text=text, overrides=overrides)
 
 
 def build(manifest: Manifest | str | Path) -> Stack:
@@ -92,7 +92,7 @@ def run_job(
     refuses an evolve manifest)."""
     from gaitstack.errors import GaitstackError
     from gaitstack.job import Job, JobContext, is_job
-    from gaitstack.run_folder import write_metrics
+    from gaitstack.run_folder import write_metrics, write_run_record
 
     if not isinstance(manifest, Manifest):
         manifest = load_manifest(manifest, overrides)
@@ -108,7 +108,7 @@ def run_job(
     assert isinstance(job, Job)
     out_dir = Path(out) if out is not None else Path(runs_root) / manifest.name
     out_dir.mkdir(parents=True, exist_ok=True)
-    (out_dir / "manifest.toml").write_text(manifest.text or "")
+    write_run_record(out_dir, manifest)
     metrics = job.run_job(JobContext(manifest, out_dir, budget, resume, progress))
     metrics.setdefault("name", manifest.name)
     metrics.setdefault("task_name", task)

@@ -26,8 +26,9 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
-console = Console()
-err_console = Console(stderr=True)
+# piped output (`gaitstack plugins | grep x`) is not cut to rich's default 80 columns
+console = Console(width=None if sys.stdout.isatty() else 1000)
+err_console = Console(stderr=True, width=None if sys.stderr.isatty() else 1000)
 
 EXIT_USER_ERROR = 2
 
@@ -57,11 +58,18 @@ def run(
         list[str] | None, typer.Option("--set", help="override a key: --set task.params.duration=5")
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar")] = False,
+    force: Annotated[bool, typer.Option("--force", help="write into an --out folder that holds a run")] = False,
 ) -> None:
     """Run a manifest and write its run folder."""
     from gaitstack import api
 
     overrides = parse_overrides(set_)
+    if out is not None and (out / "metrics.json").exists() and not force:
+        raise GaitstackError(
+            f"'{out}' already holds a run (metrics.json)",
+            where="--out",
+            fix="Choose another folder, or pass --force to overwrite it",
+        )
     if video is not None:
         overrides["run.video"] = video
     loaded = api.load_manifest(manifest, overrides)
@@ -144,11 +152,14 @@ def _print_metrics(metrics: dict[str, Any]) -> None:
 
 
 @app.command()
-def validate(manifest: Annotated[Path, typer.Argument(help="manifest TOML file")]) -> None:
+def validate(
+    manifest: Annotated[Path, typer.Argument(help="manifest TOML file")],
+    set_: Annotated[list[str] | None, typer.Option("--set", help="override a key, as for `run`")] = None,
+) -> None:
     """Validate a manifest (both phases) without running it."""
     from gaitstack import api
 
-    loaded = api.load_manifest(manifest)
+    loaded = api.load_manifest(manifest, parse_overrides(set_))
     console.print(
         f"[green]valid[/]: {manifest} (robot {loaded.robot.spec.name}, controller {loaded.controller.spec.name}, "
         f"task {loaded.task.spec.name}, terrain {[t.spec.name for t in loaded.terrains]})"
@@ -175,7 +186,13 @@ def plugins(as_json: Annotated[bool, typer.Option("--json", help="machine-readab
 
 @app.command()
 def components(
-    kind: Annotated[str | None, typer.Argument(help="robots, terrains, controllers, tasks or gaits")] = None,
+    kind: Annotated[
+        str | None,
+        typer.Argument(
+            help="robots, terrains, controllers, tasks, gaits, planners, followers, "
+            "retargeters, reward_terms, reward_machines or optimizers"
+        ),
+    ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="machine-readable output")] = False,
 ) -> None:
     """List registered components with their providers and parameters."""
@@ -255,10 +272,34 @@ def _add_plugin_commands() -> None:
             manager.mark_failed(impl.plugin_name, exc)
 
 
+def _version(value: bool) -> None:
+    if value:
+        from gaitstack import __version__
+
+        typer.echo(f"gaitstack {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_version, is_eager=True, help="print the version and exit")
+    ] = False,
+) -> None:
+    """Legged-robot locomotion stacks in MuJoCo, assembled from TOML manifests."""
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``gaitstack`` script; returns the exit code."""
+    from gaitstack import run_folder
+
+    run_folder.COMMAND_LINE = ["gaitstack", *(sys.argv[1:] if argv is None else argv)]
     try:
         _add_plugin_commands()
+        from gaitstack.plugin_manager import get_plugin_manager
+
+        for warning in get_plugin_manager().warnings:
+            err_console.print(f"[bold yellow]warning:[/] {escape(warning)}", highlight=False, soft_wrap=True)
         app(args=argv, standalone_mode=False)
     except GaitstackError as exc:
         err_console.print(f"[bold red]error:[/] {escape(exc.message)}", highlight=False, soft_wrap=True)

@@ -26,7 +26,7 @@ Example::
 from __future__ import annotations
 
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
@@ -95,6 +95,8 @@ class Manifest:
     task: ResolvedComponent
     source: Path | None
     text: str
+    raw: dict = field(default_factory=dict)  # the parsed manifest after overrides, before ${GAITSTACK_DATA}
+    overrides: dict = field(default_factory=dict)  # the dotted-key overrides applied to ``text``
 
     @property
     def name(self) -> str:
@@ -124,9 +126,11 @@ def validate_manifest(
     registry: Registry | None = None,
     text: str = "",
     path: Path | None = None,
+    overrides: dict[str, Any] | None = None,
 ) -> Manifest:
     """Validate a parsed manifest in two phases; raise ManifestError on the first problem."""
     registry = registry or get_registry()
+    given = raw
     raw = expand_data_paths(raw, source)
     try:
         skeleton = ManifestModel.model_validate(raw)
@@ -157,12 +161,20 @@ def validate_manifest(
         raise ManifestError(
             exc.what, where=exc.where, choices=exc.choices, got=exc.got, provider=exc.provider, fix=exc.fix
         ) from None
-    return Manifest(skeleton, robot, terrains, controller, task, path, text)
+    return Manifest(skeleton, robot, terrains, controller, task, path, text, given, dict(overrides or {}))
 
 
 def load_manifest(path: str | Path, *, registry: Registry | None = None) -> Manifest:
     """Read and validate a manifest file."""
     path = Path(path)
+    if path.is_dir():
+        found = sorted(p.name for p in path.glob("*.toml"))
+        raise ManifestError(
+            f"'{path}' is a folder, not a manifest file",
+            where=str(path),
+            choices=found or None,
+            fix="Name one of its .toml files" if found else "Name a manifest .toml file",
+        )
     if not path.is_file():
         raise ManifestError(
             f"manifest file '{path}' does not exist",

@@ -70,6 +70,7 @@ class PluginManager:
         self._infos: dict[str, PluginInfo] = {}
         self._providers: dict[str, str] = {}  # plugin name -> distribution
         self._generation = 0  # bumped on every (un)registration; the registry's cache key
+        self.warnings: list[str] = []  # e.g. names in GAITSTACK_DISABLE_PLUGINS that match no plugin
 
     # -- loading -------------------------------------------------------------------------------
     @property
@@ -89,7 +90,12 @@ class PluginManager:
         only = _env_names("GAITSTACK_LOAD_PLUGINS")
         disabled = _env_names("GAITSTACK_DISABLE_PLUGINS") or set()
         seen: set[tuple[str, str]] = set()
+        known: set[str] = set()
         for ep in metadata.entry_points(group=ENTRY_POINT_GROUP):
+            if ep.dist is not None:
+                known |= {ep.name, ep.dist.name, f"{ep.dist.name}:{ep.name}"}
+            else:
+                known.add(ep.name)
             dist = ep.dist.name if ep.dist is not None else "unknown"
             version = ep.dist.version if ep.dist is not None else "?"
             if (dist, ep.name) in seen:  # the same distribution visible twice on sys.path
@@ -107,6 +113,15 @@ class PluginManager:
                 self._infos[name] = PluginInfo(name, dist, version, "failed", error=_one_line(exc))
                 continue
             self._register(module, name, dist, version)
+        from gaitstack.errors import nearest
+
+        for variable, names in (("GAITSTACK_DISABLE_PLUGINS", disabled), ("GAITSTACK_LOAD_PLUGINS", only or set())):
+            for unknown in sorted(names - known):
+                hint = nearest(unknown, known)
+                self.warnings.append(
+                    f"{variable} names '{unknown}', which is no installed plugin"
+                    + (f" (did you mean '{hint}'?)" if hint else "")
+                )
 
     def _register(self, plugin: Any, name: str, dist: str, version: str) -> None:
         try:
@@ -240,3 +255,6 @@ def reset_plugin_manager() -> None:
     """Forget the process-wide manager (tests that change the environment variables use it)."""
     global _MANAGER
     _MANAGER = None
+    from gaitstack import registry  # its cache belongs to the manager forgotten here
+
+    registry.reset_registry()

@@ -86,14 +86,42 @@ class Registry:
         specs = self.specs(kind)
         if name in specs:
             return specs[name]
-        singular = SPEC_TYPES[kind_plural(kind)].kind
+        plural = kind_plural(kind)
+        singular = SPEC_TYPES[plural].kind
         raise RegistryError(
-            f"unknown {singular} '{name}'",
+            f"unknown {singular} {name!r}",
             where=where,
             choices=specs,
             got=name,
-            fix=f"Run 'gaitstack components {kind_plural(kind)}' to list them, or install the plugin that provides it",
+            fix=self._cause(plural, name)
+            or f"Run 'gaitstack components {plural}' to list them, or install the plugin that provides it",
         )
+
+    def _cause(self, kind: str, name: str) -> str | None:
+        """Why a name may be missing: its first-party package is absent, disabled or broken, or some
+        plugin failed to load (which may be the one that provides it)."""
+        from gaitstack.first_party import first_party_provider
+
+        infos = {i.distribution: i for i in self.manager.plugins()}
+        failed = [i for i in self.manager.plugins() if i.status == "failed"]
+        dist = first_party_provider(kind, name) if kind != "reward_terms" else None
+        if dist is not None:
+            info = infos.get(dist)
+            if info is None:
+                return (
+                    f"'{name}' is provided by {dist}, which is not installed: `uv add {dist}` (or `pip install {dist}`)"
+                )
+            if info.status == "disabled":
+                return f"'{name}' is provided by {dist}, which is installed but disabled (GAITSTACK_DISABLE_PLUGINS / GAITSTACK_LOAD_PLUGINS)"
+            if info.status == "failed":
+                return f"'{name}' is provided by {dist}, whose plugin failed to load: {info.error}"
+        if failed:
+            listed = "; ".join(f"{i.name}: {i.error}" for i in failed)
+            return (
+                f"Plugins that failed to load, one of which may provide it: {listed}. "
+                f"Fix or uninstall them; `gaitstack plugins` lists every plugin"
+            )
+        return None
 
     def providers(self) -> dict[str, dict[str, str]]:
         """``{kind: {name: distribution}}`` for every kind."""
@@ -113,3 +141,9 @@ def get_registry() -> Registry:
     if _REGISTRY is None:
         _REGISTRY = Registry()
     return _REGISTRY
+
+
+def reset_registry() -> None:
+    """Forget the process-wide registry and its caches (with :func:`reset_plugin_manager`)."""
+    global _REGISTRY
+    _REGISTRY = None

@@ -142,9 +142,9 @@ class Stack:
 
     def _write(self, run_dir: Path, result: RunResult, video: Any) -> dict[str, Path]:
         files: dict[str, Path] = {}
-        manifest_copy = run_dir / "manifest.toml"
-        manifest_copy.write_text(self.manifest.text or "")
-        files["manifest"] = manifest_copy
+        from gaitstack.run_folder import write_run_record
+
+        files.update(write_run_record(run_dir, self.manifest))
         rec = result.recording
         rec.save(run_dir / "timeseries.npz")
         files["timeseries"] = run_dir / "timeseries.npz"

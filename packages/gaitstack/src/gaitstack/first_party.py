@@ -1,0 +1,39 @@
+"""Which first-party distribution provides which component, so that a manifest naming a component of
+a package that is not installed (or disabled, or failed to load) is told which one, and how to get
+it. A test keeps this table equal to what the installed packages register.
+"""
+
+from __future__ import annotations
+
+FIRST_PARTY: dict[str, dict[str, str]] = {
+    "robots": {
+        name: "gaitstack-robots" for name in ("a1", "aliengo", "biped", "humanoid22", "quadruped-ctrnn", "rhex")
+    },
+    "terrains": {"occupancy-map": "gaitstack-planner-rrt"},
+    "controllers": {
+        "convex-mpc": "gaitstack-mpc",
+        "ctrnn-oscillator": "gaitstack-evo",
+        "rhex-clock": "gaitstack-evo",
+        "primitive": "gaitstack-primitives",
+    },
+    "tasks": {
+        "evolve-gait": "gaitstack-evo",
+        "tune-gait": "gaitstack-evo",
+        "walk-forward": "gaitstack-evo",
+        "navigate": "gaitstack-planner-rrt",
+        "train-primitive": "gaitstack-primitives",
+    },
+    "gaits": {name: "gaitstack-mpc" for name in ("bound", "crawl", "gallop", "pace", "stand", "trot")},
+    "planners": {name: "gaitstack-planner-rrt" for name in ("rrt", "rrt-connect", "rrt-star")},
+    "followers": {"dwa": "gaitstack-planner-rrt"},
+    "retargeters": {"ik": "gaitstack-retarget", "joint-map": "gaitstack-retarget"},
+    "reward_machines": {name: "gaitstack-reward-machines" for name in ("bound", "pace", "trot")},
+    "optimizers": {name: "gaitstack-evo" for name in ("cma-es", "ga", "nelder-mead", "random-search")},
+}
+"""kind -> {component name -> distribution}; reward terms are many and come with gaitstack-rewards."""
+
+
+def first_party_provider(kind: str, name: str) -> str | None:
+    if kind == "reward_terms":
+        return "gaitstack-rewards"
+    return FIRST_PARTY.get(kind, {}).get(name)
