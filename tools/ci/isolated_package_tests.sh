@@ -1,25 +1,27 @@
 #!/usr/bin/env bash
-# Each published package, built as a wheel and installed with only its declared dependencies
-# (plus its own test dependencies) into a fresh venv outside the workspace, runs its own tests.
+# Every published package is built as a wheel (uv build --all-packages) and checked (twine check);
+# then each, installed from the wheels with only its declared dependencies, the workspace packages it
+# needs and its `test` extra, into a fresh venv outside the workspace, runs its own tests: the command
+# its README gives. The matrix is derived from the workspace (tools/ci/package_matrix.py).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
-# package dir | local packages it needs installed (itself first) | test-only requirements from PyPI,
-# derived from the workspace members' pyproject files (tools/ci/package_matrix.py)
-mapfile -t matrix < <(cd "$root" && uv run --frozen python tools/ci/package_matrix.py)
+cd "$root"
+uv build -q --all-packages -o "$work/dist"
+uv run --frozen twine check --strict "$work"/dist/*.whl
+
+mapfile -t matrix < <(uv run --frozen python tools/ci/package_matrix.py --wheels "$work/dist")
 [ "${#matrix[@]}" -gt 0 ] || { echo "empty package matrix (tools/ci/package_matrix.py failed)" >&2; exit 1; }
 
 for row in "${matrix[@]}"; do
-  IFS='|' read -r pkg locals extras <<<"$row"
+  IFS='|' read -r pkg wheels <<<"$row"
   name="$(basename "$pkg")"
-  venv="$work/$name"
-  echo "== $pkg: isolated install and tests"
+  venv="$work/venv-$name"
+  echo "== $pkg: installed alone from its wheel, its own tests"
   uv venv -q --python 3.11 "$venv" 2>/dev/null || uv venv -q "$venv"
-  args=()
-  for l in $locals; do args+=("$root/$l"); done
   # shellcheck disable=SC2086
-  VIRTUAL_ENV="$venv" uv pip install -q --python "$venv/bin/python" "${args[@]}" $extras
-  (cd "$root" && "$venv/bin/python" -m pytest -q -p no:cacheprovider "$pkg/tests")
+  VIRTUAL_ENV="$venv" uv pip install -q --python "$venv/bin/python" $wheels
+  "$venv/bin/python" -m pytest -q -p no:cacheprovider "$pkg/tests"
 done

@@ -5,7 +5,8 @@ Local dirs are the member and every workspace package it needs for its tests, tr
 ``project.dependencies`` and its ``test`` dependency group; PyPI test requirements are the rest of
 that group. A new package under packages/ joins the matrix by existing.
 
-    uv run python tools/ci/package_matrix.py
+    uv run python tools/ci/package_matrix.py                 # dirs
+    uv run python tools/ci/package_matrix.py --wheels dist   # the wheels CI installs per package
 """
 
 from __future__ import annotations
@@ -50,6 +51,27 @@ def matrix() -> list[tuple[Path, list[Path], list[str]]]:
     return rows
 
 
+def wheel_name(folder: Path) -> str:
+    """The wheel file name of a member (pure Python: py3-none-any)."""
+    project = tomllib.loads((folder / "pyproject.toml").read_text())["project"]
+    return f"{project['name'].replace('-', '_')}-{project['version']}-py3-none-any.whl"
+
+
 if __name__ == "__main__":
-    for folder, local, pypi in matrix():
-        print(f"{folder.relative_to(ROOT)}|{' '.join(str(p.relative_to(ROOT)) for p in local)}|{' '.join(pypi)}")
+    import sys
+
+    if len(sys.argv) == 3 and sys.argv[1] == "--wheels":  # <dir>|<wheel paths, the first with [test]>
+        dist = Path(sys.argv[2])
+        for folder, local, _ in matrix():
+            test = (
+                "[test]"
+                if tomllib.loads((folder / "pyproject.toml").read_text())["project"]
+                .get("optional-dependencies", {})
+                .get("test")
+                else ""
+            )
+            wheels = [f"{dist / wheel_name(local[0])}{test}", *(str(dist / wheel_name(d)) for d in local[1:])]
+            print(f"{folder.relative_to(ROOT)}|{' '.join(wheels)}")
+    else:
+        for folder, local, pypi in matrix():
+            print(f"{folder.relative_to(ROOT)}|{' '.join(str(p.relative_to(ROOT)) for p in local)}|{' '.join(pypi)}")
