@@ -124,7 +124,7 @@ class EpisodeRunner:
         mujoco.mj_forward(world.model, data)
         controller = CTRNNGait(self.controller.model_copy(update={"genotype": list(map(float, genes))}))
         result = rollout(world, controller, control_dt=e.control_dt, duration=e.duration, data=data)
-        rec, fell = result.recording, result.fell
+        rec, fell = result.recording, result.fell or result.diverged  # a blown-up simulation counts as a fall
         pos, vel, rpy = rec.base_pos, rec.base_lin_vel, rec.rpy
         d = pos[-1] - pos[0]
         path = float(np.linalg.norm(np.diff(pos[:, :2], axis=0), axis=1).sum())

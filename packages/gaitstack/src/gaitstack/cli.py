@@ -31,6 +31,7 @@ console = Console(width=None if sys.stdout.isatty() else 1000)
 err_console = Console(stderr=True, width=None if sys.stderr.isatty() else 1000)
 
 EXIT_USER_ERROR = 2
+EXIT_DIVERGED = 3  # the run's simulation blew up (non-finite state or MuJoCo instability)
 
 
 def parse_overrides(values: list[str] | None) -> dict[str, Any]:
@@ -83,6 +84,14 @@ def run(
     result = stack.run(out, progress=not quiet and sys.stderr.isatty())
     _print_metrics(result.metrics)
     console.print(f"run folder: [bold]{result.run_dir}[/]")
+    if result.metrics.get("diverged"):
+        err_console.print(
+            f"[bold red]error:[/] the simulation diverged: {escape(result.metrics['diverge_reason'])}; "
+            "the run failed (metrics.json: diverged = true)",
+            highlight=False,
+            soft_wrap=True,
+        )
+        raise typer.Exit(EXIT_DIVERGED)
 
 
 def print_job_metrics(metrics: dict[str, Any]) -> None:
@@ -140,7 +149,7 @@ def _print_metrics(metrics: dict[str, Any]) -> None:
     table = Table(title=f"{metrics.get('name', 'run')}", show_header=True)
     table.add_column("metric")
     table.add_column("value", justify="right")
-    for key in ("success", "fell", "fall_reason", "duration_s", "distance_m", "realtime_factor"):
+    for key in ("success", "fell", "fall_reason", "diverged", "duration_s", "distance_m", "realtime_factor"):
         value = metrics.get(key)
         table.add_row(key, f"{value:.3f}" if isinstance(value, float) else escape(str(value)))
     for comp in ("vx", "vy", "yaw_rate"):
@@ -300,7 +309,9 @@ def main(argv: list[str] | None = None) -> int:
 
         for warning in get_plugin_manager().warnings:
             err_console.print(f"[bold yellow]warning:[/] {escape(warning)}", highlight=False, soft_wrap=True)
-        app(args=argv, standalone_mode=False)
+        rc = app(args=argv, standalone_mode=False)  # click returns a typer.Exit's code here
+        if isinstance(rc, int) and rc:
+            return rc
     except GaitstackError as exc:
         err_console.print(f"[bold red]error:[/] {escape(exc.message)}", highlight=False, soft_wrap=True)
         return EXIT_USER_ERROR

@@ -120,11 +120,13 @@ class Stack:
         rec = loop.recording
         metrics = core_metrics(rec, self.task.error_mask(rec), loop.fell, loop.wall_time_s)
         metrics["fall_reason"] = loop.fall_reason
+        metrics["diverged"] = loop.diverged
+        metrics["diverge_reason"] = loop.diverge_reason
         task_metrics = self.task.evaluate(rec, loop.fell, metrics)
         if "success" not in task_metrics:
             raise TypeError(f"task {manifest.task.spec.name!r} returned metrics without 'success'")
         metrics.update(task_metrics)
-        metrics["success"] = bool(metrics["success"]) and not loop.fell
+        metrics["success"] = bool(metrics["success"]) and not loop.fell and not loop.diverged
         controller_metrics = self.controller.metrics()
         if controller_metrics:
             metrics["controller"] = controller_metrics

@@ -51,6 +51,8 @@ class RolloutResult:
     fall_reason: str | None
     duration_s: float
     data: mujoco.MjData
+    diverged: bool = False  # the simulation blew up (non-finite state, MuJoCo instability warning)
+    diverge_reason: str | None = None
 
 
 class ConstantCommand(Task):
@@ -103,7 +105,9 @@ def rollout(
     )
     rec = result.recording
     simulated = float(rec.t[-1] - rec.t[0]) if rec.n else 0.0
-    return RolloutResult(rec, result.fell, result.fall_reason, simulated, result.data)
+    return RolloutResult(
+        rec, result.fell, result.fall_reason, simulated, result.data, result.diverged, result.diverge_reason
+    )
 
 
 def open_loop_controls(world: World, controller: Controller, duration: float, control_dt: float) -> np.ndarray:

@@ -10,6 +10,8 @@
         record(state, command, joint)
         stop if fallen or task.done(state)
         mj_step x (control_dt / physics_dt)
+        stop if diverged (non-finite state, or MuJoCo's bad qpos / qvel / qacc warnings: the
+        simulation blew up, MuJoCo reset it, and nothing after that is the robot's motion)
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import mujoco
+import numpy as np
 
 from gaitstack.controller import ControlContext, Controller
 from gaitstack.sim.command_applier import CommandApplier
@@ -37,6 +40,34 @@ class LoopResult:
     fall_reason: str | None
     wall_time_s: float
     data: mujoco.MjData
+    diverged: bool = False
+    diverge_reason: str | None = None
+
+
+INSTABILITY_WARNINGS = (
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQACC,
+)
+"""MuJoCo's warnings for a simulation that blew up (it resets the state when they fire)."""
+
+
+def divergence(data: mujoco.MjData, before: list[int], time_before: float | None = None) -> str | None:
+    """Why the simulation diverged since the warning counts ``before`` were taken (and the clock read
+    ``time_before``), or None. MuJoCo answers a bad qacc by resetting the state, warnings included,
+    so a clock that went backwards is the sign of it."""
+    if time_before is not None and data.time <= time_before:
+        return (
+            f"MuJoCo reset an unstable simulation (bad qpos, qvel or qacc) at t = {time_before:.3f} s "
+            "(the clock went back to 0)"
+        )
+    for kind, count in zip(INSTABILITY_WARNINGS, before):
+        if data.warning[kind].number > count:
+            name = kind.name.replace("mjWARN_BAD", "").lower()
+            return f"MuJoCo reported an unstable simulation (bad {name}) at t = {data.time:.3f} s"
+    if not (np.isfinite(data.qpos).all() and np.isfinite(data.qvel).all()):
+        return f"non-finite state at t = {data.time:.3f} s"
+    return None
 
 
 def steps_per_tick(physics_dt: float, control_dt: float) -> int:
@@ -85,7 +116,9 @@ def run_loop(
     task.reset(context, state)
     fell = False
     pushed = False
+    diverged: str | None = None
     base_body = world.indices.base_body
+    warnings_before = [data.warning[w].number for w in INSTABILITY_WARNINGS]
     start = time.perf_counter()
     for k in range(n_ticks + 1):
         state = reader.read(data)
@@ -104,8 +137,14 @@ def run_loop(
         elif pushed:
             data.xfrc_applied[base_body] = 0.0
         pushed = wrench is not None
+        time_before = data.time
         mujoco.mj_step(model, data, nstep)
+        diverged = divergence(data, warnings_before, time_before)
+        if diverged is not None:
+            break
         if on_tick is not None:
             on_tick(k, n_ticks, data)
     wall = time.perf_counter() - start
-    return LoopResult(recorder.finish(), fell, detector.reason if fell else None, wall, data)
+    return LoopResult(
+        recorder.finish(), fell, detector.reason if fell else None, wall, data, diverged is not None, diverged
+    )
