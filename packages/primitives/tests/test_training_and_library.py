@@ -229,3 +229,26 @@ def test_primitives_add_promotes_only_onnx_and_json(trained, tmp_path):
     assert add_primitive(folder, tmp_path / "lib", force=True) == dest
     with pytest.raises(GaitstackError, match="no trained primitives"):
         add_primitive(tmp_path, tmp_path / "lib")
+
+
+def test_init_from_refuses_pickle_files_without_loading_them(tmp_path):
+    """A folder of SB3 files whose pickle would write a marker file when loaded: the job refuses it
+    by name and the payload never runs."""
+    import pickle
+
+    marker = tmp_path / "payload-ran"
+
+    class Payload:
+        def __reduce__(self):
+            return (Path.write_text, (marker, "pwned"))
+
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    (bad / "vecnormalize.pkl").write_bytes(pickle.dumps(Payload()))
+    (bad / "policy.zip").write_bytes(pickle.dumps(Payload()))
+    text = TRAIN.format(total=4096, library=tmp_path / "library").replace(
+        "checkpoint_every = 4096", f'checkpoint_every = 4096\ninit_from = "{bad}"'
+    )
+    with pytest.raises(GaitstackError, match="pickle-based files, which gaitstack never loads"):
+        api.run_job(api.loads_manifest(text), out=tmp_path / "run")
+    assert not marker.exists()

@@ -40,6 +40,17 @@ def _init_state(value: str) -> Path:
         found = find_training_state(candidate)
         if found is not None:
             return found
+    pickled = (
+        sorted(p.name for p in path.glob("*") if p.suffix in (".pkl", ".zip", ".pt", ".pth")) if path.is_dir() else []
+    )
+    if pickled:
+        raise GaitstackError(
+            f"'{value}' holds {', '.join(pickled)}: pickle-based files, which gaitstack never loads (unpickling "
+            "runs whatever code the file carries)",
+            where="task.params.init_from",
+            fix="Convert a trusted stable-baselines3 checkpoint once with tools/primitives/convert_sb3_checkpoint.py, "
+            "or start from a training state (tensors.safetensors, normalizer.npz, state.json)",
+        )
     raise GaitstackError(
         f"no training state in '{value}'",
         where="task.params.init_from",
