@@ -252,3 +252,63 @@ def test_init_from_refuses_pickle_files_without_loading_them(tmp_path):
     with pytest.raises(GaitstackError, match="pickle-based files, which gaitstack never loads"):
         api.run_job(api.loads_manifest(text), out=tmp_path / "run")
     assert not marker.exists()
+
+
+def _run_train_process(manifest: Path, out: Path):
+    import subprocess
+    import sys
+
+    return subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            "import sys; from gaitstack.cli import main; sys.exit(main(sys.argv[1:]))",
+            "train",
+            str(manifest),
+            "--out",
+            str(out),
+            "-q",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+@pytest.mark.slow
+def test_train_killed_at_random_moments_and_resumed_ends_equal_to_the_uninterrupted_run(tmp_path):
+    """SIGKILL at 10 random moments, resumed each time from what is on disk: the same learning curve
+    and bit-identical weights, optimiser and normaliser as a run that was never stopped."""
+    import signal
+    import time
+
+    from gaitstack_primitives.learning_curve_csv import read_learning_curve
+    from safetensors.numpy import load_file
+
+    text = TRAIN.format(total=10240, library=tmp_path / "library").replace(
+        "checkpoint_every = 4096", "checkpoint_every = 1024"
+    )
+    manifest = tmp_path / "train.toml"
+    manifest.write_text(text)
+    whole = _run_train_process(manifest, tmp_path / "whole")
+    assert whole.wait(timeout=600) == 0, whole.stderr.read()
+    rng = np.random.default_rng(7)
+    kills = 0
+    while True:
+        proc = _run_train_process(manifest, tmp_path / "killed")
+        if kills < 10:
+            time.sleep(float(rng.uniform(2.0, 7.0)))
+            if proc.poll() is None:
+                proc.send_signal(signal.SIGKILL)
+                proc.wait()
+                kills += 1
+                continue
+        assert proc.wait(timeout=600) == 0, proc.stderr.read()
+        break
+    assert kills == 10
+    a, b = tmp_path / "whole" / "checkpoint", tmp_path / "killed" / "checkpoint"
+    assert read_learning_curve(a / "learning_curve.csv.gz") == read_learning_curve(b / "learning_curve.csv.gz")
+    ta, tb = load_file(str(a / "tensors.safetensors")), load_file(str(b / "tensors.safetensors"))
+    assert ta.keys() == tb.keys() and all(np.array_equal(ta[k], tb[k]) for k in ta)
+    with np.load(a / "normalizer.npz") as na, np.load(b / "normalizer.npz") as nb:
+        assert all(np.array_equal(na[k], nb[k]) for k in na.files)

@@ -394,6 +394,63 @@ class LocomotionBatch:
         }
         return obs, reward.astype(np.float32), forbidden.copy(), truncated & ~forbidden, info
 
+    # -- exact resume ---------------------------------------------------------------------------
+    _STATE_ARRAYS = (
+        "qpos",
+        "qvel",
+        "tau",
+        "_force",
+        "_sites",
+        "feet",
+        "feet_prev",
+        "contact",
+        "forbidden",
+        "a1",
+        "a2",
+        "steps",
+        "heading",
+        "yaw_error",
+        "command",
+        "phase_s",
+        "q_prev",
+    )
+    _PHYSICS_STATE = mujoco.mjtState.mjSTATE_INTEGRATION
+
+    def get_state(self) -> dict[str, np.ndarray]:
+        """Everything that decides the next steps, as arrays (no pickle): every environment's MuJoCo
+        integration state (warm start included, so a restored batch steps bit-identically), the
+        batch's own arrays, the command schedule, the reward machine's state and the RNG."""
+        size = mujoco.mj_stateSize(self.model, self._PHYSICS_STATE)
+        physics = np.empty((self.num_envs, size))
+        for i, d in enumerate(self.datas):
+            mujoco.mj_getState(self.model, d, physics[i], self._PHYSICS_STATE)
+        out = {f"batch/{name}": np.array(getattr(self, name)) for name in self._STATE_ARRAYS}
+        out["batch/physics"] = physics
+        out["batch/command_table"] = self.commands.table.copy()
+        if self.vrm is not None:
+            out["batch/machine_state"] = self.vrm.s.state.copy()
+            out["batch/machine_dwell"] = self.vrm.s.dwell.copy()
+        return out
+
+    def set_state(self, state: dict[str, np.ndarray]) -> None:
+        """Restore :meth:`get_state`'s arrays into this batch (same robot, size and settings)."""
+        physics = state["batch/physics"]
+        if physics.shape != (self.num_envs, mujoco.mj_stateSize(self.model, self._PHYSICS_STATE)):
+            raise GaitstackError(
+                f"saved environment state has shape {physics.shape}, this batch of "
+                f"{self.num_envs} needs {(self.num_envs, mujoco.mj_stateSize(self.model, self._PHYSICS_STATE))}",
+                where="training state",
+                fix="Resume with the manifest (n_envs, robot) that saved it",
+            )
+        for i, d in enumerate(self.datas):
+            mujoco.mj_setState(self.model, d, physics[i], self._PHYSICS_STATE)
+        for name in self._STATE_ARRAYS:
+            getattr(self, name)[...] = state[f"batch/{name}"]
+        self.commands.table[...] = state["batch/command_table"]
+        if self.vrm is not None and "batch/machine_state" in state:
+            self.vrm.s.state[...] = state["batch/machine_state"]
+            self.vrm.s.dwell[...] = state["batch/machine_dwell"]
+
     def _groups(self) -> dict[str, np.ndarray]:
         if not hasattr(self, "_group_cols"):
             cols = {g: self.robot.group_indices(g) for g in self.robot.config.joint_groups}

@@ -81,6 +81,19 @@ class LocomotionVecEnv(VecEnv):
             obs = self.batch.reset(done)
         return obs, reward, done, infos
 
+    def get_state(self) -> dict[str, np.ndarray]:
+        """The batch's state plus this wrapper's running episode sums (exact resume)."""
+        out = self.batch.get_state()
+        out["vec/returns"], out["vec/lengths"] = self._returns.copy(), self._lengths.copy()
+        for k, v in self._term_sums.items():
+            out[f"vec/term/{k}"] = v.copy()
+        return out
+
+    def set_state(self, state: dict[str, np.ndarray]) -> None:
+        self.batch.set_state(state)
+        self._returns[...], self._lengths[...] = state["vec/returns"], state["vec/lengths"]
+        self._term_sums = {k[len("vec/term/") :]: np.array(v) for k, v in state.items() if k.startswith("vec/term/")}
+
     def close(self) -> None:
         pass
 

@@ -113,7 +113,7 @@ def model_from_state(folder: Path | str, n_envs: int | None = None):
         venv, norm_obs=ppo.normalize_obs, norm_reward=ppo.normalize_reward, clip_obs=ppo.clip_obs, gamma=ppo.gamma
     )
     model = build_ppo(ppo, vecnorm, 0)
-    load_training_state(found, model, vecnorm, venv.batch.rng)
+    load_training_state(found, model, vecnorm, venv.batch.rng, restore_environments=False)
     vecnorm.training = False
     return model, vecnorm, venv
 
@@ -248,7 +248,8 @@ class TrainPrimitive(Job):
         if ckpt is not None:
             state, start_from = load_training_state(ckpt, model, vecnorm, venv.batch.rng), ckpt
         elif init is not None:  # a fine-tune keeps the manifest's seed for its environments
-            state, start_from = load_training_state(init, model, vecnorm, np.random.default_rng(seed)), init
+            state = load_training_state(init, model, vecnorm, np.random.default_rng(seed), restore_environments=False)
+            start_from = init
             _revive_constant_inputs(vecnorm)
         state = {k: state[k] for k in ("curve", "wall_s", "total") if k in state}
         state["total"] = total

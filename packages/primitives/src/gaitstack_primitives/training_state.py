@@ -7,6 +7,8 @@ A folder::
     normalizer.npz        VecNormalize running statistics: obs mean/var/count, return mean/var/count,
                           the discounted returns of the running episodes
     learning_curve.csv.gz the learning curve so far, one row per rollout
+    environments.npz      every environment's MuJoCo state and episode bookkeeping, and the last
+                          observation PPO acts on (exact resume: the run continues as if never stopped)
     state.json            sample count, update count, wall time, the environment RNG's bit-generator
                           state, Adam's param-group settings, the environment and PPO settings, format
 
@@ -17,7 +19,9 @@ the next rollout), so a resume continues exactly after the last update: no rollo
 Written atomically: ``<folder>.tmp`` replaces ``<folder>`` by renames (a kill leaves a complete
 ``<folder>`` or ``<folder>.old``).
 
-Not saved: the environments' mid-episode physics state; a resumed run starts fresh episodes.
+A resume therefore continues bit-identically: the same learning curve and the same policy as a run
+that was never stopped (tested). States written before environments.npz existed resume with fresh
+episodes.
 """
 
 from __future__ import annotations
@@ -55,6 +59,14 @@ def save_training_state(folder: Path, model, vecnorm, batch_rng: np.random.Gener
             tensors[f"optim.{idx}.{key}"] = t.detach().cpu().contiguous()
     tensors["rng.torch"] = torch.get_rng_state()
     save_file(tensors, str(tmp / "tensors.safetensors"))
+    venv = vecnorm.venv
+    if hasattr(venv, "get_state") and model._last_obs is not None:
+        envs = venv.get_state()
+        envs["sb3/last_obs"] = np.asarray(model._last_obs)
+        envs["sb3/last_episode_starts"] = np.asarray(model._last_episode_starts)
+        envs["vecnorm/old_obs"] = np.asarray(vecnorm.old_obs) if vecnorm.old_obs is not None else np.zeros(0)
+        envs["vecnorm/old_reward"] = np.asarray(vecnorm.old_reward) if vecnorm.old_reward is not None else np.zeros(0)
+        np.savez(tmp / "environments.npz", **envs)
     obs, ret = vecnorm.obs_rms, vecnorm.ret_rms
     np.savez(
         tmp / "normalizer.npz",
@@ -77,6 +89,8 @@ def save_training_state(folder: Path, model, vecnorm, batch_rng: np.random.Gener
             "n_updates": int(model._n_updates),
             "param_groups": opt["param_groups"],
             "env_rng": batch_rng.bit_generator.state,
+            "numpy_global_rng": _numpy_global_state(),  # SB3 shuffles PPO minibatches with it
+            "python_rng": _python_state(),
         }
     )
     (tmp / "state.json").write_text(json.dumps(meta, default=_json_default))
@@ -85,6 +99,30 @@ def save_training_state(folder: Path, model, vecnorm, batch_rng: np.random.Gener
         os.replace(folder, old)
     os.replace(tmp, folder)
     shutil.rmtree(old, ignore_errors=True)
+
+
+def _numpy_global_state() -> list:
+    """numpy's legacy global RNG as JSON."""
+    name, keys, pos, has_gauss, gauss = np.random.get_state()
+    return [name, keys.tolist(), int(pos), int(has_gauss), float(gauss)]
+
+
+def _python_state() -> list:
+    import random
+
+    version, internal, gauss = random.getstate()
+    return [version, list(internal), gauss]
+
+
+def _restore_global_rngs(meta: dict) -> None:
+    import random
+
+    if "numpy_global_rng" in meta:
+        name, keys, pos, has_gauss, gauss = meta["numpy_global_rng"]
+        np.random.set_state((name, np.asarray(keys, dtype=np.uint32), pos, has_gauss, gauss))
+    if "python_rng" in meta:
+        version, internal, gauss = meta["python_rng"]
+        random.setstate((version, tuple(internal), gauss))
 
 
 def _json_default(value):
@@ -104,9 +142,12 @@ def find_training_state(folder: Path) -> Path | None:
     return None
 
 
-def load_training_state(folder: Path, model, vecnorm, batch_rng: np.random.Generator) -> dict[str, Any]:
+def load_training_state(
+    folder: Path, model, vecnorm, batch_rng: np.random.Generator, restore_environments: bool = True
+) -> dict[str, Any]:
     """Restore into a freshly built ``model`` / ``vecnorm`` (same architecture and sizes) what
-    :func:`save_training_state` wrote; returns the JSON state. Mismatches are clear errors."""
+    :func:`save_training_state` wrote; returns the JSON state. Mismatches are clear errors.
+    ``restore_environments=False`` (a fine-tune into other environments) keeps the new ones."""
     import torch
     from safetensors.torch import load_file
 
@@ -156,6 +197,18 @@ def load_training_state(folder: Path, model, vecnorm, batch_rng: np.random.Gener
         if z["returns"].shape == np.shape(vecnorm.returns):
             vecnorm.returns = z["returns"].copy()
     batch_rng.bit_generator.state = meta["env_rng"]
+    if restore_environments:
+        _restore_global_rngs(meta)
+    envs_file = folder / "environments.npz"
+    venv = vecnorm.venv
+    if envs_file.is_file() and hasattr(venv, "set_state") and restore_environments:
+        with np.load(envs_file, allow_pickle=False) as z:
+            envs = {k: z[k] for k in z.files}
+        venv.set_state(envs)
+        model._last_obs = envs["sb3/last_obs"]
+        model._last_episode_starts = envs["sb3/last_episode_starts"]
+        if envs["vecnorm/old_obs"].size:
+            vecnorm.old_obs, vecnorm.old_reward = envs["vecnorm/old_obs"], envs["vecnorm/old_reward"]
     model.num_timesteps = int(meta["num_timesteps"])
     model._n_updates = int(meta["n_updates"])
     return meta
