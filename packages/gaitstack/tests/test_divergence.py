@@ -14,6 +14,7 @@ from pydantic import Field
 
 
 class PushParams(gaitstack.Params):
+    model_config = gaitstack.Params.model_config | {"allow_inf_nan": True}  # this test wants a NaN push
     duration: float = 1.0
     force: float = Field(float("nan"), description="[N]; NaN or huge: a push that breaks the simulation")
 

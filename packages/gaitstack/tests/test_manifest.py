@@ -164,3 +164,22 @@ def test_data_variable_expands_in_manifest_paths_and_its_absence_is_named(
         loads_manifest(text)
     monkeypatch.setenv(DATA_VARIABLE, str(tmp_path))
     assert loads_manifest(text).model.description == f"{tmp_path}/maps/x.yaml"
+
+
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (("duration = 1.0", "duration = inf"), r"task\.params\.duration: Input should be a finite number"),
+        (("duration = 1.0", "duration = nan"), r"task\.params\.duration: Input should be a finite number"),
+        (('name = "test"', 'name = "test"\nseed = 100000000000000000000000000000'), r"seed: Input should be less than"),
+    ],
+)
+def test_numbers_are_finite_and_bounded_at_validation(testbot, manifest_text, edit, message):
+    with pytest.raises(ManifestError, match=message):
+        loads_manifest(manifest_text().replace(*edit))
+
+
+def test_step_ratio_is_checked_at_validation(testbot, manifest_text):
+    text = manifest_text() + "[run]\nphysics_dt = 0.001\ncontrol_dt = 0.0025\n"
+    with pytest.raises(ManifestError, match=r"run: control_dt \(0.0025 s\) must be a whole multiple of physics_dt"):
+        loads_manifest(text)

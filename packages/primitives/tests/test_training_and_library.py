@@ -312,3 +312,57 @@ def test_train_killed_at_random_moments_and_resumed_ends_equal_to_the_uninterrup
     assert ta.keys() == tb.keys() and all(np.array_equal(ta[k], tb[k]) for k in ta)
     with np.load(a / "normalizer.npz") as na, np.load(b / "normalizer.npz") as nb:
         assert all(np.array_equal(na[k], nb[k]) for k in na.files)
+
+
+@pytest.mark.parametrize(
+    "breakage",
+    [
+        "missing onnx",
+        "empty onnx",
+        "garbage onnx",
+        "bad json",
+        "latin-1 json",
+        "json list",
+        "json without action",
+        "json wrong type",
+    ],
+)
+def test_broken_primitive_folder_is_one_paragraph_exit_2(tmp_path, capsys, breakage):
+    """The packaged trot, copied and broken one way: `gaitstack run` and `gaitstack eval` exit 2 with
+    one paragraph naming the file, never a traceback."""
+    import shutil
+
+    from gaitstack.cli import main
+    from gaitstack_primitives.gait_library import find_primitive
+
+    folder = tmp_path / "broken"
+    shutil.copytree(find_primitive("aliengo-trot-gated").folder, folder)
+    meta = json.loads((folder / "primitive.json").read_text())
+    if breakage == "missing onnx":
+        (folder / "policy.onnx").unlink()
+    elif breakage == "empty onnx":
+        (folder / "policy.onnx").write_bytes(b"")
+    elif breakage == "garbage onnx":
+        (folder / "policy.onnx").write_bytes(b"\x00\xff" * 100)
+    elif breakage == "bad json":
+        (folder / "primitive.json").write_text('{"name": "x",')
+    elif breakage == "latin-1 json":
+        (folder / "primitive.json").write_bytes('{"name": "Sch\xfctt"}'.encode("latin-1"))
+    elif breakage == "json list":
+        (folder / "primitive.json").write_text("[1, 2]")
+    elif breakage == "json without action":
+        meta.pop("action")
+        (folder / "primitive.json").write_text(json.dumps(meta))
+    else:
+        meta["control_dt"] = "fast"
+        (folder / "primitive.json").write_text(json.dumps(meta))
+    manifest = tmp_path / "eval.toml"
+    manifest.write_text(eval_manifest(folder))
+    for args in (
+        ["run", str(manifest), "--out", str(tmp_path / "run")],
+        ["eval", str(manifest), "--episodes", "1", "--out", str(tmp_path / "eval")],
+    ):
+        code = main(args)
+        err = capsys.readouterr().err
+        assert code == 2, (args, err)
+        assert "Traceback" not in err and "error:" in err and str(folder) in " ".join(err.split()).replace(" /", "/")

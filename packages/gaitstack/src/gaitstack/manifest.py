@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, create_model
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, create_model, model_validator
 
 from gaitstack.component_refs import ComponentRef, resolve_component_refs
 from gaitstack.data_paths import expand_data_paths
@@ -43,7 +43,7 @@ SECTION_KINDS = {"robot": "robots", "controller": "controllers", "task": "tasks"
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
 class WorldSection(_Strict):
@@ -61,13 +61,23 @@ class RunSection(_Strict):
     video_size: tuple[int, int] = Field((640, 480), description="video (width, height) [px]")
     plots: bool = Field(True, description="write PNG plots into the run folder")
 
+    @model_validator(mode="after")
+    def _whole_steps(self) -> RunSection:
+        ratio = self.control_dt / self.physics_dt
+        if abs(ratio - round(ratio)) > 1e-6:
+            raise ValueError(
+                f"control_dt ({self.control_dt} s) must be a whole multiple of physics_dt "
+                f"({self.physics_dt} s); for example physics_dt = 0.001 and control_dt = 0.002"
+            )
+        return self
+
 
 class ManifestModel(_Strict):
     """The manifest skeleton (phase 1)."""
 
     name: str = Field(..., pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", description="run name, used for the run folder")
     description: str = ""
-    seed: int = Field(0, ge=0, description="seed of every random number generator of the run")
+    seed: int = Field(0, ge=0, lt=2**63, description="seed of every random number generator of the run")
     robot: ComponentRef
     world: WorldSection = Field(default_factory=WorldSection)
     controller: ComponentRef

@@ -64,5 +64,8 @@ def params_error(
     if kind == "missing":
         return error_type(f"required key {str(loc[-1])!r} is missing", where=where)
     got = err.get("input")
+    msg = str(err["msg"]).removeprefix("Value error, ")
+    if kind == "value_error" and isinstance(got, dict):  # a rule across the table's keys: the message says it
+        return error_type(msg, where=where)
     shown = repr(got) if not isinstance(got, dict) else "a table"
-    return error_type(f"{err['msg']} (got {shown})", where=where)
+    return error_type(f"{msg} (got {shown})", where=where)

@@ -64,19 +64,19 @@ class RobotParams(Params):
 
 
 class FootEntry(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
     site: str
     geom: str
 
 
 class FallThresholds(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
     min_base_height: float = Field(..., gt=0, description="[m] a base below this height has fallen")
     max_tilt: float = Field(1.0, gt=0, le=np.pi, description="[rad] tilt of body z from world z")
 
 
 class PDGains(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
     kp: PerJoint
     kd: PerJoint
 
@@ -84,7 +84,7 @@ class PDGains(BaseModel):
 class RobotToml(BaseModel):
     """Schema of robot.toml."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
     name: str
     mjcf: str

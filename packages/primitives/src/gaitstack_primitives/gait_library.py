@@ -98,12 +98,57 @@ class Primitive:
         return np.clip(scaled, -norm["clip"], norm["clip"]).astype(np.float32)
 
 
+REQUIRED_KEYS = {
+    "name": str,
+    "robot": str,
+    "observation": dict,
+    "action": dict,
+    "control_dt": float,
+    "physics_dt": float,
+    "normalizer": dict,
+}
+
+
+def read_primitive_json(path: Path, where: str = "controller.params.name") -> dict[str, Any]:
+    """primitive.json, checked: readable UTF-8 JSON, an object with the keys and types the controller
+    reads; anything else is a GaitstackError naming the file."""
+    fix = "Export the primitive again with `gaitstack train` / `gaitstack primitives add`"
+    try:
+        meta = json.loads(path.read_bytes().decode("utf-8"))
+    except UnicodeDecodeError as exc:
+        raise GaitstackError(
+            f"'{path}' is not UTF-8 text ({exc.reason} at byte {exc.start})", where=where, fix=fix
+        ) from None
+    except json.JSONDecodeError as exc:
+        raise GaitstackError(
+            f"'{path}' is not valid JSON: {exc.msg} at line {exc.lineno}, column {exc.colno}", where=where, fix=fix
+        ) from None
+    if not isinstance(meta, dict):
+        raise GaitstackError(f"'{path}' holds a JSON {type(meta).__name__}, expected an object", where=where, fix=fix)
+    for key, kind in REQUIRED_KEYS.items():
+        value = meta.get(key)
+        if kind is float and isinstance(value, int) and not isinstance(value, bool):
+            value = float(value)
+        if not isinstance(value, kind):
+            raise GaitstackError(
+                f"'{path}': key '{key}' is {'missing' if key not in meta else type(value).__name__}, "
+                f"expected {kind.__name__}",
+                where=where,
+                choices=list(REQUIRED_KEYS),
+                fix=fix,
+            )
+    for key in ("joint_names", "q_default", "scale", "kp", "kd"):
+        if key not in meta["action"]:
+            raise GaitstackError(f"'{path}': action.{key} is missing", where=where, fix=fix)
+    return meta
+
+
 def find_primitive(name_or_path: str, where: str = "controller.params.name") -> Primitive:
     path = Path(name_or_path)
     candidates = [path] if (path / "primitive.json").is_file() else [d / name_or_path for d in library_dirs()]
     for folder in candidates:
         if (folder / "primitive.json").is_file():
-            return Primitive(folder, json.loads((folder / "primitive.json").read_text()))
+            return Primitive(folder, read_primitive_json(folder / "primitive.json", where))
     raise GaitstackError(
         f"no trained primitive '{name_or_path}' in the gait library",
         where=where,

@@ -56,12 +56,32 @@ class OnnxPolicy:
 
     def __init__(self, path: Path) -> None:
         import onnxruntime as ort
+        from gaitstack import GaitstackError
 
         options = ort.SessionOptions()
         options.intra_op_num_threads = 1
         options.inter_op_num_threads = 1
-        self.session = ort.InferenceSession(str(path), options, providers=["CPUExecutionProvider"])
-        self.obs_size = int(self.session.get_inputs()[0].shape[1])
+        path = Path(path)
+        fix = "Export the primitive again with `gaitstack train` / `gaitstack primitives add`"
+        if not path.is_file():
+            raise GaitstackError(f"'{path}' does not exist", where=str(path.parent), fix=fix)
+        try:
+            self.session = ort.InferenceSession(str(path), options, providers=["CPUExecutionProvider"])
+            inputs, outputs = self.session.get_inputs(), self.session.get_outputs()
+            self.obs_size = int(inputs[0].shape[1])
+        except Exception as exc:  # onnxruntime raises its own exception types for every broken file
+            raise GaitstackError(
+                f"'{path}' is not a loadable ONNX policy: {str(exc).strip().splitlines()[0][:200]}",
+                where=str(path.parent),
+                fix=fix,
+            ) from None
+        if len(inputs) != 1 or inputs[0].name != "obs" or not outputs or outputs[0].name != "action":
+            raise GaitstackError(
+                f"'{path}' is an ONNX graph but not a gaitstack policy (inputs "
+                f"{[i.name for i in inputs]}, outputs {[o.name for o in outputs]}; expected obs -> action)",
+                where=str(path.parent),
+                fix=fix,
+            )
 
     def __call__(self, obs: np.ndarray) -> np.ndarray:
         obs = np.asarray(obs, dtype=np.float32).reshape(-1, self.obs_size)
