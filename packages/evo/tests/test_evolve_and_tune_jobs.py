@@ -186,3 +186,64 @@ def test_tune_job_runs_trials_and_writes_the_paper_table(tmp_path):
     rows = (tmp_path / "history.csv").read_text().splitlines()
     assert len(rows) == 1 + 3
     assert (tmp_path / "tuning.png").is_file()
+
+
+def _children(pid: int) -> list[int]:
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            out.append(int(stat.parent.name))
+    return out
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="needs Linux /proc to find the workers")
+def test_killed_evolve_leaves_no_worker_behind(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    root = Path(__file__).resolve().parents[3]
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            "import sys; from gaitstack.cli import main; sys.exit(main(sys.argv[1:]))",
+            "evolve",
+            str(root / "integration/manifests/evolve-ctrnn-quadruped.toml"),
+            "--budget",
+            "400",
+            "--out",
+            str(tmp_path / "run"),
+            "-q",
+        ],
+        cwd=root,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    workers: list[int] = []
+    for _ in range(300):  # wait (up to 60 s) for the pool's two workers
+        time.sleep(0.2)
+        workers = _children(proc.pid)
+        if len(workers) >= 2 or proc.poll() is not None:
+            break
+    assert len(workers) >= 2, "the evolve job started no worker pool"
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    deadline = time.time() + 10
+    while time.time() < deadline and any(_alive(w) for w in workers):
+        time.sleep(0.2)
+    assert not any(_alive(w) for w in workers), f"workers {workers} outlived their parent"

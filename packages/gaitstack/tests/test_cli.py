@@ -143,3 +143,23 @@ def test_run_folder_records_what_ran_and_its_manifest_reproduces_the_run(manifes
     a, b = (json.loads((d / "metrics.json").read_text()) for d in (first, second))
     assert {k: v for k, v in a.items() if k not in timing} == {k: v for k, v in b.items() if k not in timing}
     assert a["duration_s"] == pytest.approx(0.3, abs=0.01)
+
+
+def test_out_folder_is_locked_and_must_be_a_run_folder(manifest_file, tmp_path, capsys):
+    from gaitstack.run_lock import exclusive
+
+    busy = tmp_path / "busy"
+    with exclusive(busy):  # another process writing it (flock conflicts across open file descriptions)
+        code, _, err = run_cli(["run", str(manifest_file), "--out", str(busy), "-q"], capsys)
+        assert code == 2 and "another gaitstack process" in " ".join(err.split())
+    assert run_cli(["run", str(manifest_file), "--out", str(busy), "-q"], capsys)[0] == 0  # free again
+    a_file = tmp_path / "notes.txt"
+    a_file.write_text("mine")
+    code, _, err = run_cli(["run", str(manifest_file), "--out", str(a_file), "-q"], capsys)
+    assert code == 2 and "is a file, not a run folder" in " ".join(err.split())
+    other = tmp_path / "photos"
+    other.mkdir()
+    (other / "cat.jpg").write_bytes(b"\xff")
+    code, _, err = run_cli(["run", str(manifest_file), "--out", str(other), "-q"], capsys)
+    assert code == 2 and "not a gaitstack run" in " ".join(err.split())
+    assert sorted(p.name for p in other.iterdir()) == ["cat.jpg"]  # nothing written

@@ -61,8 +61,27 @@ class SerialExecutor(Executor):
 _WORKER_EVALUATOR: Callable[[Any], Any] | None = None
 
 
-def _init_worker(evaluator: Callable[[Any], Any]) -> None:
+def _die_with_parent(parent: int) -> None:
+    """Ask the kernel to SIGKILL this worker when the process that started it dies (Linux
+    ``prctl(PR_SET_PDEATHSIG)``): a killed ``gaitstack evolve`` must not leave its workers running,
+    re-parented to PID 1. Elsewhere nothing is set (the pool's own shutdown still stops them)."""
+    import signal
+    import sys
+
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        try:
+            ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # 1 = PR_SET_PDEATHSIG
+        except (OSError, AttributeError):
+            return
+    if os.getppid() != parent:  # the parent died before the request was in place
+        os._exit(1)
+
+
+def _init_worker(evaluator: Callable[[Any], Any], parent: int) -> None:
     global _WORKER_EVALUATOR
+    _die_with_parent(parent)
     _WORKER_EVALUATOR = evaluator
     os.environ.setdefault("OMP_NUM_THREADS", "1")
 
@@ -79,7 +98,7 @@ class ProcessExecutor(Executor):
             self.workers,
             mp_context=multiprocessing.get_context("fork"),
             initializer=_init_worker,
-            initargs=(evaluator,),
+            initargs=(evaluator, os.getpid()),
         )
 
     def map(self, items: Sequence[Any]) -> list[Any]:

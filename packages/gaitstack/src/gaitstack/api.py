@@ -107,11 +107,14 @@ def run_job(
     job = manifest.task.spec.factory(manifest.task.params)
     assert isinstance(job, Job)
     out_dir = Path(out) if out is not None else Path(runs_root) / manifest.name
-    out_dir.mkdir(parents=True, exist_ok=True)
-    write_run_record(out_dir, manifest)
-    metrics = job.run_job(JobContext(manifest, out_dir, budget, resume, progress))
-    metrics.setdefault("name", manifest.name)
-    metrics.setdefault("task_name", task)
-    write_metrics(out_dir / "metrics.json", metrics)
+    from gaitstack.run_lock import check_out_folder, exclusive
+
+    check_out_folder(out_dir)
+    with exclusive(out_dir):
+        write_run_record(out_dir, manifest)
+        metrics = job.run_job(JobContext(manifest, out_dir, budget, resume, progress))
+        metrics.setdefault("name", manifest.name)
+        metrics.setdefault("task_name", task)
+        write_metrics(out_dir / "metrics.json", metrics)
     metrics["out_dir"] = str(out_dir)
     return metrics

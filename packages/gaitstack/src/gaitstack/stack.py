@@ -82,6 +82,28 @@ class Stack:
         runs_root: Path | str = "runs",
     ) -> RunResult:
         """Run once. ``write=False`` keeps everything in memory (sweeps); otherwise a run folder is
+        written to ``out`` or ``runs_root/<name>-<time>/``, locked against a second writer."""
+        if not write:
+            return self._run(None, write=False, progress=progress, runs_root=runs_root)
+        from gaitstack.run_lock import check_out_folder, exclusive
+
+        if out is not None:
+            check_out_folder(Path(out))
+        from gaitstack.run_folder import new_run_dir
+
+        run_dir = new_run_dir(self.manifest.name, runs_root, out)
+        with exclusive(run_dir):
+            return self._run(run_dir, write=True, progress=progress, runs_root=runs_root)
+
+    def _run(
+        self,
+        out: Path | str | None = None,
+        *,
+        write: bool = True,
+        progress: bool = False,
+        runs_root: Path | str = "runs",
+    ) -> RunResult:
+        """Run once. ``write=False`` keeps everything in memory (sweeps); otherwise a run folder is
         written to ``out`` or ``runs_root/<name>-<time>/``."""
         from gaitstack.run_folder import new_run_dir, write_metrics
 
