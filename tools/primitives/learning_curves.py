@@ -17,9 +17,14 @@ from gaitstack_primitives.training_plots import plot_learning_curve
 
 
 def load(run: Path) -> list[dict]:
-    state = run / "checkpoint" / "state.json"
-    if state.is_file():
-        return json.loads(state.read_text())["curve"]
+    """A run's curve: a training state's learning_curve.csv.gz (run/, run/state, run/checkpoint), an
+    older state.json that carries it inline, or an exported learning_curve.csv."""
+    for folder in (run, run / "state", run / "checkpoint"):
+        if (folder / "learning_curve.csv.gz").is_file():
+            return read_learning_curve(folder / "learning_curve.csv.gz")
+        state = folder / "state.json"
+        if state.is_file() and "curve" in json.loads(state.read_text()):
+            return json.loads(state.read_text())["curve"]
     for path in run.rglob("learning_curve.csv"):
         return read_learning_curve(path)
     raise FileNotFoundError(f"no learning curve under {run}")
@@ -41,10 +46,11 @@ def main() -> None:
     parser.add_argument("runs", nargs="+", type=Path)
     parser.add_argument("--out", type=Path, required=True)
     parser.add_argument("--smooth", type=int, default=20, help="rollouts averaged per point")
+    parser.add_argument("--robot", default="aliengo", help="robot named in the title")
     args = parser.parse_args()
     curves = {run.name.removeprefix("train-"): smooth(load(run), args.smooth) for run in args.runs}
     plot_learning_curve(
-        curves, args.out, title=f"PPO learning curves (aliengo), means of {args.smooth} rollouts", window=1
+        curves, args.out, title=f"PPO learning curves ({args.robot}), means of {args.smooth} rollouts", window=1
     )
     print("| run | samples | mean reward / step (last 5 %) | episode length [s] | share of falls |")
     print("|---|---|---|---|---|")
