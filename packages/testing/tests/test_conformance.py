@@ -66,3 +66,31 @@ def test_register_fixture_unregisters(gaitstack_register_plugin, gaitstack_regis
 
     gaitstack_register_plugin(P(), "fixture-p")
     assert "fixture-task" in gaitstack_registry.specs("tasks")
+
+
+def test_conformance_compares_height_at_with_the_built_geometry(gaitstack_register_plugin):
+    """A terrain that builds a 0.1 m box but claims 5 m everywhere fails the check; an honest one passes."""
+    import gaitstack
+
+    class Box(gaitstack.Terrain):
+        def __init__(self, claim):
+            self.claim = claim
+
+        def add_to(self, spec, rng, prefix):
+            gaitstack.add_static_box(spec, f"{prefix}box", (0.0, 0.0, 0.05), (3.0, 3.0, 0.05), mu=1.0)
+
+        def height_at(self, x, y):
+            return self.claim if self.claim is not None else (0.1 if abs(x) <= 3.0 and abs(y) <= 3.0 else float("-inf"))
+
+    class P:
+        @gaitstack.hookimpl
+        def gaitstack_terrains(self):
+            yield gaitstack.TerrainSpec("liar-box", "claims 5 m", factory=lambda p: Box(5.0))
+            yield gaitstack.TerrainSpec("honest-box", "claims what it builds", factory=lambda p: Box(None))
+
+    gaitstack_register_plugin(P(), "height-test")
+    from gaitstack_testing.conformance import terrain_height_mismatch
+
+    message = terrain_height_mismatch("a1", "liar-box", {})
+    assert "height_at disagrees with the built geometry" in message and "height_at 5.000 m" in message
+    assert terrain_height_mismatch("a1", "honest-box", {}) == ""

@@ -80,6 +80,53 @@ def _run(raw: dict) -> str:
     return ""
 
 
+def terrain_height_mismatch(
+    robot: str, name: str, params: dict[str, Any], extent: float = 8.0, step: float = 0.2, tolerance: float = 0.02
+) -> str:
+    """Compare the terrain's ``height_at`` (through the world's ``ground_height``) with ray casts
+    straight down onto the geometry it built, on a grid over [-extent, extent]^2 [m] with the robot
+    moved out of the way. Returns a description of the mismatch, or "" when at least 98 % of the
+    points agree within ``tolerance`` [m] (edges of steps and walls may fall between)."""
+    import mujoco
+    from gaitstack import RobotDescription, build_world, get_registry
+
+    registry = get_registry()
+    robot_desc = RobotDescription.from_folder(registry.get("robots", robot).folder)
+    spec = registry.get("terrains", name)
+    flat = registry.get("terrains", "flat")
+    world = build_world(
+        robot_desc, [("flat", flat.factory(flat.params())), (name, spec.factory(spec.params.model_validate(params)))]
+    )
+    data = world.make_data()
+    adr = world.indices.base_qpos
+    data.qpos[adr : adr + 3] = (1e4, 1e4, 1.0)  # the robot away from every ray
+    mujoco.mj_forward(world.model, data)
+    axis = np.arange(-extent, extent + 1e-9, step)
+    top, geomid = 50.0, np.zeros(1, dtype=np.int32)
+    bad, worst, n = 0, (0.0, 0.0, 0.0, 0.0, 0.0), 0
+    for x in axis:
+        for y in axis:
+            dist = mujoco.mj_ray(
+                world.model, data, np.array([x, y, top]), np.array([0.0, 0.0, -1.0]), None, 1, -1, geomid
+            )
+            if dist < 0:
+                continue
+            n += 1
+            hit, claimed = top - dist, world.ground_height(float(x), float(y))
+            err = abs(hit - claimed)
+            if err > tolerance:
+                bad += 1
+                if err > worst[0]:
+                    worst = (err, x, y, claimed, hit)
+    if n and bad > 0.02 * n:
+        err, x, y, claimed, hit = worst
+        return (
+            f"height_at disagrees with the built geometry at {bad} of {n} points (> {tolerance * 100:.0f} cm); "
+            f"worst at (x, y) = ({x:.2f}, {y:.2f}) m: height_at {claimed:.3f} m, ray cast {hit:.3f} m"
+        )
+    return ""
+
+
 def check_component(
     kind: str, name: str, *, robot: str = "a1", params: dict[str, Any] | None = None, duration: float = 0.3
 ) -> ConformanceResult:
@@ -96,6 +143,7 @@ def check_component(
             detail = "; ".join(problems)
         elif plural == "terrains":
             detail = _run(_raw(robot, terrain=(("flat", {}), (name, params)), duration=duration))
+            detail = detail or terrain_height_mismatch(robot, name, params)
         elif plural == "controllers":
             detail = _run(_raw(robot, controller=(name, params), duration=duration))
         elif plural == "tasks" and isinstance(spec.factory, type) and issubclass(spec.factory, Job):
