@@ -22,7 +22,9 @@ def plot_velocity(rec: Recording, path: Path) -> None:
         ax.plot(rec.t, actual[i], lw=1.0, label="actual")
         ax.set_ylabel(labels[i])
         ax.grid(alpha=0.3)
-    axes[0].legend(loc="upper right")
+    axes[0].legend(
+        loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0
+    )  # outside the axes: never over the data
     axes[0].set_title("Base velocity, heading frame: commanded vs actual")
     axes[-1].set_xlabel("time [s]")
     _save(fig, path)
@@ -37,7 +39,7 @@ def plot_base(rec: Recording, path: Path, ground: np.ndarray | None = None) -> N
     for i, name in enumerate(("roll", "pitch", "yaw")):
         axes[1].plot(rec.t, np.degrees(rec.rpy[:, i]), label=name)
     axes[1].set_ylabel("orientation [deg]")
-    axes[1].legend(loc="upper right")
+    axes[1].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     axes[1].grid(alpha=0.3)
     axes[1].set_xlabel("time [s]")
     axes[0].set_title("Base height and orientation")
@@ -80,6 +82,7 @@ def plot_torques(rec: Recording, path: Path, limits: np.ndarray | None = None) -
         ax.tick_params(labelsize=7)
         ax.grid(alpha=0.3)
     fig.suptitle("Joint torques [N m] (dotted: limits)")
+    fig.supxlabel("time [s]", fontsize=9)
     _save(fig, path)
 
 

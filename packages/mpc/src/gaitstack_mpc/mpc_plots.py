@@ -35,7 +35,9 @@ def plot_mpc_run(rec, path: Path, foot_names: tuple[str, ...]) -> Path:
     axes[3].set_xlabel("time [s]")
     for ax in axes:
         ax.grid(alpha=0.3)
-        ax.legend(loc="upper right", fontsize=7, ncol=3)
+        ax.legend(
+            loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, fontsize=7
+        )  # outside the axes: never over the data
     axes[0].set_title("Convex MPC run")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
