@@ -7,6 +7,8 @@ import pytest
 from gaitstack.errors import GaitstackError
 from gaitstack_planner_rrt.occupancy_grid import OccupancyGrid
 from gaitstack_planner_rrt.ros_map import load_map
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from .conftest import write_map
 
@@ -97,3 +99,51 @@ def test_bad_inputs_are_clear_errors(tmp_path):
     (tmp_path / "garbage.yaml").write_text("image: [unclosed\n")
     with pytest.raises(GaitstackError, match="malformed YAML"):
         load_map(tmp_path / "garbage.yaml")
+
+
+@pytest.mark.parametrize(
+    "edit",
+    [
+        ("resolution: 0.05", "resolution: fine"),
+        ("resolution: 0.05", "resolution: .nan"),
+        ("resolution: 0.05", "resolution: .inf"),
+        ("negate: 0", "negate: maybe"),
+        ("origin: [0.0, 0.0, 0.0]", "origin: [x, 0.0, 0.0]"),
+        ("origin: [0.0, 0.0, 0.0]", "origin: [.nan, 0.0, 0.0]"),
+        ("occupied_thresh: 0.65", "occupied_thresh: [0.6]"),
+        ("free_thresh: 0.196", "free_thresh: {a: 1}"),
+    ],
+)
+def test_bad_map_yaml_values_are_named(tmp_path, edit):
+    from gaitstack.errors import GaitstackError
+    from gaitstack_planner_rrt.ros_map import load_map
+
+    path = write_map(tmp_path, np.full((10, 10), 254))
+    path.write_text(path.read_text().replace(*edit))
+    key = edit[0].split(":")[0]
+    with pytest.raises(GaitstackError, match=rf"{key}"):
+        load_map(path)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_mutated_map_yaml_never_crashes(tmp_path, data):
+    from gaitstack.errors import GaitstackError
+    from gaitstack_planner_rrt.ros_map import load_map
+
+    path = write_map(tmp_path, np.full((10, 10), 254))
+    raw = bytearray(path.read_bytes())
+    for _ in range(data.draw(st.integers(1, 5))):
+        i = data.draw(st.integers(0, len(raw) - 1))
+        if data.draw(st.booleans()):
+            raw[i] = data.draw(st.integers(0, 255))
+        else:
+            del raw[i : i + data.draw(st.integers(1, 12))]
+        if not raw:
+            raw = bytearray(b"x")
+    path.write_bytes(bytes(raw))
+    try:
+        grid = load_map(path)
+    except GaitstackError:
+        return
+    assert grid.resolution > 0 and np.isfinite(grid.resolution)

@@ -13,6 +13,8 @@ from gaitstack_retarget.asf_amc_loader import load_asf_amc
 from gaitstack_retarget.bvh_loader import load_bvh
 from gaitstack_retarget.deepmimic_loader import load_deepmimic
 from gaitstack_retarget.motion_clip import MotionClip, Skeleton
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 SHARED = (gaitstack.data_dir() or Path("/nonexistent-GAITSTACK_DATA")) / "mocap" / "deepmimic"  # GAITSTACK_DATA
 
@@ -149,3 +151,60 @@ def test_deepmimic_walk(tmp_path):
     right = clip.skeleton.names.index("right_ankle")
     assert (k[:, right, 1] < 0).mean() > 0.9  # the right foot is on the right (-y) in the Z-up frame
     assert k[:, :, 2].min() > 0.0 and clip.root_pos[:, 2].mean() > 0.8  # z up
+
+
+DEEPMIMIC_LIKE = '{"Loop": "wrap", "Frames": [[0.05, 0, 0.9, 0, 1, 0, 0, 0], [0.05, 0.1, 0.9, 0, 1, 0, 0, 0]]}'
+
+
+@pytest.mark.parametrize(
+    "name, text",
+    [
+        ("zero_dt.bvh", BVH.replace("Frame Time: 0.05", "Frame Time: 0")),
+        ("negative_dt.bvh", BVH.replace("Frame Time: 0.05", "Frame Time: -0.01")),
+        ("one_frame.bvh", BVH.replace("Frames: 2", "Frames: 1").rsplit("10 90", 1)[0]),
+        ("unbalanced.bvh", BVH.replace("}\nMOTION", "MOTION", 1)),
+        ("nan.bvh", BVH.replace("10 90 0", "nan 90 0")),
+        ("words.bvh", BVH.replace("10 90 0", "ten 90 0")),
+        ("bad_offset.bvh", BVH.replace("OFFSET 0 -40 0", "OFFSET 0 x")),
+        ("bad_channels.bvh", BVH.replace("CHANNELS 3 Zrotation", "CHANNELS three Zrotation")),
+        ("toplevel_list.txt", "[1, 2, 3]"),
+        ("unbalanced.txt", DEEPMIMIC_LIKE + "}"),
+    ],
+)
+def test_malformed_clips_are_one_paragraph_errors(tmp_path, name, text):
+    from gaitstack_retarget.clip_loading import load_clip
+
+    path = tmp_path / name
+    path.write_text(text)
+    if name.endswith(".txt"):
+        (tmp_path / "humanoid3d_character.txt").write_text("{}")
+    with pytest.raises(GaitstackError) as err:
+        load_clip(path)
+    assert str(tmp_path) in err.value.message and "\n" not in err.value.message  # names the file (or its character)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.data())
+def test_mutated_bvh_bytes_never_crash(tmp_path, data):
+    """Random byte edits of a valid BVH: the loader returns a checked clip or a GaitstackError."""
+    from gaitstack_retarget.clip_loading import load_clip
+
+    raw = bytearray(BVH.encode())
+    for _ in range(data.draw(st.integers(1, 6))):
+        op = data.draw(st.sampled_from(["flip", "cut", "insert"]))
+        i = data.draw(st.integers(0, len(raw) - 1))
+        if op == "flip":
+            raw[i] = data.draw(st.integers(0, 255))
+        elif op == "cut":
+            del raw[i : i + data.draw(st.integers(1, 20))]
+        else:
+            raw[i:i] = data.draw(st.binary(min_size=1, max_size=8))
+        if not raw:
+            raw = bytearray(b"x")
+    path = tmp_path / "mutated.bvh"
+    path.write_bytes(bytes(raw))
+    try:
+        clip = load_clip(path)
+    except GaitstackError:
+        return
+    assert clip.n_frames >= 2 and clip.fps > 0 and np.all(np.isfinite(clip.root_pos))

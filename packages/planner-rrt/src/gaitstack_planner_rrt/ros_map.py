@@ -31,13 +31,27 @@ REQUIRED = ("image", "resolution", "origin", "negate", "occupied_thresh", "free_
 MODES = ("trinary", "scale", "raw")
 
 
+def _number(meta: dict, key: str, path: Path) -> float:
+    """meta[key] as a finite float, or a GaitstackError naming the key."""
+    value = meta[key]
+    try:
+        out = float(value)
+    except (TypeError, ValueError):
+        raise GaitstackError(f"{key} must be a number, got {value!r}", where=f"{path}: {key}") from None
+    if not np.isfinite(out):
+        raise GaitstackError(f"{key} must be finite, got {value!r}", where=f"{path}: {key}")
+    return out
+
+
 def load_map(yaml_path: str | Path) -> OccupancyGrid:
     path = Path(yaml_path)
     if not path.is_file():
         raise GaitstackError(f"map file '{path}' does not exist", where="map", fix="Give the map's YAML file")
     try:
-        meta = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as exc:
+        meta = yaml.safe_load(path.read_bytes().decode("utf-8"))
+    except UnicodeDecodeError as exc:
+        raise GaitstackError(f"not UTF-8 text ({exc.reason} at byte {exc.start})", where=str(path)) from None
+    except (yaml.YAMLError, RecursionError) as exc:
         raise GaitstackError(f"malformed YAML: {exc}".replace("\n", " "), where=str(path)) from None
     if not isinstance(meta, dict):
         raise GaitstackError("map YAML must be a mapping of keys", where=str(path), choices=REQUIRED)
@@ -52,19 +66,24 @@ def load_map(yaml_path: str | Path) -> OccupancyGrid:
     mode = str(meta.get("mode", "trinary")).lower()
     if mode not in MODES:
         raise GaitstackError(f"unknown mode '{mode}'", where=f"{path}: mode", choices=MODES, got=mode)
-    occ_th, free_th = float(meta["occupied_thresh"]), float(meta["free_thresh"])
+    occ_th, free_th = _number(meta, "occupied_thresh", path), _number(meta, "free_thresh", path)
     if not (0.0 <= free_th <= 1.0 and 0.0 <= occ_th <= 1.0):
         raise GaitstackError(
             f"thresholds must lie in [0, 1], got free_thresh {free_th}, occupied_thresh {occ_th}", where=str(path)
         )
     if free_th >= occ_th:
         raise GaitstackError(f"free_thresh ({free_th}) must be below occupied_thresh ({occ_th})", where=str(path))
-    resolution = float(meta["resolution"])
+    resolution = _number(meta, "resolution", path)
     if resolution <= 0:
         raise GaitstackError(f"resolution must be positive, got {resolution}", where=f"{path}: resolution")
     origin = meta["origin"]
     if not (isinstance(origin, (list, tuple)) and len(origin) == 3):
         raise GaitstackError(f"origin must be [x, y, yaw], got {origin!r}", where=f"{path}: origin")
+    origin = [_number({"origin": v}, "origin", path) for v in origin]
+    try:
+        negate = bool(int(meta["negate"]))
+    except (TypeError, ValueError):
+        raise GaitstackError(f"negate must be 0 or 1, got {meta['negate']!r}", where=f"{path}: negate") from None
     image_path = (path.parent / str(meta["image"])).resolve()
     if not image_path.is_file():
         raise GaitstackError(
@@ -75,7 +94,7 @@ def load_map(yaml_path: str | Path) -> OccupancyGrid:
         image.load()
     except Exception as exc:
         raise GaitstackError(f"cannot read map image: {exc}", where=str(image_path)) from None
-    data = map_server_values(np.asarray(image), image.mode, bool(int(meta["negate"])), mode, occ_th, free_th)
+    data = map_server_values(np.asarray(image), image.mode, negate, mode, occ_th, free_th)
     return OccupancyGrid(np.flipud(data), resolution, (float(origin[0]), float(origin[1]), float(origin[2])), str(path))
 
 

@@ -27,7 +27,11 @@ def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionC
         raise GaitstackError(f"unknown units '{units}'", where="bvh units", choices=UNITS, got=units)
     if not path.is_file():
         raise GaitstackError(f"BVH file '{path}' does not exist", where="clip")
-    tokens_by_line = [line.split() for line in path.read_text().splitlines()]
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError:
+        text = path.read_bytes().decode("latin-1")  # exporters write Latin-1 names and comments
+    tokens_by_line = [line.split() for line in text.splitlines()]
     names, parents, offsets, channels = [], [], [], []
     stack: list[int] = []
     i = 0
@@ -43,6 +47,8 @@ def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionC
             offsets.append(np.zeros(3))
             channels.append([])
         elif head == "END":
+            if not stack:
+                raise GaitstackError("'End Site' outside any joint", where=f"{path}:{i + 1}")
             names.append(f"{names[stack[-1]]}_end")
             parents.append(stack[-1])
             offsets.append(np.zeros(3))
@@ -50,17 +56,42 @@ def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionC
         elif head == "{":
             stack.append(len(names) - 1)
         elif head == "}":
+            if not stack:
+                raise GaitstackError(
+                    "'}' closes nothing (unbalanced braces)",
+                    where=f"{path}:{i + 1}",
+                    fix="Each ROOT, JOINT and End Site block needs one { and one }",
+                )
             stack.pop()
+        elif head in ("OFFSET", "CHANNELS") and not names:
+            raise GaitstackError(f"{tok[0]} before any ROOT or JOINT", where=f"{path}:{i + 1}")
         elif head == "OFFSET":
-            offsets[-1] = np.array([float(v) for v in tok[1:4]])
+            try:
+                offsets[-1] = np.array([float(v) for v in tok[1:4]])
+                assert len(tok) == 4
+            except (ValueError, AssertionError):
+                raise GaitstackError(
+                    f"OFFSET needs three numbers, got {' '.join(tok[1:])!r}", where=f"{path}:{i + 1}"
+                ) from None
         elif head == "CHANNELS":
-            count = int(tok[1])
+            try:
+                count = int(tok[1])
+            except (IndexError, ValueError):
+                raise GaitstackError(
+                    f"CHANNELS needs a count, got {' '.join(tok[1:])!r}", where=f"{path}:{i + 1}"
+                ) from None
             if count != len(tok) - 2:
                 raise GaitstackError(f"CHANNELS says {count} but lists {len(tok) - 2}", where=f"{path}:{i + 1}")
             channels[-1] = tok[2:]
         elif head == "MOTION":
             break
         i += 1
+    if stack:
+        raise GaitstackError(
+            f"{len(stack)} '{{' not closed before MOTION (unbalanced braces)",
+            where=str(path),
+            fix="Each ROOT, JOINT and End Site block needs one { and one }",
+        )
     if not names:
         raise GaitstackError("no HIERARCHY found", where=str(path))
     try:
@@ -68,6 +99,10 @@ def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionC
         frame_time = float(tokens_by_line[i + 2][-1])
     except (IndexError, ValueError):
         raise GaitstackError("MOTION needs 'Frames: N' and 'Frame Time: dt'", where=f"{path}:{i + 1}") from None
+    if not (np.isfinite(frame_time) and frame_time > 0):
+        raise GaitstackError(
+            f"Frame Time must be a positive number of seconds, got {frame_time}", where=f"{path}:{i + 3}"
+        )
     rows = [r for r in tokens_by_line[i + 3 :] if r]
     n_channels = sum(len(c) for c in channels)
     for k, row in enumerate(rows):
@@ -79,7 +114,11 @@ def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionC
             )
     if len(rows) != n_frames:
         raise GaitstackError(f"Frames says {n_frames} but {len(rows)} frame lines follow", where=str(path))
-    data = np.array(rows, dtype=float)  # (T, n_channels)
+    try:
+        data = np.array(rows, dtype=float)  # (T, n_channels)
+    except ValueError:
+        bad = next(k for k, r in enumerate(rows) if not all(_is_number(v) for v in r))
+        raise GaitstackError(f"frame {bad} holds a value that is not a number", where=f"{path}:{i + 4 + bad}") from None
     scale = UNITS[units]
     t, j = len(data), len(names)
     local = np.zeros((t, j, 4))
@@ -115,3 +154,11 @@ def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionC
     return MotionClip(
         1.0 / frame_time, Skeleton(tuple(names), tuple(parents), offsets_m), root_pos, root_rot, local, source=str(path)
     )
+
+
+def _is_number(value: str) -> bool:
+    try:
+        float(value)
+    except ValueError:
+        return False
+    return True

@@ -14,8 +14,69 @@ from gaitstack_retarget.motion_clip import MotionClip
 FORMATS = ("DeepMimic .txt/.json", ".bvh", ".amc (with the .asf beside it or given)")
 
 
+PARSER_ERRORS = (
+    ValueError,
+    IndexError,
+    KeyError,
+    TypeError,
+    ZeroDivisionError,
+    UnicodeDecodeError,
+    OverflowError,
+    AttributeError,
+    RecursionError,
+)
+"""What a parser raises on a malformed file (json.JSONDecodeError is a ValueError)."""
+
+
 def load_clip(path: str | Path, *, skeleton: str | Path | None = None, units: str = "cm") -> MotionClip:
+    """The clip in ``path``, checked: a malformed file of any supported format is a GaitstackError that
+    names the file and what the parser met (never a traceback), and a clip without at least two
+    frames, a positive frame rate and finite values is refused."""
     path = Path(path)
+    if not path.is_file():
+        raise GaitstackError(
+            f"clip '{path}' does not exist" + (" (it is a folder)" if path.is_dir() else ""),
+            where=str(path),
+            fix="Name a clip file: " + ", ".join(FORMATS),
+        )
+    try:
+        clip = _load(path, skeleton, units)
+    except GaitstackError:
+        raise
+    except PARSER_ERRORS as exc:
+        detail = str(exc).strip().splitlines()[0][:200] if str(exc).strip() else ""
+        if isinstance(exc, UnicodeDecodeError):
+            detail = f"not UTF-8 text ({exc.reason} at byte {exc.start})"
+        raise GaitstackError(
+            f"cannot parse the clip: {type(exc).__name__}" + (f": {detail}" if detail else ""),
+            where=str(path),
+            fix="Check the file is a complete, valid " + ", ".join(FORMATS),
+        ) from None
+    _check(clip, path)
+    return clip
+
+
+def _check(clip: MotionClip, path: Path) -> None:
+    import numpy as np
+
+    if not (np.isfinite(clip.fps) and clip.fps > 0):
+        raise GaitstackError(
+            f"the clip's frame rate is {clip.fps} frames/s; it must be finite and positive",
+            where=str(path),
+            fix="Fix its frame time (BVH 'Frame Time:', DeepMimic frame durations)",
+        )
+    if clip.n_frames < 2:
+        raise GaitstackError(f"the clip has {clip.n_frames} frame(s); retargeting needs at least 2", where=str(path))
+    for name in ("root_pos", "root_rot", "local_rot"):
+        if not np.all(np.isfinite(getattr(clip, name))):
+            raise GaitstackError(
+                f"the clip's {name} holds NaN or inf values",
+                where=str(path),
+                fix="Clean the file or crop the bad frames",
+            )
+
+
+def _load(path: Path, skeleton: str | Path | None, units: str) -> MotionClip:
     suffix = path.suffix.lower()
     if suffix in (".txt", ".json"):
         return load_deepmimic(path, skeleton)
