@@ -257,3 +257,14 @@ detect_falls = false
     assert np.max(np.abs(walked - np.array(xs)[: len(walked)])) < 0.01
     phase = np.asarray(run.recording.extra["phase"])
     assert phase[0] > 0 and np.all(np.diff(phase[: len(phase) // 2]) > 0)  # the clock runs from 0
+
+
+@pytest.mark.parametrize("name, sign", [("slope-up-15", 1.0), ("slope-down-15", -1.0)])
+def test_slope_references_climb_at_the_grade_with_the_pelvis_height_over_the_ground(name, sign):
+    """References derived by IK on a 15 deg incline (`gaitstack retarget --slope`): the pelvis climbs
+    (or descends) at tan(15 deg) of the forward speed, and its height is read over the local ground."""
+    ref = LocomotionBatch(_params(reference=name), 1).reference
+    vz = float(ref.root_lin_vel[:, 2].mean())
+    assert vz == pytest.approx(sign * np.tan(np.radians(15.0)) * ref.speed, rel=0.1)
+    assert 0.75 < ref.root_height.min() and ref.root_height.max() < 1.0  # over the incline, not drifting with it
+    assert ref.foot_contact.any(axis=0).all()  # each foot has stance phases

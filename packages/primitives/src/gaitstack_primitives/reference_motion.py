@@ -17,7 +17,10 @@ prototype, shared/notes/humanoid.md). Velocities are central differences on the 
 
 Contacts are recomputed on the robot, not taken from the source clip's flags (those are empty for
 the run clip): forward kinematics of the robot at each sample, a foot is in contact when its sole
-site is within ``contact_height`` of the lowest the site gets over the cycle.
+site is within ``contact_height`` of the lowest the site gets over the cycle. References derived on
+an incline (``gaitstack retarget --slope``) carry ``root_ground``, the ground height under the
+pelvis: their pelvis height is taken relative to it, and their contacts are the retargeter's stance
+flags (feet at different heights on the incline defeat the lowest-point rule).
 
 Arrays (K samples, n joints in robot.toml order, f feet):
 
@@ -150,6 +153,8 @@ class ReferenceMotion:
                     fix="Retarget the clip again with this robot's robot.toml",
                 )
             fps, q, root_pos, root_quat = float(z["fps"]), np.asarray(z["q"], float), z["root_pos"], z["root_quat"]
+            root_ground = np.asarray(z["root_ground"], float) if "root_ground" in z.files else None
+            source_contact = np.asarray(z["foot_contact"], bool) if "foot_contact" in z.files else None
         T = len(q)
         if T < 3 or not np.all(np.isfinite(q)):
             raise GaitstackError(f"reference has {T} frames or non-finite joint values", where=where)
@@ -166,17 +171,28 @@ class ReferenceMotion:
         q_k = np.stack([np.interp(t_dst, t_src, q_cyc[:, j]) for j in range(q.shape[1])], -1)  # (K, n)
         step = period / K
         qd_k = (np.roll(q_k, -1, 0) - np.roll(q_k, 1, 0)) / (2 * step)
-        height = np.interp(t_dst, t_src, root_pos[:, 2])
+        height = np.interp(t_dst, t_src, root_pos[:, 2] - (root_ground if root_ground is not None else 0.0))
         quat = _quat_mul(_yaw_quat(-heading), _slerp_grid(root_quat, t_src, t_dst))  # (K, 4)
         c, s = np.cos(-heading), np.sin(-heading)
         xy = root_pos[:, :2] @ np.array([[c, s], [-s, c]])  # rotated into the heading frame
-        pos = np.stack([np.interp(t_dst, t_src, xy[:, 0]), np.interp(t_dst, t_src, xy[:, 1]), height], -1)
+        pos = np.stack(
+            [
+                np.interp(t_dst, t_src, xy[:, 0]),
+                np.interp(t_dst, t_src, xy[:, 1]),
+                np.interp(t_dst, t_src, root_pos[:, 2]),
+            ],
+            -1,
+        )  # absolute z: climbs on an incline
         vel = np.gradient(pos, step, axis=0)
         rel = _quat_mul(_quat_conj(quat), np.roll(quat, -1, 0))  # body-frame increment (K, 4)
         rel[-1] = rel[-2]
         rel *= np.sign(rel[:, :1] + 1e-12)
         ang = 2.0 * rel[:, 1:] / step  # small-angle rotation vector rate, body frame [rad/s]
-        contact = cls._contacts(model, q_k, height, quat, joint_qpos, base_qpos, foot_sites, contact_height)
+        if root_ground is not None and source_contact is not None and source_contact.shape[1] == len(foot_sites):
+            nearest = np.minimum(np.round(t_dst * fps).astype(int), T - 1)
+            contact = source_contact[nearest]
+        else:
+            contact = cls._contacts(model, q_k, height, quat, joint_qpos, base_qpos, foot_sites, contact_height)
         return cls(
             str(file),
             robot,

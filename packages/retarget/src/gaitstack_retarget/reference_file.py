@@ -15,6 +15,8 @@ Arrays (T frames, n joints in robot.toml order):
 ``qd``             (T, n)      finite differences of q [rad/s]
 ``foot_contact``   (T, 2)      stance flags (left, right) from the source
 ``metrics_json``   ()          the metrics block, JSON text
+``root_ground``    (T,)        optional: ground height under the pelvis [m] (references derived
+                               on an incline, ``--slope``); contacts then come from ``foot_contact``
 =================  ==========  =====================================================
 
 The built-in ``joint-replay`` controller reads ``joint_names``, ``q`` and ``fps`` from it directly.
@@ -57,6 +59,7 @@ def save_reference(result: RetargetResult, robot: str, path: Path | str) -> Path
         qd=np.gradient(result.q, dt, axis=0),
         foot_contact=result.foot_contact,
         metrics_json=np.array(json.dumps(result.metrics, default=float)),
+        **({"root_ground": result.root_ground} if result.root_ground is not None else {}),
     )
     return path
 

@@ -21,6 +21,7 @@ def add_retarget_command(app: typer.Typer) -> None:
         clean: Annotated[str, typer.Option(help="outlier rule: deviation, values or none")] = "deviation",
         crop: Annotated[str, typer.Option(help="'auto' (stationary ends), 'none' or START:END frames")] = "auto",
         video: Annotated[bool, typer.Option("--video/--no-video", help="kinematic playback MP4")] = False,
+        slope: Annotated[float, typer.Option("--slope", help="derive the motion on an incline [deg] (ik)")] = 0.0,
     ) -> None:
         """Retarget a human clip onto a robot; writes the .npz reference, a plot and optionally a video."""
         import json
@@ -46,7 +47,9 @@ def add_retarget_command(app: typer.Typer) -> None:
             source = source.crop(a, b)
         if clean != "none":
             source, _ = clean_clip(source, clean)  # type: ignore[arg-type]
-        params = {"foot_lock": foot_lock} if method == "ik" else {}
+        if slope and method != "ik":
+            raise GaitstackError("--slope needs --method ik", where="--slope")
+        params = {"foot_lock": foot_lock, "slope_deg": slope} if method == "ik" else {}
         result = spec.factory(spec.params.model_validate(params)).retarget(source, robot_desc)
         result.metrics["outlier_mode"] = clean
         path = save_reference(result, robot, out)

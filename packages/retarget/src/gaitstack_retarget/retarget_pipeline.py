@@ -43,6 +43,7 @@ class RetargetResult:
     source_keypoints: np.ndarray  # (T, k, 3) scaled, aligned targets [m]
     robot_keypoints: np.ndarray  # (T, k, 3) [m]
     metrics: dict = field(default_factory=dict)
+    root_ground: np.ndarray | None = None  # (T,) ground height under the pelvis [m] (slope references)
 
 
 def stance_mask(
@@ -65,7 +66,14 @@ def retarget(
     *,
     mapping_path: Path | None = None,
     foot_lock: bool = False,
+    slope_deg: float = 0.0,
 ) -> RetargetResult:
+    """Retarget ``clip`` onto ``robot``. ``slope_deg`` (ik) derives the same motion on a constant
+    incline along the direction of travel (+x of the clip after alignment), a reference the clips do
+    not contain: every keypoint target is raised by the ground height under it, ``h(x) = tan(slope) x``,
+    stance feet are pinned onto the incline, and IK finds the joint angles (more knee and ankle uphill,
+    less downhill). The result's ``root_ground`` (T,) is the ground height under the pelvis, so the
+    reference's pelvis height can be read relative to the ground."""
     mapping = JointMapping.from_file(mapping_path or robot.folder / "retarget" / "deepmimic.toml", robot)
     mapping.check_source(clip)
     kin = RobotKinematics(robot)
@@ -81,6 +89,15 @@ def retarget(
     targets[..., 2] -= shift
     root_pos = clip.root_pos * scale - np.array([0.0, 0.0, shift])
     contact = stance_mask(targets[:, feet_k], clip.fps, spec.scale.ankle_height)
+    grade = float(np.tan(np.radians(slope_deg)))
+    if grade != 0.0:
+        if method != "ik":
+            from gaitstack import GaitstackError
+
+            raise GaitstackError("a slope reference needs the ik method", where="--slope", fix="Use --method ik")
+        x0 = root_pos[0, 0]
+        targets[..., 2] += grade * (targets[..., 0] - x0)  # (T, k) ground under each keypoint
+        root_pos[:, 2] += grade * (root_pos[:, 0] - x0)
     seeds = np.array([kin.configuration(root_pos[t], clip.root_rot[t], q_map[t]) for t in range(clip.n_frames)])
     iterations = 0
     if method == "joint-map":
@@ -93,12 +110,13 @@ def retarget(
             for i, k in enumerate(feet_k):
                 for a, b in _intervals(contact[:, i]):
                     pinned = ik_targets[a:b, k].mean(axis=0)
-                    pinned[2] = spec.scale.ankle_height
+                    pinned[2] = spec.scale.ankle_height + grade * (pinned[0] - root_pos[0, 0])
                     ik_targets[a:b, k] = pinned
                     for t in range(a, b):  # flat foot, yaw of the pelvis
                         yaw = wxyz_to_rotation(clip.root_rot[t]).as_euler("ZYX")[0][0]
                         foot_rot[t][foot_ids[i]] = Rotation.from_euler("Z", yaw).as_matrix()
-            ik_targets[:, feet_k, 2] = np.maximum(ik_targets[:, feet_k, 2], spec.scale.ankle_height)
+            floor = spec.scale.ankle_height + grade * (ik_targets[:, feet_k, 0] - root_pos[0, 0])
+            ik_targets[:, feet_k, 2] = np.maximum(ik_targets[:, feet_k, 2], floor)
         ik = KeypointIK(kin, list(names), spec.scale.feet, root_frame=names[0])
         qs = np.empty_like(seeds)
         for t in range(clip.n_frames):
@@ -108,13 +126,15 @@ def retarget(
     elapsed = time.perf_counter() - start
     sole_ids = [kin.frame_id(f) for f in spec.scale.soles]
     soles = kin.trajectory_positions(qs, sole_ids)
-    ground = soles[..., 2].min()
+    x_start = qs[0, 0]
+    ground = (soles[..., 2] - grade * (soles[..., 0] - x_start)).min()  # the lowest sole onto the (inclined) ground
     qs[:, 2] -= ground
     soles[..., 2] -= ground
     frame_ids = [kin.frame_id(n) for n in names]
     robot_kp = kin.trajectory_positions(qs, frame_ids)
     head = kin.trajectory_positions(qs, [kin.frame_id(spec.scale.head)])[:, 0]
     parts = [kin.split(q) for q in qs]
+    root_ground = grade * (qs[:, 0] - x_start)  # (T,) ground height under the pelvis [m]
     root_out = np.array([p[0] for p in parts])
     quat_out = np.array([p[1] for p in parts])
     joints_out = np.array([p[2] for p in parts])
@@ -138,6 +158,7 @@ def retarget(
     both = contact[1:] & contact[:-1]
     metrics = {
         "method": method,
+        "slope_deg": float(slope_deg),
         "foot_lock": bool(foot_lock),
         "frames": clip.n_frames,
         "fps": clip.fps,
@@ -153,5 +174,16 @@ def retarget(
         "notes": list(clip.notes),
     }
     return RetargetResult(
-        method, clip.fps, robot.joint_names, root_out, quat_out, joints_out, contact, names, targets, robot_kp, metrics
+        method,
+        clip.fps,
+        robot.joint_names,
+        root_out,
+        quat_out,
+        joints_out,
+        contact,
+        names,
+        targets,
+        robot_kp,
+        metrics,
+        root_ground if grade != 0.0 else None,
     )

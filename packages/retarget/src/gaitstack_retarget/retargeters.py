@@ -19,6 +19,13 @@ class JointMapParams(Params):
 
 class IKParams(JointMapParams):
     foot_lock: bool = Field(False, description="pin stance feet (and hold them flat) to cut sliding")
+    slope_deg: float = Field(
+        0.0,
+        ge=-30,
+        le=30,
+        description="derive the motion on a constant incline along the "
+        "direction of travel [deg] (up > 0, down < 0); 0: flat ground",
+    )
 
 
 class Retargeter:
@@ -30,7 +37,12 @@ class Retargeter:
 
         mapping = Path(self.params.mapping) if self.params.mapping else None
         return retarget(
-            clip, robot, self.name, mapping_path=mapping, foot_lock=getattr(self.params, "foot_lock", False)
+            clip,
+            robot,
+            self.name,
+            mapping_path=mapping,
+            foot_lock=getattr(self.params, "foot_lock", False),
+            slope_deg=getattr(self.params, "slope_deg", 0.0),
         )
 
 
