@@ -19,7 +19,7 @@ WALK = dict(
     reference="walk",
     observation="imitation",
     physics_dt=0.002,
-    decimation=10,
+    control_dt=0.02,
     action_scale=0.3,
     episode_s=10.0,
     init_noise=0.0,
@@ -136,7 +136,7 @@ library = "{library}"
 reference = "walk"
 observation = "imitation"
 physics_dt = 0.002
-decimation = 10
+control_dt = 0.02
 action_scale = 0.3
 episode_s = 4.0
 init_noise = 0.02
@@ -192,6 +192,7 @@ def test_resumed_imitation_training_continues_the_same_run(imitation_run):
     out, first = imitation_run
     state = out / "state"
     assert sorted(p.name for p in state.iterdir()) == [
+        "environments.npz",
         "learning_curve.csv.gz",
         "normalizer.npz",
         "state.json",

@@ -96,6 +96,7 @@ def test_tiny_training_raises_the_mean_episode_return(trained):
     assert not list(folder.glob("*.zip")) and not list(folder.glob("*.pkl"))  # no pickles in a primitive
     state = trained[0] / "run" / "checkpoint"
     assert sorted(p.name for p in state.iterdir()) == [
+        "environments.npz",
         "learning_curve.csv.gz",
         "normalizer.npz",
         "state.json",

@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any, Literal
 
 from gaitstack import Params, component_ref
-from pydantic import Field, field_validator
+from pydantic import Field, field_validator, model_validator
 
 # the issue's quadruped velocity-tracking set, with its weights (gaitstack-rewards' defaults)
 DEFAULT_REWARDS: dict[str, float] = {
@@ -122,7 +122,13 @@ class LocomotionEnvParams(Params):
         "velocity, base quaternion, phase)",
     )
     physics_dt: float = Field(0.005, gt=0, description="physics step [s]")
-    decimation: int = Field(4, ge=1, description="physics steps per action (control period = physics_dt x this)")
+    control_dt: float = Field(
+        0.02,
+        gt=0,
+        description="control period [s], a whole multiple of physics_dt (the "
+        "same spelling as a manifest's [run]); the legacy key `decimation` (physics steps per "
+        "action) is read as control_dt = physics_dt x decimation",
+    )
     action_scale: float = Field(0.5, gt=0, description="q_target = q_default + action_scale * a [rad], a in [-1, 1]")
     kp: float | list[float] | dict[str, list[float]] | None = Field(
         None,
@@ -137,6 +143,31 @@ class LocomotionEnvParams(Params):
     hip_joints: list[str] = Field(["hip_joint"], description="suffixes of the hip (abduction) joint names")
     init_noise: float = Field(0.05, ge=0, description="std of the initial joint-position noise [rad]")
     terminate_on_fall: bool = Field(True, description="also end an episode on robot.toml's fall thresholds")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _legacy_decimation(cls, data: Any) -> Any:
+        if isinstance(data, dict) and "decimation" in data:
+            data = dict(data)
+            decimation = data.pop("decimation")
+            if "control_dt" in data:
+                raise ValueError("give control_dt or the legacy decimation, not both")
+            data["control_dt"] = float(data.get("physics_dt", 0.005)) * float(decimation)
+        return data
+
+    @model_validator(mode="after")
+    def _whole_steps(self) -> LocomotionEnvParams:
+        ratio = self.control_dt / self.physics_dt
+        if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
+            raise ValueError(
+                f"control_dt ({self.control_dt} s) must be a whole multiple of physics_dt ({self.physics_dt} s)"
+            )
+        return self
+
+    @property
+    def decimation(self) -> int:
+        """Physics steps per control step."""
+        return int(round(self.control_dt / self.physics_dt))
 
     @field_validator("reward_machine", mode="before")
     @classmethod

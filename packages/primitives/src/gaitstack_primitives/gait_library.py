@@ -60,7 +60,7 @@ class Primitive:
 
     def env_params(self, **overrides: Any):
         """``LocomotionEnvParams`` in which the policy acts as it did in training: robot, reward
-        machine, PD gains, action range, physics period and decimation, heading hold (the rest,
+        machine, PD gains, action range, physics and control periods, heading hold (the rest,
         e.g. ``commands`` or ``init_noise``, from ``overrides`` or the defaults)."""
         from gaitstack_primitives.env_params import LocomotionEnvParams
 
@@ -75,7 +75,7 @@ class Primitive:
             "heading_gain": heading.get("gain", 0.0),
             "heading_rate_limit": heading.get("rate_limit", 1.0),
             "physics_dt": meta["physics_dt"],
-            "decimation": round(meta["control_dt"] / meta["physics_dt"]),
+            "control_dt": meta["control_dt"],
         }
         if rm:
             values["min_dwell"] = rm["min_dwell"]

@@ -104,7 +104,7 @@ class LocomotionBatch:
             if self.machine
             else None
         )
-        self.control_dt = params.physics_dt * params.decimation
+        self.control_dt = params.physics_dt * params.decimation  # = params.control_dt, on the physics grid
         self.reference = self._load_reference(params.reference) if params.reference else None
         if params.observation == "imitation" and self.reference is None:
             raise GaitstackError(

@@ -4,7 +4,7 @@ Each tick: the observation is built from the sensed :class:`~gaitstack.types.Rob
 in training (:func:`~.observation.build_observation`; the reward machine, if the primitive has one,
 is stepped with the foot contacts like the training environment does), the ONNX policy maps it to
 an action a in [-1, 1]^n, and the joint command is ``q = q_default + s a`` with the primitive's PD
-gains. The run's control period must be the primitive's (``physics_dt * decimation``).
+gains. The run's control period must be the primitive's (``env.control_dt``).
 A primitive trained with heading hold (primitive.json ``heading.gain`` > 0) gets the same heading
 correction in its yaw-rate command (:func:`~.observation.observed_command`), the commanded heading
 starting at the robot's heading when the controller is reset.
