@@ -129,6 +129,7 @@ class TuneGait(Job):
             )
             wall = time.perf_counter() - start
             k = p.final_trials
+            bar.update(max(budget // p.repeats, 1), f"then {2 * k} final trials (hand-tuned and best gait, {k} each)")
             finals = executor.map(
                 [(10**6 + i, hand) for i in range(k)] + [(10**6 + i, np.asarray(result.best_x)) for i in range(k)]
             )
