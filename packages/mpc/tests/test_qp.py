@@ -151,3 +151,28 @@ def test_standing_still_shares_the_weight():
     assert u[0, :, 2].sum() == pytest.approx(MASS * 9.81, rel=0.01)
     assert u[0, :, 2] == pytest.approx([u[0, :, 2].mean()] * 4, rel=0.05)  # shared equally by symmetric feet
     assert np.abs(u[..., :2]).max() < 1.0
+
+
+@pytest.mark.parametrize("solver_type", [SparseMPCSolver, CondensedMPCSolver])
+def test_a_failed_setup_is_reported_as_itself_every_time(solver_type, monkeypatch):
+    """An OSQP setup failure must not leave a half-made problem behind (every later solve then died
+    of AttributeError, hiding the cause): each solve retries the setup and raises its real error,
+    and once setup works, solving works."""
+    import osqp
+
+    real = osqp.OSQP.setup
+    calls = {"n": 0}
+
+    def failing(self, *args, **kwargs):
+        calls["n"] += 1
+        if calls["n"] <= 2:
+            raise ValueError("P is not positive semidefinite (injected)")
+        return real(self, *args, **kwargs)
+
+    monkeypatch.setattr(osqp.OSQP, "setup", failing)
+    solver = solver_type(6, 4, WEIGHTS)
+    inst = random_instance(np.random.default_rng(0), horizon=6)
+    for _ in range(2):
+        with pytest.raises(ValueError, match="injected"):
+            solver.solve(inst)
+    assert solver.solve(inst).ok

@@ -202,8 +202,9 @@ class ConvexMPC(Controller):
         try:
             result = self.solver.solve(inst)
             ok, status = result.ok, result.status
-        except Exception as exc:  # the controller must never crash on the solver
-            ok, status, result = False, f"error: {type(exc).__name__}", None
+        except Exception as exc:  # the controller must never crash on the solver; the status says why
+            detail = str(exc).strip().splitlines()[0][:80] if str(exc).strip() else ""
+            ok, status, result = False, f"error: {type(exc).__name__}" + (f": {detail}" if detail else ""), None
         self.statuses[status] = self.statuses.get(status, 0) + 1
         contact0 = inst.contact[0]
         if ok and result is not None:

@@ -148,8 +148,9 @@ class SparseMPCSolver:
         lo, hi = np.concatenate([dyn, lo_f]), np.concatenate([dyn, hi_f])
         if self._prob is None:
             self._A.data[:] = ax
-            self._prob = osqp.OSQP()
-            self._prob.setup(self._P, q, self._A, lo, hi, **self.settings)
+            prob = osqp.OSQP()  # kept only once set up: a failed setup is retried (and reported) every solve
+            prob.setup(self._P, q, self._A, lo, hi, **self.settings)
+            self._prob = prob
         else:
             self._prob.update(q=q, l=lo, u=hi, Ax=ax)
         return _result(self._prob.solve(raise_error=False), self.nx, self.horizon, self.n_feet, start)
@@ -196,8 +197,9 @@ class CondensedMPCSolver:
         lo, hi = _force_bounds(inst.contact, self.w)
         if self._prob is None:
             self._P.data[:] = px
-            self._prob = osqp.OSQP()
-            self._prob.setup(self._P, grad, self._A, lo, hi, **self.settings)
+            prob = osqp.OSQP()  # kept only once set up: a failed setup is retried (and reported) every solve
+            prob.setup(self._P, grad, self._A, lo, hi, **self.settings)
+            self._prob = prob
         else:
             self._prob.update(Px=px, q=grad, l=lo, u=hi)
         return _result(self._prob.solve(raise_error=False), 0, self.horizon, self.n_feet, start)
