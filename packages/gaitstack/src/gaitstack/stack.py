@@ -119,9 +119,20 @@ class Stack:
             video = VideoRecorder(self.world.model, run_dir / "video.mp4", run.video_fps, *run.video_size)
         bar = _ProgressBar(manifest.name, self.task.duration) if progress else None
 
+        tick_info: dict[str, Any] = {}
+        params = manifest.controller.params
+        gait = getattr(params, "gait", None) or getattr(params, "name", None)
+        controller_label = manifest.controller.spec.name + (f" ({gait})" if isinstance(gait, str) else "")
+
         def on_tick(k: int, n: int, data: Any) -> None:
             if video is not None:
-                video.maybe_capture(data)
+                cmd = tick_info.get("command")
+                label = (
+                    f"cmd vx {cmd.vx:+.2f} vy {cmd.vy:+.2f} m/s, yaw rate {cmd.yaw_rate:+.2f} rad/s   "
+                    if cmd is not None
+                    else ""
+                ) + controller_label
+                video.maybe_capture(data, label)
             if bar is not None and k % 50 == 0:
                 bar.update(data.time)
 
@@ -135,6 +146,7 @@ class Stack:
                 detect_falls=run.detect_falls,
                 on_tick=on_tick if (video or bar) else None,
                 seed=manifest.model.seed,
+                tick_info=tick_info,
             )
         finally:
             if bar is not None:

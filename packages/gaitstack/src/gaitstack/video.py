@@ -23,6 +23,19 @@ def gl_available() -> tuple[bool, str]:
         return False, f"{type(exc).__name__}: {exc}"
 
 
+def _overlay(frame: np.ndarray, text: str) -> np.ndarray:
+    """``text`` on a dark band at the top-left of ``frame`` (H, W, 3) uint8 (Pillow, which matplotlib
+    already needs)."""
+    from PIL import Image, ImageDraw
+
+    image = Image.fromarray(frame)
+    draw = ImageDraw.Draw(image)
+    left, top, right, bottom = draw.textbbox((8, 6), text)
+    draw.rectangle((4, 3, right + 4, bottom + 3), fill=(0, 0, 0))
+    draw.text((8, 6), text, fill=(255, 255, 255))
+    return np.asarray(image)
+
+
 class VideoRecorder:
     """Grabs a frame every ``1 / fps`` simulated seconds from the tracking camera."""
 
@@ -41,12 +54,15 @@ class VideoRecorder:
         self._frames: list[np.ndarray] = []
         self._camera = "gaitstack_track"
 
-    def maybe_capture(self, data: mujoco.MjData) -> None:
+    def maybe_capture(self, data: mujoco.MjData, label: str = "") -> None:
+        """Grab a frame when it is due; ``label`` (e.g. the command and the active gait) is drawn in the
+        top-left corner after the simulated time."""
         if data.time + 1e-9 < self._next_t:
             return
         self._next_t += 1.0 / self.fps
         self._renderer.update_scene(data, camera=self._camera)
-        self._frames.append(self._renderer.render().copy())
+        frame = self._renderer.render().copy()
+        self._frames.append(_overlay(frame, f"t = {data.time:6.2f} s" + (f"   {label}" if label else "")))
 
     def close(self) -> Path | None:
         self._renderer.close()

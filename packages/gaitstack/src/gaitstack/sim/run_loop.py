@@ -95,12 +95,14 @@ def run_loop(
     on_tick: Callable[[int, int, mujoco.MjData], None] | None = None,
     data: mujoco.MjData | None = None,
     seed: int = 0,
+    tick_info: dict | None = None,
 ) -> LoopResult:
     """Run ``task`` with ``controller`` on ``world`` for at most ``task.duration`` seconds.
 
-    ``on_tick(k, n_ticks, data)`` is called after each tick's physics steps (progress, video).
-    ``data``: the start state (default ``world.make_data()``). ``seed``: the manifest's, handed to the
-    components through :meth:`ControlContext.rng`.
+        ``on_tick(k, n_ticks, data)`` is called after each tick's physics steps (progress, video).
+        ``data``: the start state (default ``world.make_data()``). ``seed``: the manifest's, handed to the
+        components through :meth:`ControlContext.rng`. ``tick_info``, if given, holds this tick's ``command``
+    when ``on_tick`` is called (for overlays).
     """
     nstep = steps_per_tick(physics_dt, control_dt)
     model = world.model
@@ -126,6 +128,8 @@ def run_loop(
         joint = controller.compute(state, command)
         applier.apply(data, joint)
         recorder.record(state, command, joint, controller.signals())
+        if tick_info is not None:
+            tick_info["command"] = command
         if detect_falls and detector.fallen(state):
             fell = True
             break

@@ -117,6 +117,17 @@ def _add_scene(spec: mujoco.MjSpec, robot: RobotDescription) -> None:
         diffuse=[0.8, 0.8, 0.8],
     )
     spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
+    if not any(t.type == mujoco.mjtTexture.mjTEXTURE_SKYBOX for t in spec.textures):
+        # a sky beyond the ground plane's edge (without one, the far side of the horizon renders black)
+        spec.add_texture(
+            name="gaitstack_sky",
+            type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
+            builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
+            width=256,
+            height=256,
+            rgb1=[0.55, 0.68, 0.82],
+            rgb2=[0.15, 0.2, 0.3],
+        )
     base = spec.body(robot.config.base_body)
     if base is None:
         raise RobotModelError(
