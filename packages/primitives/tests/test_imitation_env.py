@@ -269,3 +269,29 @@ def test_slope_references_climb_at_the_grade_with_the_pelvis_height_over_the_gro
     assert vz == pytest.approx(sign * np.tan(np.radians(15.0)) * ref.speed, rel=0.1)
     assert 0.75 < ref.root_height.min() and ref.root_height.max() < 1.0  # over the incline, not drifting with it
     assert ref.foot_contact.any(axis=0).all()  # each foot has stance phases
+
+
+@pytest.mark.slow
+def test_eval_of_an_imitation_primitive_reports_joint_error_flight_and_tracking(imitation_run, tmp_path):
+    from gaitstack_primitives.primitive_eval import evaluate_manifest
+
+    out, _ = imitation_run
+    manifest = tmp_path / "eval.toml"
+    manifest.write_text(f"""
+name = "eval-humanoid-tiny"
+[robot]
+name = "humanoid22"
+[controller]
+name = "primitive"
+params = {{ name = "{out / "library" / "humanoid22-tiny"}" }}
+[task]
+name = "track-velocity"
+params = {{ duration = 2.0, stand_time = 0.0, command = [0.8, 0.0, 0.1] }}
+[run]
+physics_dt = 0.002
+control_dt = 0.02
+""")
+    summary = evaluate_manifest(manifest, episodes=2, out=tmp_path / "eval")
+    assert summary["episodes"] == 2
+    assert 0.0 < summary["mean_joint_rms_to_reference_rad"] < 1.0
+    assert 0.0 <= summary["mean_flight_share"] <= 1.0 and summary["mean_yaw_rate_error"] >= 0.0

@@ -193,6 +193,7 @@ class PrimitiveController(Controller):
         out = {"action": self.last_action.copy()}
         if self.reference is not None:
             out["phase"] = float(np.mod(self.phase_s, self.ref_info["period_s"]) / self.ref_info["period_s"])
+            out["reference_q"] = self.reference[self._reference_index()].copy()
         if self.vrm is not None:
             out["machine_state"] = int(self.vrm.s.state[0])
         return out

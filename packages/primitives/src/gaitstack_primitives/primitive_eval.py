@@ -63,7 +63,15 @@ def evaluate_manifest(
             "lateral_drift_m": m.get("lateral_drift_m"),
             "distance_m": m.get("distance_m"),
             "heading_change_rad": m.get("heading_change_rad"),
+            "yaw_rate_error": m["mean_abs_error"]["yaw_rate"],
+            "mean_vx": float(np.mean(result.recording.heading_vel[:, 0])) if result.recording.n else 0.0,
+            # share of ticks with every foot off the ground (a run's flight phase; 0 for a walk)
+            "flight_share": float(np.mean(~result.recording.foot_contact.any(axis=1))) if result.recording.n else 0.0,
         }
+        reference_q = result.recording.extra.get("reference_q")
+        if reference_q:  # imitation primitives: RMS joint error to the reference they replay [rad]
+            ref = np.asarray(reference_q, dtype=float)
+            row["joint_rms_to_reference_rad"] = float(np.sqrt(np.mean((result.recording.q[: len(ref)] - ref) ** 2)))
         controller = stack.controller
         stand = getattr(stack.task.params, "stand_time", 0.0) + 1.0
         start = int(round(stand / manifest.run.control_dt))
@@ -88,7 +96,12 @@ def evaluate_manifest(
         "mean_lateral_drift_m": float(np.mean([r["lateral_drift_m"] or 0.0 for r in rows])),
         "max_lateral_drift_m": float(np.max([r["lateral_drift_m"] or 0.0 for r in rows])),
         "mean_abs_heading_change_rad": float(np.mean([abs(r["heading_change_rad"] or 0.0) for r in rows])),
+        "mean_yaw_rate_error": float(np.mean([r["yaw_rate_error"] for r in rows])),
+        "mean_vx": float(np.mean([r["mean_vx"] for r in rows])),
+        "mean_flight_share": float(np.mean([r["flight_share"] for r in rows])),
     }
+    if "joint_rms_to_reference_rad" in rows[0]:
+        summary["mean_joint_rms_to_reference_rad"] = float(np.mean([r["joint_rms_to_reference_rad"] for r in rows]))
     for key in rows[0]:
         if key.startswith("follow_share/"):
             summary[key] = float(np.mean([r[key] for r in rows]))
