@@ -60,3 +60,12 @@ def test_layout_sizes_bounds_and_wrong_length():
     with pytest.raises(GaitstackError, match="genotype of length 10, expected 54"):
         quad.split(np.zeros(10))
     assert GenotypeLayout(6, 4, 0).size == quad.size
+
+
+def test_frequency_range_is_checked_at_validation():
+    import pytest
+    from gaitstack_evo.ctrnn_gait import CTRNNGaitParams
+    from pydantic import ValidationError
+
+    with pytest.raises(ValidationError, match=r"f_max \(1.0 Hz\) must not be below f_min \(2.0 Hz\)"):
+        CTRNNGaitParams(f_min=2.0, f_max=1.0)

@@ -176,3 +176,25 @@ def test_a_failed_setup_is_reported_as_itself_every_time(solver_type, monkeypatc
         with pytest.raises(ValueError, match="injected"):
             solver.solve(inst)
     assert solver.solve(inst).ok
+
+
+def test_mpc_params_cross_field_rules_and_bounds_fail_at_validation():
+    from gaitstack import ManifestError, loads_manifest
+
+    base = """
+name = "t"
+[robot]
+name = "a1"
+[controller]
+name = "convex-mpc"
+params = {{ {params} }}
+[task]
+name = "stand"
+params = {{ duration = 1.0 }}
+"""
+    with pytest.raises(ManifestError, match=r"controller\.params: f_min \(200.0 N\) must not exceed f_max"):
+        loads_manifest(base.format(params="f_min = 200.0, f_max = 100.0"))
+    with pytest.raises(ManifestError, match=r"controller\.params\.mu: Input should be less than or equal to 3"):
+        loads_manifest(base.format(params="mu = 1e12"))
+    with pytest.raises(ManifestError, match=r"controller\.params\.mu: Input should be a finite number"):
+        loads_manifest(base.format(params="mu = inf"))

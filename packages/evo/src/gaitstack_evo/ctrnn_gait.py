@@ -47,7 +47,7 @@ from gaitstack import (
     RobotState,
     VelocityCommand,
 )
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from gaitstack_evo.bounds import Bounds
 from gaitstack_evo.ctrnn import CTRNN
@@ -68,6 +68,13 @@ class CTRNNGaitParams(Params):
     coupling: float = Field(-0.5, description="q_coupled - stand = coupling * (q_secondary - stand) [-]")
     f_min: float = Field(0.5, gt=0, description="lowest oscillator frequency [Hz]")
     f_max: float = Field(3.0, gt=0, description="highest oscillator frequency [Hz]")
+
+    @model_validator(mode="after")
+    def _frequency_range(self) -> CTRNNGaitParams:
+        if self.f_max < self.f_min:  # checked at validation, before any run or evolution starts
+            raise ValueError(f"f_max ({self.f_max} Hz) must not be below f_min ({self.f_min} Hz)")
+        return self
+
     primary_amplitude: float = Field(0.6, ge=0, description="largest primary amplitude A_primary_max [rad]")
     secondary_amplitude: float = Field(0.6, ge=0, description="largest secondary amplitude A_secondary_max [rad]")
     offset_scale: float = Field(0.5, ge=0, description="oscillation offset per unit gene [rad]")

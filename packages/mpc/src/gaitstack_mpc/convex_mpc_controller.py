@@ -32,7 +32,7 @@ from gaitstack import (
     VelocityCommand,
     get_registry,
 )
-from pydantic import Field, field_validator
+from pydantic import Field, field_validator, model_validator
 
 from gaitstack_mpc.foothold_planner import plan_foothold
 from gaitstack_mpc.gait_generator import GaitGenerator, LegState
@@ -67,7 +67,12 @@ class ConvexMPCParams(Params):
     osqp_eps: float = Field(1e-4, gt=0, le=1e-2, description="OSQP absolute and relative tolerance")
     q_weights: tuple[float, ...] = Field(DEFAULT_Q, description="Q diagonal, state order [rpy, p, w, v, g]")
     r_weight: float = Field(4e-6, ge=0, description="R = r I on every force component")
-    mu: float = Field(0.6, gt=0, description="friction coefficient of the force pyramid [-]")
+    mu: float = Field(
+        0.6,
+        gt=0,
+        le=3.0,
+        description="friction coefficient of the force pyramid [-] (at most 3: no ground grips harder)",
+    )
     f_min: float = Field(0.0, ge=0, description="minimum normal force of a stance foot [N]")
     f_max: float = Field(180.0, gt=0, description="maximum normal force of a stance foot [N]")
     body_height: float | None = Field(None, gt=0, description="base height reference [m]; default robot nominal")
@@ -80,6 +85,12 @@ class ConvexMPCParams(Params):
     )
     max_position_error: float = Field(0.02, gt=0, description="clamp of the integrated xy reference [m]")
     max_yaw_error: float = Field(0.3, gt=0, description="clamp of the integrated yaw reference [rad]")
+
+    @model_validator(mode="after")
+    def _force_range(self) -> ConvexMPCParams:
+        if self.f_min > self.f_max:
+            raise ValueError(f"f_min ({self.f_min} N) must not exceed f_max ({self.f_max} N)")
+        return self
 
     @field_validator("q_weights")
     @classmethod
