@@ -27,7 +27,7 @@ from typing import Any, ClassVar
 
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, model_validator
 
-from gaitstack.errors import GaitstackError, RegistryError
+from gaitstack.errors import GaitstackError
 
 
 class ComponentRef(BaseModel):
@@ -147,8 +147,5 @@ def resolve_component_refs(params: Any, where: str, registry=None) -> None:
     """Resolve every reference inside a validated params model (manifest phase 2). A reference's
     own params may hold references too: those are resolved after it, as deep as they go."""
     for ref, path in iter_component_refs(params, where):
-        try:
-            ref.resolve(path, registry=registry)
-        except RegistryError:
-            raise
+        ref.resolve(path, registry=registry)
         resolve_component_refs(ref.validated_params, f"{path}.params", registry)

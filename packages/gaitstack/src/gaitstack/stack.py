@@ -84,31 +84,23 @@ class Stack:
         """Run once. ``write=False`` keeps everything in memory (sweeps); otherwise a run folder is
         written to ``out`` or ``runs_root/<name>-<time>/``, locked against a second writer."""
         if not write:
-            return self._run(None, write=False, progress=progress, runs_root=runs_root)
+            return self._run(None, progress)
+        from gaitstack.run_folder import new_run_dir
         from gaitstack.run_lock import check_out_folder, exclusive
 
         if out is not None:
             check_out_folder(Path(out))
-        from gaitstack.run_folder import new_run_dir
-
         run_dir = new_run_dir(self.manifest.name, runs_root, out)
         with exclusive(run_dir):
-            return self._run(run_dir, write=True, progress=progress, runs_root=runs_root)
+            return self._run(run_dir, progress)
 
-    def _run(
-        self,
-        out: Path | str | None = None,
-        *,
-        write: bool = True,
-        progress: bool = False,
-        runs_root: Path | str = "runs",
-    ) -> RunResult:
-        """Run once. ``write=False`` keeps everything in memory (sweeps); otherwise a run folder is
-        written to ``out`` or ``runs_root/<name>-<time>/``."""
-        from gaitstack.run_folder import new_run_dir, write_metrics
+    def _run(self, run_dir: Path | None, progress: bool) -> RunResult:
+        """The run itself; ``run_dir`` (already made and locked) receives the run folder, None keeps
+        everything in memory."""
+        from gaitstack.run_folder import write_metrics
 
         manifest, run = self.manifest, self.manifest.run
-        run_dir = new_run_dir(manifest.name, runs_root, out) if write else None
+        write = run_dir is not None
         hook = get_plugin_manager().hook
         hook.gaitstack_before_run(stack=self, run_dir=run_dir)
         video = None
