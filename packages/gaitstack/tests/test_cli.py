@@ -163,3 +163,17 @@ def test_out_folder_is_locked_and_must_be_a_run_folder(manifest_file, tmp_path, 
     code, _, err = run_cli(["run", str(manifest_file), "--out", str(other), "-q"], capsys)
     assert code == 2 and "not a gaitstack run" in " ".join(err.split())
     assert sorted(p.name for p in other.iterdir()) == ["cat.jpg"]  # nothing written
+
+
+@pytest.mark.parametrize("command", [[], ["run"], ["validate"], ["components"], ["plugins"]])
+def test_help_pages_show_no_type_tags_on_flags(command, capsys):
+    code, out, _ = run_cli([*command, "--help"], capsys)
+    assert code == 0 and "--help" in out
+    assert "<bool>" not in out
+    if command == ["run"]:
+        assert "KEY=VALUE" in out and "<list[str]>" not in out
+
+
+def test_version_flag(capsys):
+    code, out, _ = run_cli(["--version"], capsys)
+    assert code == 0 and gaitstack.__version__ in out

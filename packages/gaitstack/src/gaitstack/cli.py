@@ -19,6 +19,31 @@ from rich.table import Table
 
 from gaitstack.errors import GaitstackError
 
+
+def _hide_flag_types() -> None:
+    """Help pages show no ``<bool>`` beside flags (``--quiet``, ``--help``, ``--video/--no-video``).
+
+    Typer's rich help prints every option's type, flags included, and has no setting to turn that
+    off for flags, whose type says nothing a reader needs. Wrapped here rather than by a custom
+    option class because typer builds ``--help`` itself.
+    """
+    from typer.core import TyperOption
+
+    original = TyperOption.display_type_rich
+    if getattr(original, "_gaitstack_hides_flags", False):
+        return
+
+    def display_type_rich(self: TyperOption, ctx: Any) -> str | None:
+        if self.is_flag or self.is_bool_flag:
+            return None
+        return original(self, ctx)
+
+    display_type_rich._gaitstack_hides_flags = True  # type: ignore[attr-defined]
+    TyperOption.display_type_rich = display_type_rich  # type: ignore[method-assign]
+
+
+_hide_flag_types()
+
 app = typer.Typer(
     name="gaitstack",
     help="Legged-robot locomotion stacks in MuJoCo, assembled from TOML manifests.",
@@ -56,7 +81,8 @@ def run(
     out: Annotated[Path | None, typer.Option("--out", help="run folder (default runs/<name>-<time>/)")] = None,
     video: Annotated[bool | None, typer.Option("--video/--no-video", help="override run.video")] = None,
     set_: Annotated[
-        list[str] | None, typer.Option("--set", help="override a key: --set task.params.duration=5")
+        list[str] | None,
+        typer.Option("--set", metavar="KEY=VALUE", help="override a key: --set task.params.duration=5"),
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar")] = False,
     force: Annotated[bool, typer.Option("--force", help="write into an --out folder that holds a run")] = False,
@@ -124,7 +150,8 @@ def add_job_command(app_: typer.Typer, command: str, tasks: tuple[str, ...], sum
         ] = None,
         fresh: Annotated[bool, typer.Option("--fresh", help="ignore a checkpoint and start over")] = False,
         set_: Annotated[
-            list[str] | None, typer.Option("--set", help="override a key: --set task.params.budget=50")
+            list[str] | None,
+            typer.Option("--set", metavar="KEY=VALUE", help="override a key: --set task.params.budget=50"),
         ] = None,
         quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar")] = False,
     ) -> None:
@@ -163,7 +190,9 @@ def _print_metrics(metrics: dict[str, Any]) -> None:
 @app.command()
 def validate(
     manifest: Annotated[Path, typer.Argument(help="manifest TOML file")],
-    set_: Annotated[list[str] | None, typer.Option("--set", help="override a key, as for `run`")] = None,
+    set_: Annotated[
+        list[str] | None, typer.Option("--set", metavar="KEY=VALUE", help="override a key, as for `run`")
+    ] = None,
 ) -> None:
     """Validate a manifest (both phases) without running it."""
     from gaitstack import api

@@ -15,7 +15,7 @@ def add_eval_command(app: typer.Typer) -> None:
         episodes: Annotated[int, typer.Option("--episodes", min=1, help="evaluation episodes")] = 20,
         out: Annotated[Path | None, typer.Option("--out", help="folder (default runs/eval-<name>/)")] = None,
         video: Annotated[bool, typer.Option("--video", help="MP4 of the first episode")] = False,
-        set_: Annotated[list[str] | None, typer.Option("--set", help="override a key")] = None,
+        set_: Annotated[list[str] | None, typer.Option("--set", metavar="KEY=VALUE", help="override a key")] = None,
     ) -> None:
         """Replay a primitive over several episodes: falls, |vx error|, lateral drift, automaton windows."""
         from gaitstack import console, parse_overrides

@@ -1,0 +1,85 @@
+"""Every scenario in ``integration/manifests`` runs, through the CLI a user types, from this clone alone.
+
+Shortened so that the whole set takes a minute or two: stacks run 1.5 s of simulated time, jobs a few
+evaluations or one PPO rollout (into the test's folder, never into the committed training state).
+Scenarios that read third-party data (``${GAITSTACK_DATA}``) run only when that variable names it.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+MANIFESTS = sorted((ROOT / "integration/manifests").glob("*.toml"))
+
+# the job command for each job task; any other task is a stack for `gaitstack run`
+CLI = "import sys; from gaitstack.cli import main; sys.exit(main(sys.argv[1:]))"
+JOB_COMMANDS = {"evolve-gait": "evolve", "tune-gait": "tune", "train-primitive": "train"}
+
+
+def short_duration(manifest: dict) -> float:
+    """1.5 s of simulated time, or half a second past the scenario's standing phase."""
+    stand_time = manifest["task"].get("params", {}).get("stand_time", 0.0)
+    return max(1.5, stand_time + 0.5)
+
+
+def short_run_arguments(manifest: dict, out: Path) -> list[str]:
+    """CLI arguments that run ``manifest`` briefly into ``out``."""
+    task = manifest["task"]
+    command = JOB_COMMANDS.get(task["name"], "run")
+    args = [command, "--out", str(out), "-q"]
+    if command == "run":
+        duration = short_duration(manifest)
+        args += ["--set", f"task.params.duration={duration}", "--set", "run.video=false"]
+    elif command == "train":
+        args += [
+            "--set",
+            f"task.params.state_dir={out / 'state'}",
+            "--set",
+            "task.params.total_timesteps=1",
+            "--set",
+            "task.params.ppo.n_envs=2",
+            "--set",
+            "task.params.ppo.n_steps=64",
+            "--set",
+            "task.params.ppo.batch_size=64",
+            "--set",
+            "task.params.ppo.n_epochs=1",
+        ]
+    else:  # evolve and tune: a handful of evaluations of short episodes
+        args += ["--budget", "4", "--set", "task.params.executor.workers=1"]
+        if "episode" in task.get("params", {}):
+            args += ["--set", "task.params.episode.duration=1.0"]
+    return args
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("path", MANIFESTS, ids=[p.stem for p in MANIFESTS])
+def test_manifest_runs_from_the_cli(path, tmp_path):
+    import gaitstack
+
+    text = path.read_text()
+    if "${GAITSTACK_DATA}" in text and gaitstack.data_dir() is None:
+        pytest.skip("reads third-party data: set GAITSTACK_DATA (see README)")
+    manifest = tomllib.loads(text)
+    out = tmp_path / "out"
+    args = short_run_arguments(manifest, out)
+    result = subprocess.run(
+        [sys.executable, "-c", CLI, args[0], str(path), *args[1:]],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        cwd=ROOT,
+    )
+    assert result.returncode == 0, f"{' '.join(args)}\n{result.stdout[-2000:]}\n{result.stderr[-2000:]}"
+    assert "Traceback" not in result.stderr
+    if args[0] == "run":
+        metrics = json.loads((out / "metrics.json").read_text())
+        assert metrics["duration_s"] == pytest.approx(short_duration(manifest), abs=0.05)
+        assert not metrics.get("diverged", False)
