@@ -18,6 +18,7 @@ from gaitstack import manifest as _manifest
 from gaitstack.errors import ManifestError
 from gaitstack.manifest import Manifest
 from gaitstack.stack import RunResult, Stack
+from gaitstack.text_files import read_utf8
 
 
 def apply_overrides(raw: dict[str, Any], overrides: dict[str, Any] | None) -> dict[str, Any]:
@@ -44,7 +45,7 @@ def load_manifest(path: str | Path, overrides: dict[str, Any] | None = None) -> 
     path = Path(path)
     if not path.is_file():
         return _manifest.load_manifest(path)  # raises the missing-file error
-    text = path.read_text()
+    text = read_utf8(path, "manifest")
     raw = apply_overrides(_manifest.parse_toml(text, str(path)), overrides)
     return _manifest.validate_manifest(raw, source=str(path), text=text, path=path, overrides=overrides)
 

@@ -8,6 +8,7 @@ shows a traceback for these. Bugs in gaitstack itself stay ordinary exceptions.
 from __future__ import annotations
 
 import difflib
+import re
 from collections.abc import Iterable
 
 
@@ -46,7 +47,7 @@ class GaitstackError(Exception):
         provider: str | None = None,
         fix: str | None = None,
     ) -> None:
-        self.what = what
+        self.what = re.sub(r"\s*\n\s*", " ", what.strip())  # one paragraph, also for MuJoCo's multi-line errors
         self.where = where
         self.choices = sorted(set(choices)) if choices is not None else None
         self.got = got

@@ -28,7 +28,7 @@ from __future__ import annotations
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, create_model, model_validator
 
@@ -38,6 +38,7 @@ from gaitstack.errors import ManifestError
 from gaitstack.params_errors import params_error
 from gaitstack.registry import Registry, get_registry
 from gaitstack.specs import Params
+from gaitstack.text_files import read_utf8
 
 SECTION_KINDS = {"robot": "robots", "controller": "controllers", "task": "tasks"}
 
@@ -58,7 +59,9 @@ class RunSection(_Strict):
     detect_falls: bool = Field(True, description="end the run when the robot falls")
     video: bool = Field(False, description="render an MP4 offscreen")
     video_fps: int = Field(30, ge=1, le=120, description="video frame rate [1/s]")
-    video_size: tuple[int, int] = Field((640, 480), description="video (width, height) [px]")
+    video_size: tuple[Annotated[int, Field(ge=16, le=4096)], Annotated[int, Field(ge=16, le=4096)]] = Field(
+        (640, 480), description="video (width, height) [px], 16-4096 each"
+    )
     plots: bool = Field(True, description="write PNG plots into the run folder")
 
     @model_validator(mode="after")
@@ -75,7 +78,12 @@ class RunSection(_Strict):
 class ManifestModel(_Strict):
     """The manifest skeleton (phase 1)."""
 
-    name: str = Field(..., pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$", description="run name, used for the run folder")
+    name: str = Field(
+        ...,
+        pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]*$",
+        max_length=100,
+        description="run name, used for the run folder (at most 100 characters)",
+    )
     description: str = ""
     seed: int = Field(0, ge=0, lt=2**63, description="seed of every random number generator of the run")
     robot: ComponentRef
@@ -127,6 +135,10 @@ def parse_toml(text: str, source: str = "manifest") -> dict[str, Any]:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ManifestError(f"malformed TOML: {exc}", where=source, fix="Check the line named above") from None
+    except RecursionError:
+        raise ManifestError(
+            "arrays or tables nested too deeply to read", where=source, fix="A manifest nests a few levels at most"
+        ) from None
 
 
 def validate_manifest(
@@ -171,7 +183,22 @@ def validate_manifest(
         raise ManifestError(
             exc.what, where=exc.where, choices=exc.choices, got=exc.got, provider=exc.provider, fix=exc.fix
         ) from None
+    _check_run_length(task, skeleton.run.control_dt, source)
     return Manifest(skeleton, robot, terrains, controller, task, path, text, given, dict(overrides or {}))
+
+
+def _check_run_length(task: ResolvedComponent, control_dt: float, source: str) -> None:
+    """A task's duration fits the run loop's tick budget (the run loop checks it again)."""
+    from gaitstack.sim.limits import MAX_TICKS
+
+    duration = getattr(task.params, "duration", None)
+    if isinstance(duration, (int, float)) and duration / control_dt > MAX_TICKS:
+        raise ManifestError(
+            f"duration {duration} s is {duration / control_dt:.3g} ticks at control_dt {control_dt} s; "
+            f"a run takes at most {MAX_TICKS:.0e}",
+            where=f"{source}: task.params.duration",
+            fix=f"Run at most {MAX_TICKS * control_dt:.0f} s",
+        )
 
 
 def load_manifest(path: str | Path, *, registry: Registry | None = None) -> Manifest:
@@ -185,13 +212,19 @@ def load_manifest(path: str | Path, *, registry: Registry | None = None) -> Mani
             choices=found or None,
             fix="Name one of its .toml files" if found else "Name a manifest .toml file",
         )
+    if path.exists() and not path.is_file():
+        raise ManifestError(
+            f"'{path}' is not a regular file (a device, pipe or socket)",
+            where=str(path),
+            fix="Name a manifest .toml file",
+        )
     if not path.is_file():
         raise ManifestError(
             f"manifest file '{path}' does not exist",
             where=str(path),
             fix="Check the path; example manifests are in integration/manifests/",
         )
-    text = path.read_text()
+    text = read_utf8(path, "manifest")
     raw = parse_toml(text, source=str(path))
     return validate_manifest(raw, source=str(path), registry=registry, text=text, path=path)
 

@@ -46,6 +46,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from gaitstack.errors import RobotModelError
 from gaitstack.specs import Params
+from gaitstack.text_files import read_utf8
 
 PerJoint = float | list[float] | dict[str, list[float]]
 
@@ -79,6 +80,18 @@ class PDGains(BaseModel):
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
     kp: PerJoint
     kd: PerJoint
+
+    @field_validator("kp", "kd")
+    @classmethod
+    def _not_negative(cls, value: PerJoint) -> PerJoint:
+        """A negative gain pushes the joint away from its target: refused (0 leaves a joint free)."""
+        if isinstance(value, dict):
+            values = [v for group in value.values() for v in group]
+        else:
+            values = value if isinstance(value, list) else [value]
+        if any(v < 0 for v in values):
+            raise ValueError(f"gains must not be negative, got {min(values)}")
+        return value
 
 
 class RobotToml(BaseModel):
@@ -126,7 +139,7 @@ class RobotDescription:
                 fix="A robot folder holds <name>.xml, robot.toml and README.md",
             )
         try:
-            raw = tomllib.loads(toml_path.read_text())
+            raw = tomllib.loads(read_utf8(toml_path, "robot.toml"))
         except tomllib.TOMLDecodeError as exc:
             raise RobotModelError(f"malformed TOML: {exc}", where=str(toml_path)) from None
         try:

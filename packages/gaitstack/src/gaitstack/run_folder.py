@@ -16,6 +16,8 @@ from typing import Any
 
 import numpy as np
 
+from gaitstack.errors import GaitstackError
+
 
 def new_run_dir(name: str, root: Path | str = "runs", out: Path | str | None = None) -> Path:
     """``out`` if given, else ``runs/<name>-<YYYYmmdd-HHMMSS>/`` (suffixed if it exists)."""
@@ -28,7 +30,14 @@ def new_run_dir(name: str, root: Path | str = "runs", out: Path | str | None = N
         while path.exists():
             path = Path(root) / f"{name}-{stamp}-{k}"
             k += 1
-    path.mkdir(parents=True, exist_ok=True)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise GaitstackError(
+            f"cannot create the run folder: {exc.strerror or exc}",
+            where=str(path),
+            fix="Pass --out a folder you can write (the default is runs/<name>-<time>/)",
+        ) from None
     return path
 
 

@@ -14,21 +14,26 @@ from typing import Annotated
 
 import mujoco
 import numpy as np
-from gaitstack import Params, Terrain, add_static_box
+from gaitstack import GaitstackError, Params, Terrain, add_static_box
 from pydantic import AfterValidator, Field
 
 from gaitstack_planner_rrt.occupancy_grid import OccupancyGrid
-from gaitstack_planner_rrt.ros_map import load_map
+from gaitstack_planner_rrt.ros_map import load_map, load_map_meta
 
 
-def _map_exists(value: str) -> str:
+def _valid_map(value: str) -> str:
     if not Path(value).is_file():
         raise ValueError(f"map file '{value}' does not exist (from {Path.cwd()})")
+    try:
+        load_map_meta(value)
+    except GaitstackError as exc:
+        raise ValueError(exc.message) from None
     return value
 
 
-MapFile = Annotated[str, AfterValidator(_map_exists)]
-"""A map_server YAML path that must exist when the manifest is validated."""
+MapFile = Annotated[str, AfterValidator(_valid_map)]
+"""A map_server YAML path that must exist and whose YAML must be valid when the manifest is validated
+(the image is read when the map is built)."""
 
 
 class MapParams(Params):

@@ -18,7 +18,17 @@ def _point(text: str, option: str) -> np.ndarray:
         raise GaitstackError(
             f"expected X,Y in metres, got '{text}'", where=option, fix=f"For example {option} 1.5,-0.5"
         ) from None
+    if not (np.isfinite(x) and np.isfinite(y)):
+        raise GaitstackError(f"expected finite X,Y in metres, got '{text}'", where=option)
     return np.array([x, y])
+
+
+def _positive(value: float, option: str, *, zero_ok: bool = False) -> float:
+    if not (np.isfinite(value) and (value >= 0 if zero_ok else value > 0)):
+        raise GaitstackError(
+            f"expected a finite {'non-negative' if zero_ok else 'positive'} number, got {value}", where=option
+        )
+    return value
 
 
 def add_plan_command(app: typer.Typer) -> None:
@@ -40,8 +50,10 @@ def add_plan_command(app: typer.Typer) -> None:
         from gaitstack_planner_rrt.plan_plot import plot_plan
 
         spec = get_registry().get("planners", planner, where="--planner")
-        grid = scaled_map(str(map_yaml), scale).inflate(radius)
+        _positive(scale, "--scale")
+        _positive(radius, "--radius", zero_ok=True)
         s, g = _point(start, "--start"), _point(goal, "--goal")
+        grid = scaled_map(str(map_yaml), scale).inflate(radius)
         result = spec.factory(spec.params()).plan(
             grid, grid.grid.world_to_grid(s), grid.grid.world_to_grid(g), np.random.default_rng(seed)
         )

@@ -18,6 +18,7 @@ and the image's row 0 (top) becomes the grid's last row (largest y).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -43,7 +44,37 @@ def _number(meta: dict, key: str, path: Path) -> float:
     return out
 
 
+@dataclass(frozen=True)
+class MapMeta:
+    """A map_server YAML's values, checked; ``image`` is the resolved image path (it exists)."""
+
+    path: Path
+    image: Path
+    resolution: float
+    origin: tuple[float, float, float]
+    negate: bool
+    mode: str
+    occupied_thresh: float
+    free_thresh: float
+
+
 def load_map(yaml_path: str | Path) -> OccupancyGrid:
+    """The occupancy grid of a map_server map (YAML + image), rows flipped so that row 0 is y = origin."""
+    meta = load_map_meta(yaml_path)
+    try:
+        image = Image.open(meta.image)
+        image.load()
+    except Exception as exc:
+        raise GaitstackError(f"cannot read map image: {exc}", where=str(meta.image)) from None
+    data = map_server_values(
+        np.asarray(image), image.mode, meta.negate, meta.mode, meta.occupied_thresh, meta.free_thresh
+    )
+    return OccupancyGrid(np.flipud(data), meta.resolution, meta.origin, str(meta.path))
+
+
+def load_map_meta(yaml_path: str | Path) -> MapMeta:
+    """The YAML of a map_server map, checked (every key, and that its image exists), without reading
+    the image: what manifest validation runs."""
     path = Path(yaml_path)
     if not path.is_file():
         raise GaitstackError(f"map file '{path}' does not exist", where="map", fix="Give the map's YAML file")
@@ -80,22 +111,15 @@ def load_map(yaml_path: str | Path) -> OccupancyGrid:
     if not (isinstance(origin, (list, tuple)) and len(origin) == 3):
         raise GaitstackError(f"origin must be [x, y, yaw], got {origin!r}", where=f"{path}: origin")
     origin = [_number({"origin": v}, "origin", path) for v in origin]
-    try:
-        negate = bool(int(meta["negate"]))
-    except (TypeError, ValueError):
-        raise GaitstackError(f"negate must be 0 or 1, got {meta['negate']!r}", where=f"{path}: negate") from None
+    if meta["negate"] not in (0, 1) or isinstance(meta["negate"], float):
+        raise GaitstackError(f"negate must be 0 or 1, got {meta['negate']!r}", where=f"{path}: negate")
+    negate = bool(meta["negate"])
     image_path = (path.parent / str(meta["image"])).resolve()
     if not image_path.is_file():
         raise GaitstackError(
             f"map image '{meta['image']}' does not exist (looked for {image_path})", where=f"{path}: image"
         )
-    try:
-        image = Image.open(image_path)
-        image.load()
-    except Exception as exc:
-        raise GaitstackError(f"cannot read map image: {exc}", where=str(image_path)) from None
-    data = map_server_values(np.asarray(image), image.mode, negate, mode, occ_th, free_th)
-    return OccupancyGrid(np.flipud(data), resolution, (float(origin[0]), float(origin[1]), float(origin[2])), str(path))
+    return MapMeta(path, image_path, resolution, (origin[0], origin[1], origin[2]), negate, mode, occ_th, free_th)
 
 
 def map_server_values(

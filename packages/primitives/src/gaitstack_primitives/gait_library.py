@@ -109,12 +109,23 @@ REQUIRED_KEYS = {
 }
 
 
+class _NonFinite(ValueError):
+    pass
+
+
+def _refuse_non_finite(constant: str) -> float:
+    """json's hook for NaN, Infinity and -Infinity, which Python's json reads but JSON does not allow."""
+    raise _NonFinite(constant)
+
+
 def read_primitive_json(path: Path, where: str = "controller.params.name") -> dict[str, Any]:
     """primitive.json, checked: readable UTF-8 JSON, an object with the keys and types the controller
     reads; anything else is a GaitstackError naming the file."""
     fix = "Export the primitive again with `gaitstack train` / `gaitstack primitives add`"
     try:
-        meta = json.loads(path.read_bytes().decode("utf-8"))
+        meta = json.loads(path.read_bytes().decode("utf-8"), parse_constant=_refuse_non_finite)
+    except _NonFinite as exc:
+        raise GaitstackError(f"'{path}' holds {exc} (a non-finite number)", where=where, fix=fix) from None
     except UnicodeDecodeError as exc:
         raise GaitstackError(
             f"'{path}' is not UTF-8 text ({exc.reason} at byte {exc.start})", where=where, fix=fix
@@ -137,6 +148,9 @@ def read_primitive_json(path: Path, where: str = "controller.params.name") -> di
                 choices=list(REQUIRED_KEYS),
                 fix=fix,
             )
+    for key in ("control_dt", "physics_dt"):
+        if not meta[key] > 0:
+            raise GaitstackError(f"'{path}': {key} is {meta[key]}; it must be positive", where=where, fix=fix)
     for key in ("joint_names", "q_default", "scale", "kp", "kd"):
         if key not in meta["action"]:
             raise GaitstackError(f"'{path}': action.{key} is missing", where=where, fix=fix)

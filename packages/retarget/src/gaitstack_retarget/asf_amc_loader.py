@@ -23,10 +23,11 @@ from gaitstack_retarget.deepmimic_loader import Y_UP_TO_Z_UP, _conjugate
 from gaitstack_retarget.motion_clip import MotionClip, Skeleton, rotation_to_wxyz
 
 
-def _sections(text: str) -> dict[str, list[list[str]]]:
-    out: dict[str, list[list[str]]] = {}
+def _sections(text: str) -> dict[str, list[tuple[int, list[str]]]]:
+    """``{section: [(line number, tokens), ...]}``; line numbers count from 1."""
+    out: dict[str, list[tuple[int, list[str]]]] = {}
     current = None
-    for raw in text.splitlines():
+    for number, raw in enumerate(text.splitlines(), start=1):
         line = raw.split("#")[0].strip()
         if not line:
             continue
@@ -35,10 +36,25 @@ def _sections(text: str) -> dict[str, list[list[str]]]:
             current = parts[0][1:].lower()
             out.setdefault(current, [])
             if len(parts) > 1:
-                out[current].append(parts[1:])
+                out[current].append((number, parts[1:]))
         elif current is not None:
-            out[current].append(line.split())
+            out[current].append((number, line.split()))
     return out
+
+
+def _numbers(tokens: list[str], count: int, where: str, what: str) -> list[float]:
+    """``count`` finite numbers from ``tokens``, or an error naming the file's line and what was expected."""
+    try:
+        values = [float(v) for v in tokens[:count]]
+    except ValueError:
+        values = []
+    if len(values) != count or not all(np.isfinite(values)):
+        raise GaitstackError(
+            f"{what} expects {count} finite number(s), got {' '.join(tokens[: count + 2]) or 'nothing'}",
+            where=where,
+            fix="Fix that line of the file (Acclaim ASF/AMC: space-separated numbers)",
+        )
+    return values
 
 
 def load_asf_amc(asf_path: str | Path, amc_path: str | Path, fps: float = 120.0) -> MotionClip:
@@ -47,42 +63,50 @@ def load_asf_amc(asf_path: str | Path, amc_path: str | Path, fps: float = 120.0)
         if not p.is_file():
             raise GaitstackError(f"file '{p}' does not exist", where="clip")
     sec = _sections(asf_path.read_text())
-    units = {r[0].lower(): r[1] for r in sec.get("units", []) if len(r) >= 2}
-    length_unit = float(units.get("length", 1.0))
+    units = {r[0].lower(): (n, r[1]) for n, r in sec.get("units", []) if len(r) >= 2}
+    length_line, length_text = units.get("length", (0, "1.0"))
+    (length_unit,) = _numbers([length_text], 1, f"{asf_path}:{length_line}", ":units length")
+    if length_unit <= 0:
+        raise GaitstackError(f":units length is {length_unit}; it must be positive", where=f"{asf_path}:{length_line}")
     meters = 0.0254 / length_unit
-    degrees = units.get("angle", "deg").lower().startswith("deg")
+    degrees = units.get("angle", (0, "deg"))[1].lower().startswith("deg")
     root_order = ["TX", "TY", "TZ", "RX", "RY", "RZ"]
     root_axis, root_orientation = "XYZ", [0.0, 0.0, 0.0]
-    for r in sec.get("root", []):
+    for n, r in sec.get("root", []):
         if r[0].lower() == "order":
             root_order = [v.upper() for v in r[1:]]
         elif r[0].lower() == "axis":
             root_axis = r[1].upper()
         elif r[0].lower() == "orientation":
-            root_orientation = [float(v) for v in r[1:4]]
+            root_orientation = _numbers(r[1:], 3, f"{asf_path}:{n}", ":root orientation")
     bones: dict[str, dict] = {}
     current: dict | None = None
-    for r in sec.get("bonedata", []):
+    for n, r in sec.get("bonedata", []):
+        where = f"{asf_path}:{n}"
         key = r[0].lower()
         if key == "begin":
             current = {"dof": [], "axis": np.zeros(3), "order": "XYZ", "direction": np.zeros(3), "length": 0.0}
         elif key == "end" and current is not None:
+            if "name" not in current:
+                raise GaitstackError("a bone's begin ... end block has no 'name' line", where=where)
             bones[current["name"]] = current
             current = None
         elif current is not None:
             if key == "name":
+                if len(r) < 2:
+                    raise GaitstackError("'name' needs the bone's name", where=where)
                 current["name"] = r[1]
             elif key == "direction":
-                current["direction"] = np.array([float(v) for v in r[1:4]])
+                current["direction"] = np.array(_numbers(r[1:], 3, where, "direction"))
             elif key == "length":
-                current["length"] = float(r[1]) * meters
+                current["length"] = _numbers(r[1:], 1, where, "length")[0] * meters
             elif key == "axis":
-                current["axis"] = np.array([float(v) for v in r[1:4]])
+                current["axis"] = np.array(_numbers(r[1:], 3, where, "axis"))
                 current["order"] = r[4].upper() if len(r) > 4 else "XYZ"
             elif key == "dof":
                 current["dof"] = [v.lower() for v in r[1:]]
     parent_of: dict[str, str] = {}
-    for r in sec.get("hierarchy", []):
+    for _n, r in sec.get("hierarchy", []):
         if r[0].lower() in ("begin", "end"):
             continue
         for child in r[1:]:
@@ -138,7 +162,7 @@ def load_asf_amc(asf_path: str | Path, amc_path: str | Path, fps: float = 120.0)
             raise GaitstackError(
                 f"bone '{name}' has {len(parts) - 1} values, its dof needs {expected}", where=f"{amc_path}:{k + 1}"
             )
-        frames[-1][name] = [float(v) for v in parts[1:]]
+        frames[-1][name] = _numbers(parts[1:], expected, f"{amc_path}:{k + 1}", f"bone '{name}'")
     t, j = len(frames), len(names)
     if t == 0:
         raise GaitstackError("no frames in the AMC file", where=str(amc_path))

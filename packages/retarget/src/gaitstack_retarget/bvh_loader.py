@@ -19,6 +19,7 @@ from gaitstack_retarget.deepmimic_loader import Y_UP_TO_Z_UP, _conjugate
 from gaitstack_retarget.motion_clip import MotionClip, Skeleton, rotation_to_wxyz
 
 UNITS = {"m": 1.0, "cm": 0.01, "inch": 0.0254}
+CHANNEL_NAMES = {f"{axis}{kind}" for axis in "xyz" for kind in ("position", "rotation")}
 
 
 def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionClip:
@@ -42,7 +43,21 @@ def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionC
             continue
         head = tok[0].upper()
         if head in ("ROOT", "JOINT"):
-            names.append(tok[1] if len(tok) > 1 else f"joint{len(names)}")
+            if (head == "ROOT") != (not names):
+                raise GaitstackError(
+                    "the hierarchy starts with one ROOT; JOINTs follow inside it"
+                    if head == "JOINT"
+                    else "a second ROOT (one skeleton per file)",
+                    where=f"{path}:{i + 1}",
+                )
+            name = tok[1] if len(tok) > 1 else f"joint{len(names)}"
+            if name in names:
+                raise GaitstackError(
+                    f"joint name '{name}' is used twice (first at the joint number {names.index(name)})",
+                    where=f"{path}:{i + 1}",
+                    fix="Give every ROOT and JOINT its own name",
+                )
+            names.append(name)
             parents.append(stack[-1] if stack else -1)
             offsets.append(np.zeros(3))
             channels.append([])
@@ -82,6 +97,14 @@ def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionC
                 ) from None
             if count != len(tok) - 2:
                 raise GaitstackError(f"CHANNELS says {count} but lists {len(tok) - 2}", where=f"{path}:{i + 1}")
+            unknown = [c for c in tok[2:] if c.lower() not in CHANNEL_NAMES]
+            if unknown:
+                raise GaitstackError(
+                    f"unknown channel {unknown[0]!r}",
+                    where=f"{path}:{i + 1}",
+                    choices=sorted({c.capitalize() for c in CHANNEL_NAMES}),
+                    got=unknown[0],
+                )
             channels[-1] = tok[2:]
         elif head == "MOTION":
             break
@@ -103,6 +126,8 @@ def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionC
         raise GaitstackError(
             f"Frame Time must be a positive number of seconds, got {frame_time}", where=f"{path}:{i + 3}"
         )
+    if n_frames < 2:
+        raise GaitstackError(f"Frames: {n_frames}; retargeting needs at least 2 frames", where=f"{path}:{i + 2}")
     rows = [r for r in tokens_by_line[i + 3 :] if r]
     n_channels = sum(len(c) for c in channels)
     for k, row in enumerate(rows):

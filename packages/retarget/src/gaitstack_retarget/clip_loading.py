@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 from gaitstack import GaitstackError
 
 from gaitstack_retarget.asf_amc_loader import load_asf_amc
@@ -40,7 +41,8 @@ def load_clip(path: str | Path, *, skeleton: str | Path | None = None, units: st
             fix="Name a clip file: " + ", ".join(FORMATS),
         )
     try:
-        clip = _load(path, skeleton, units)
+        with np.errstate(all="ignore"):  # overflow in a bad file is refused below, not warned about
+            clip = _load(path, skeleton, units)
     except GaitstackError:
         raise
     except PARSER_ERRORS as exc:
@@ -67,6 +69,12 @@ def _check(clip: MotionClip, path: Path) -> None:
         )
     if clip.n_frames < 2:
         raise GaitstackError(f"the clip has {clip.n_frames} frame(s); retargeting needs at least 2", where=str(path))
+    if np.all(np.isfinite(clip.root_pos)) and np.abs(clip.root_pos).max() > 1e4:
+        raise GaitstackError(
+            f"the clip's root moves {np.abs(clip.root_pos).max():.3g} m from the origin; a capture stays within 10 km",
+            where=str(path),
+            fix="Check the file's units (--units) and its position channels",
+        )
     for name in ("root_pos", "root_rot", "local_rot"):
         if not np.all(np.isfinite(getattr(clip, name))):
             raise GaitstackError(

@@ -25,8 +25,10 @@ import mujoco
 import numpy as np
 
 from gaitstack.controller import ControlContext, Controller
+from gaitstack.errors import GaitstackError
 from gaitstack.sim.command_applier import CommandApplier
 from gaitstack.sim.fall_detection import FallDetector
+from gaitstack.sim.limits import MAX_TICKS
 from gaitstack.sim.recorder import Recorder, Recording
 from gaitstack.sim.state_reader import StateReader
 from gaitstack.task import Task
@@ -111,7 +113,15 @@ def run_loop(
     applier = CommandApplier(world)
     detector = FallDetector(world)
     context = ControlContext(world.robot, world, physics_dt, control_dt, seed)
-    n_ticks = max(int(math.ceil(task.duration / control_dt - 1e-9)), 1)
+    ticks = task.duration / control_dt
+    if not ticks <= MAX_TICKS:
+        raise GaitstackError(
+            f"a run of {task.duration} s at control_dt {control_dt} s is {ticks:.3g} ticks; the run loop records "
+            f"every tick in memory and takes at most {MAX_TICKS:.0e}",
+            where="task.params.duration",
+            fix=f"Run at most {MAX_TICKS * control_dt:.0f} s (split longer runs)",
+        )
+    n_ticks = max(int(math.ceil(ticks - 1e-9)), 1)
     recorder = Recorder(n_ticks + 1, world.robot.joint_names, world.robot.foot_names, len(world.terrains))
     state = reader.read(data)
     controller.reset(context, state)

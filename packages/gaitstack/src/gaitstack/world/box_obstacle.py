@@ -6,14 +6,16 @@ import math
 
 import mujoco
 import numpy as np
-from pydantic import Field
+from pydantic import Field, PositiveFloat
 
 from gaitstack.world.terrain import SurfaceParams, Terrain, add_static_box
 
 
 class BoxParams(SurfaceParams):
     position: tuple[float, float] = Field((2.0, 0.0), description="centre (x, y) [m]")
-    size: tuple[float, float, float] = Field((0.4, 0.4, 0.3), description="full size (length x, width y, height z) [m]")
+    size: tuple[PositiveFloat, PositiveFloat, PositiveFloat] = Field(
+        (0.4, 0.4, 0.3), description="full size (length x, width y, height z) [m], each positive"
+    )
     yaw: float = Field(0.0, description="rotation about z [deg]")
     z_bottom: float = Field(0.0, description="height of the box's bottom face [m]")
 

@@ -7,7 +7,7 @@ from typing import Literal
 
 import mujoco
 import numpy as np
-from pydantic import Field
+from pydantic import Field, PositiveFloat
 
 from gaitstack.world.terrain import (
     TERRAIN_GEOM_DEFAULTS,
@@ -21,7 +21,7 @@ from gaitstack.world.terrain import (
 class HeightfieldParams(SurfaceParams):
     mode: Literal["rough", "waves"] = Field("rough", description="'rough': smoothed noise; 'waves': sines")
     center: tuple[float, float] = Field((0.0, 0.0), description="centre (x, y) of the patch [m]")
-    size: tuple[float, float] = Field((8.0, 8.0), description="patch size along x and y [m]")
+    size: tuple[PositiveFloat, PositiveFloat] = Field((8.0, 8.0), description="patch size along x and y [m]")
     resolution: float = Field(0.04, gt=0.001, description="grid spacing [m]")
     amplitude: float = Field(0.03, ge=0, description="rough: noise std; waves: amplitude A of each sine [m]")
     wavelength_x: float = Field(1.0, gt=0, description="waves: wavelength along x [m]")
