@@ -98,6 +98,52 @@ def test_solver_failures_fall_back_and_are_counted(monkeypatch):
     assert m["controller"]["statuses"]["primal infeasible"] == m["controller"]["failures"]
 
 
+def _run_with_solver_dead_after(t_dead: float, monkeypatch, **kwargs):
+    """A walking run whose every QP solve fails (status 'primal infeasible') from ``t_dead`` on."""
+    from gaitstack_mpc import convex_mpc_controller
+
+    real_reset = convex_mpc_controller.ConvexMPC.reset
+    clock = {"t": 0.0}
+    real_compute = convex_mpc_controller.ConvexMPC.compute
+
+    def compute(self, state, command):
+        clock["t"] = state.t
+        return real_compute(self, state, command)
+
+    def reset(self, context, state):
+        real_reset(self, context, state)
+        original = self.solver.solve
+
+        def dying(inst):
+            if clock["t"] >= t_dead:
+                return SolveResult(np.zeros((inst.horizon, 12)), "primal infeasible", False, 0, 0.0, 0.0)
+            return original(inst)
+
+        monkeypatch.setattr(self.solver, "solve", dying)
+
+    monkeypatch.setattr(convex_mpc_controller.ConvexMPC, "reset", reset)
+    monkeypatch.setattr(convex_mpc_controller.ConvexMPC, "compute", compute)
+    return api.run(api.loads_manifest(manifest(**kwargs)), write=False)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("gait", ["trot", "bound"])
+def test_a_dead_solver_falls_back_to_a_stand_that_holds(gait, monkeypatch):
+    """The QP fails every time from 2 s on (the robot mid-gait at 0.3 m/s): the controller holds the
+    stand pose under PD with the weight shared on the feet, the robot stays up for the 3 s left, and
+    the metrics carry the solver's real status; with the fallback off (fallback_after = 0, the old
+    behaviour: reuse the last forces) the same run falls."""
+    run = _run_with_solver_dead_after(2.0, monkeypatch, gait=gait, duration=5.0)
+    m, c = run.metrics, run.metrics["controller"]
+    assert not m["fell"], m
+    assert c["fallback_entries"] == 1 and c["fallback_s"] == pytest.approx(3.0, abs=0.1)
+    assert c["statuses"]["primal infeasible"] == c["failures"] > 50
+    z = run.recording.base_pos[:, 2]
+    assert abs(z[-1] - 0.30) < 0.06  # a1's stand height, not a heap on the floor
+    off = _run_with_solver_dead_after(2.0, monkeypatch, gait=gait, duration=5.0, extra=", fallback_after = 0")
+    assert off.metrics["fell"]
+
+
 @pytest.mark.slow
 def test_aliengo_trots_at_0_5():
     m = walk(robot="aliengo", command=(0.5, 0.0, 0.0), duration=4.0).metrics

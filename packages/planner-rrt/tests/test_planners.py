@@ -153,3 +153,17 @@ def test_rrt_star_improves_with_time():
     long = RRTStar(RRTStarParams(time_budget=1.0, **params)).plan(inflated, start, goal, np.random.default_rng(0))
     assert long.nodes > short.nodes
     assert long.length_cells <= short.length_cells + 1e-9
+
+
+def test_free_cell_lookup_matches_the_free_cells_in_row_major_order():
+    """Planners draw the k-th free cell from int32 flat indices (4 bytes per cell, for 8000 x 8000 maps):
+    the same cell, in the same order, as the (col, row) table it replaced, so seeded plans are unchanged."""
+    from gaitstack_planner_rrt.generated_maps import random_rooms_map
+
+    inflated = random_rooms_map(np.random.default_rng(3), rows=60, cols=90).inflate(0.1)
+    rows, cols = np.nonzero(~inflated.blocked)
+    expected = np.column_stack([cols, rows]).astype(float)
+    assert inflated.free_index.dtype == np.int32 and len(inflated.free_index) == len(expected)
+    for k in (0, 1, len(expected) // 2, len(expected) - 1):
+        assert np.array_equal(inflated.free_cell(k), expected[k])
+    assert np.array_equal(inflated.free_cells, expected)

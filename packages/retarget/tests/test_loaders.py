@@ -183,13 +183,8 @@ def test_malformed_clips_are_one_paragraph_errors(tmp_path, name, text):
     assert str(tmp_path) in err.value.message and "\n" not in err.value.message  # names the file (or its character)
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(data=st.data())
-def test_mutated_bvh_bytes_never_crash(tmp_path, data):
-    """Random byte edits of a valid BVH: the loader returns a checked clip or a GaitstackError."""
-    from gaitstack_retarget.clip_loading import load_clip
-
-    raw = bytearray(BVH.encode())
+def _mutate(data, raw: bytearray) -> bytes:
+    """Up to six random byte flips, cuts and insertions."""
     for _ in range(data.draw(st.integers(1, 6))):
         op = data.draw(st.sampled_from(["flip", "cut", "insert"]))
         i = data.draw(st.integers(0, len(raw) - 1))
@@ -201,10 +196,64 @@ def test_mutated_bvh_bytes_never_crash(tmp_path, data):
             raw[i:i] = data.draw(st.binary(min_size=1, max_size=8))
         if not raw:
             raw = bytearray(b"x")
-    path = tmp_path / "mutated.bvh"
-    path.write_bytes(bytes(raw))
+    return bytes(raw)
+
+
+def _loads_or_refuses(path: Path, **kwargs) -> None:
+    from gaitstack_retarget.clip_loading import load_clip
+
     try:
-        clip = load_clip(path)
-    except GaitstackError:
+        clip = load_clip(path, **kwargs)
+    except GaitstackError as exc:
+        assert "\n" not in exc.message
         return
     assert clip.n_frames >= 2 and clip.fps > 0 and np.all(np.isfinite(clip.root_pos))
+    assert np.all(np.isfinite(clip.local_rot)) and np.all(np.isfinite(clip.root_rot))
+
+
+FUZZ = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+
+
+@FUZZ
+@given(data=st.data())
+def test_mutated_bvh_bytes_never_crash(tmp_path, data):
+    """Random byte edits of a valid BVH: the loader returns a checked clip or a GaitstackError."""
+    path = tmp_path / "mutated.bvh"
+    path.write_bytes(_mutate(data, bytearray(BVH.encode())))
+    _loads_or_refuses(path)
+
+
+@FUZZ
+@given(data=st.data())
+def test_mutated_asf_and_amc_bytes_never_crash(tmp_path, data):
+    """Random byte edits of a valid ASF or AMC: a checked clip or a GaitstackError."""
+    asf, amc = bytearray(ASF.encode()), bytearray(AMC.encode())
+    if data.draw(st.booleans()):
+        asf = bytearray(_mutate(data, asf))
+    else:
+        amc = bytearray(_mutate(data, amc))
+    (tmp_path / "t.asf").write_bytes(bytes(asf))
+    (tmp_path / "t.amc").write_bytes(bytes(amc))
+    _loads_or_refuses(tmp_path / "t.amc", skeleton=tmp_path / "t.asf")
+
+
+CHARACTER = (
+    '{"Skeleton": {"Joints": ['
+    '{"ID": 0, "Name": "root", "Type": "none", "Parent": -1, "AttachX": 0, "AttachY": 0, "AttachZ": 0}, '
+    '{"ID": 1, "Name": "knee", "Type": "spherical", "Parent": 0, "AttachX": 0, "AttachY": -0.4, "AttachZ": 0}]}}'
+)
+MOTION = '{\n"Loop": "wrap",\n"Frames":\n[\n[0.05, 0, 0.9, 0, 1, 0, 0, 0, 1, 0, 0, 0],\n[0.05, 0.1, 0.9, 0, 1, 0, 0, 0, 0.9, 0, 0, 0.1],\n[0, 0.2, 0.9, 0, 1, 0, 0, 0, 0.8, 0, 0, 0.2]\n]\n}\n'
+
+
+@FUZZ
+@given(data=st.data())
+def test_mutated_deepmimic_bytes_never_crash(tmp_path, data):
+    """Random byte edits of a DeepMimic motion or its character: a checked clip or a GaitstackError."""
+    motion, character = bytearray(MOTION.encode()), bytearray(CHARACTER.encode())
+    if data.draw(st.booleans()):
+        motion = bytearray(_mutate(data, motion))
+    else:
+        character = bytearray(_mutate(data, character))
+    (tmp_path / "walk.txt").write_bytes(bytes(motion))
+    (tmp_path / "character.txt").write_bytes(bytes(character))
+    _loads_or_refuses(tmp_path / "walk.txt", skeleton=tmp_path / "character.txt")

@@ -83,6 +83,13 @@ class ConvexMPCParams(Params):
     stance_gravity_compensation: bool = Field(
         True, description="add the stance leg's own C qdot + G to -J^T f (the MPC forces carry the whole mass)"
     )
+    fallback_after: int = Field(
+        2,
+        ge=0,
+        description="failed QP solves in a row after which the controller holds the robot.toml stand pose "
+        "under joint PD with the weight shared on the feet, until a solve succeeds again (0: never; the "
+        "last good forces are then reused, which lets a walking robot fall)",
+    )
     max_position_error: float = Field(0.02, gt=0, description="clamp of the integrated xy reference [m]")
     max_yaw_error: float = Field(0.3, gt=0, description="clamp of the integrated yaw reference [rad]")
 
@@ -159,7 +166,12 @@ class ConvexMPC(Controller):
         self.osqp_times: list[float] = []
         self.iterations: list[int] = []
         self.failures = 0
+        self.failures_in_a_row = 0
+        self.fallback_ticks = 0
+        self.fallback_entries = 0
         self.statuses: dict[str, int] = {}
+        self._stand_q = robot.pose("stand")  # (n,) [rad]: the safe pose of the fallback
+        self._kp, self._kd = robot.kp, robot.kd
         self._zeros = np.zeros(robot.n_joints)
         self._schedule = list(self.schedule)
         self._t0 = state.t
@@ -222,8 +234,12 @@ class ConvexMPC(Controller):
             self.forces = result.u[0].reshape(-1, 3)
             self.osqp_times.append(result.solve_time_s)
             self.iterations.append(result.iterations)
+            self.failures_in_a_row = 0
         else:
             self.failures += 1
+            self.failures_in_a_row += 1
+            if self.failures_in_a_row == self.p.fallback_after:
+                self.fallback_entries += 1
             n_st = max(int(contact0.sum()), 1)
             share = np.zeros_like(self.forces)
             share[contact0, 2] = self.dyn.mass * -GRAVITY / n_st  # weight sharing on the stance feet
@@ -255,6 +271,9 @@ class ConvexMPC(Controller):
             self._solve(state, command)
         self.tick += 1
         self.dyn.update(state, swing)
+        if self.in_fallback:
+            self.fallback_ticks += 1
+            return self._stand_command(state)
         tau = np.zeros(len(state.q))
         yaw = float(self._rpy[2])
         v_des = yaw_rotation(yaw) @ np.array([command.vx, command.vy, 0.0])
@@ -294,6 +313,32 @@ class ConvexMPC(Controller):
             self._zeros, self._zeros, self._zeros, self._zeros, np.clip(tau, -self.torque_limits, self.torque_limits)
         )
 
+    @property
+    def in_fallback(self) -> bool:
+        """True while the QP has failed ``fallback_after`` times in a row (and not succeeded since)."""
+        return 0 < self.p.fallback_after <= self.failures_in_a_row
+
+    def _stand_command(self, state: RobotState) -> JointCommand:
+        """The fallback: joint PD to the stand pose, feed-forward ``-J_i^T f_i + G_i`` with the weight
+        shared equally by the feet on the ground, ``f_i = (0, 0, m g / n_contact)`` [N] (all feet if none
+        touch). It needs no QP and holds a robot whose stand pose holds under plain PD."""
+        on_ground = state.foot_contact if np.any(state.foot_contact) else np.ones(self.dyn.n_feet, dtype=bool)
+        weight = np.array([0.0, 0.0, self.dyn.mass * -GRAVITY / int(on_ground.sum())])
+        tau = np.zeros(len(state.q))
+        for i in range(self.dyn.n_feet):
+            joints = self.dyn.leg_joints[i]
+            tau[joints] = self.dyn.bias[self.dyn.leg_v[i]]
+            if on_ground[i]:
+                tau[joints] += -self.dyn.leg_jacobian(i).T @ weight
+        self.forces = np.where(on_ground[:, None], weight[None, :], 0.0)
+        return JointCommand(
+            self._stand_q,
+            self._zeros,
+            self._kp,
+            self._kd,
+            np.clip(tau, -self.torque_limits, self.torque_limits),
+        )
+
     def signals(self) -> dict[str, Any]:
         return {
             "mpc_fz": self.forces[:, 2].copy(),
@@ -309,6 +354,8 @@ class ConvexMPC(Controller):
             "horizon": self.p.horizon,
             "solves": len(self.solve_times),
             "failures": self.failures,
+            "fallback_entries": self.fallback_entries,
+            "fallback_s": self.fallback_ticks * self.control_dt,
             "statuses": dict(self.statuses),
             "gait_switches": self.gait.switches,
             "tick_ms": {

@@ -104,9 +104,21 @@ class InflatedGrid:
         return float((~self.blocked).mean())
 
     @cached_property
+    def free_index(self) -> np.ndarray:
+        """(m,) flat row-major indices of the free cells, int32 where they fit (4 bytes per free cell:
+        64 M cells of an 8000 x 8000 map take 256 MB, not the 1 GB of (col, row) floats)."""
+        index = np.flatnonzero(~self.blocked.ravel())
+        return index.astype(np.int32) if self.blocked.size < 2**31 else index
+
+    def free_cell(self, k: int) -> np.ndarray:
+        """(2,) float (col, row) of the ``k``-th free cell in row-major order."""
+        row, col = divmod(int(self.free_index[k]), self.blocked.shape[1])
+        return np.array([col, row], dtype=float)
+
+    @property
     def free_cells(self) -> np.ndarray:
-        """(m, 2) float (col, row) of every free cell."""
-        rows, cols = np.nonzero(~self.blocked)
+        """(m, 2) float (col, row) of every free cell (built on each call; planners use free_cell)."""
+        rows, cols = np.divmod(self.free_index, self.blocked.shape[1])
         return np.column_stack([cols, rows]).astype(float)
 
     def is_free_uv(self, uv: np.ndarray) -> np.ndarray:

@@ -125,29 +125,51 @@ def load_map_meta(yaml_path: str | Path) -> MapMeta:
 def map_server_values(
     pixels: np.ndarray, image_mode: str, negate: bool, mode: str, occ_th: float, free_th: float
 ) -> np.ndarray:
-    """ROS values (rows, cols) int8 of image pixels in image row order (row 0 = top)."""
-    px = pixels.astype(np.int64)
+    """ROS values (rows, cols) int8 of image pixels in image row order (row 0 = top).
+
+    map_server's rule per pixel: the channel average ``avg`` (alpha excluded), ``255 - avg`` when
+    ``negate``; ``raw`` keeps that byte; otherwise ``occ = (255 - avg) / 255`` gives 100 above
+    ``occupied_thresh``, 0 below ``free_thresh`` and in between -1 (trinary) or
+    ``1 + 98 (occ - free) / (occ_thr - free)`` truncated (scale, where a transparent pixel is -1).
+    The value depends only on ``avg`` (and alpha), so it is tabulated over the 256 averages and
+    looked up: one byte per cell of working memory, which an 8000 x 8000 map needs.
+    """
     has_alpha = image_mode in ("LA", "RGBA", "PA")
-    if px.ndim == 2:
-        avg = px
-        alpha = np.full(px.shape, 255)
+    if pixels.ndim == 2:
+        avg = pixels.astype(np.uint8, copy=False)
+        alpha = None
     else:
-        channels = px.shape[2] - 1 if has_alpha else px.shape[2]
-        avg = px[..., :channels].sum(axis=2) // channels
-        alpha = px[..., -1] if has_alpha else np.full(avg.shape, 255)
+        channels = pixels.shape[2] - 1 if has_alpha else pixels.shape[2]
+        total = np.zeros(pixels.shape[:2], dtype=np.uint16)
+        for c in range(channels):
+            total += pixels[..., c]
+        avg = (total // channels).astype(np.uint8)
+        del total
+        alpha = pixels[..., -1] if has_alpha else None
+    return (
+        _lookup_table(negate, mode, occ_th, free_th, transparent=False)[avg]
+        if alpha is None or mode != "scale"
+        else np.where(
+            alpha < 1,
+            _lookup_table(negate, mode, occ_th, free_th, transparent=True)[avg],
+            _lookup_table(negate, mode, occ_th, free_th, transparent=False)[avg],
+        )
+    )
+
+
+def _lookup_table(negate: bool, mode: str, occ_th: float, free_th: float, *, transparent: bool) -> np.ndarray:
+    """(256,) int8: the ROS value of each channel average (map_server's rule, see map_server_values)."""
+    avg = np.arange(256, dtype=np.int64)
     if negate:
         avg = 255 - avg
     if mode == "raw":
         return avg.astype(np.uint8).view(np.int8)  # map_server stores the byte into int8 data
     occ = (255 - avg) / 255.0
-    out = np.empty(avg.shape, dtype=np.int8)
     ratio = (occ - free_th) / (occ_th - free_th)
-    out[:] = (1 + 98 * ratio).astype(np.int64).clip(-128, 127)  # C cast: truncation towards zero
+    out = (1 + 98 * ratio).astype(np.int64).clip(-128, 127).astype(np.int8)  # C cast: truncation towards zero
     middle = (occ <= occ_th) & (occ >= free_th)
-    if mode == "trinary":
+    if mode == "trinary" or transparent:
         out[middle] = -1
-    else:
-        out[middle & (alpha < 1)] = -1
     out[occ > occ_th] = 100
     out[occ < free_th] = 0
     return out

@@ -20,8 +20,7 @@ def sample_free(grid: InflatedGrid, rng: np.random.Generator) -> np.ndarray:
     Maps are often mostly unknown or blocked (the TurtleBot3 world is 95 % unknown), so sampling the
     free cells instead of the whole rectangle wastes no samples outside the reachable area.
     """
-    cells = grid.free_cells  # (m, 2) (col, row)
-    return cells[rng.integers(len(cells))] + rng.random(2)
+    return grid.free_cell(rng.integers(len(grid.free_index))) + rng.random(2)
 
 
 def steer(a: np.ndarray, b: np.ndarray, step: float) -> np.ndarray:
