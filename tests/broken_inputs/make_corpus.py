@@ -625,8 +625,11 @@ def primitives() -> None:
         }
         real = {f"prim/{k}": v for k, v in files.items() if k not in placeholders}
         real["m.toml"] = PRIMITIVE_MANIFEST.replace("FOLDER", "{case}/prim")
-        for command in ("run", "eval"):
-            argv = [command, "{case}/m.toml", "--out", "{out}"] + (["-q"] if command == "run" else ["--episodes", "1"])
+        for command in ("run", "eval", "validate"):
+            argv = [command, "{case}/m.toml"]
+            argv += {"run": ["--out", "{out}", "-q"], "eval": ["--out", "{out}", "--episodes", "1"], "validate": []}[
+                command
+            ]
             case(
                 f"{name}-{command}",
                 argv,
@@ -713,14 +716,9 @@ def robots() -> None:
         files.setdefault("robot/corpusbot.xml", TESTBOT_XML)
         files["robot/README.md"] = "# corpusbot\nA broken robot folder of the broken-input corpus.\n"
         files["m.toml"] = robot_manifest
-        case(
-            name,
-            ["run", "{case}/m.toml", "--out", "{out}", "-q"],
-            files,
-            f"robot folder: {name}",
-            robot_folder="robot",
-            robot_name="corpusbot",
-        )
+        for command in ("run", "validate"):
+            argv = [command, "{case}/m.toml"] + (["--out", "{out}", "-q"] if command == "run" else [])
+            case(f"{name}-{command}", argv, files, f"robot: {name}", robot_folder="robot", robot_name="corpusbot")
 
 
 def main() -> None:

@@ -193,14 +193,23 @@ def validate(
     set_: Annotated[
         list[str] | None, typer.Option("--set", metavar="KEY=VALUE", help="override a key, as for `run`")
     ] = None,
+    build: Annotated[
+        bool, typer.Option("--build/--no-build", help="also build the world and reset the components")
+    ] = True,
 ) -> None:
-    """Validate a manifest (both phases) without running it."""
+    """Validate a manifest without running it: both phases, then (unless --no-build) the world built
+    and the controller and task reset, so that what `run` would refuse is refused here."""
     from gaitstack import api
+    from gaitstack.job import is_job
 
     loaded = api.load_manifest(manifest, parse_overrides(set_))
+    built = ""
+    if build and not is_job(loaded):
+        api.build(loaded).check()
+        built = "; built: world compiled, controller and task reset"
     console.print(
         f"[green]valid[/]: {manifest} (robot {loaded.robot.spec.name}, controller {loaded.controller.spec.name}, "
-        f"task {loaded.task.spec.name}, terrain {[t.spec.name for t in loaded.terrains]})"
+        f"task {loaded.task.spec.name}, terrain {[t.spec.name for t in loaded.terrains]}{built})"
     )
 
 

@@ -73,6 +73,21 @@ class Stack:
         get_plugin_manager().hook.gaitstack_stack_assembled(stack=stack)
         return stack
 
+    def check(self) -> None:
+        """Everything a run does before its first step, without stepping or writing: the world is
+        compiled (in ``from_manifest``), and the controller and the task are reset on the start state,
+        which loads their files (policies, maps) and checks them against the robot. ``gaitstack
+        validate`` calls it, so that it refuses what ``run`` would."""
+        from gaitstack.controller import ControlContext
+        from gaitstack.sim.state_reader import StateReader
+
+        run = self.manifest.run
+        data = self.world.make_data()
+        state = StateReader(self.world).read(data)
+        context = ControlContext(self.world.robot, self.world, run.physics_dt, run.control_dt, self.manifest.model.seed)
+        self.controller.reset(context, state)
+        self.task.reset(context, state)
+
     def run(
         self,
         out: Path | str | None = None,
