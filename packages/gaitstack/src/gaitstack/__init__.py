@@ -33,6 +33,7 @@ from gaitstack.specs import (
     RewardMachineSpec,
     RewardTermSpec,
     RobotSpec,
+    SensorSpec,
     TaskSpec,
     TerrainSpec,
 )
@@ -57,6 +58,10 @@ _LAZY = {
     "Manifest": "gaitstack.manifest",
     "validate_manifest": "gaitstack.manifest",
     "Stack": "gaitstack.stack",
+    "Sensor": "gaitstack.sensors.sensor",
+    "SensorReading": "gaitstack.sensors.sensor",
+    "RGBDCamera": "gaitstack.sensors.rgbd_camera",
+    "gl_context_error": "gaitstack.sensors.offscreen_rgbd",
     "RunResult": "gaitstack.stack",
     # core types
     "RobotState": "gaitstack.types",
@@ -114,6 +119,9 @@ if TYPE_CHECKING:  # the lazy names, for type checkers and editors
     from gaitstack.registry import get_registry
     from gaitstack.robot import RobotDescription
     from gaitstack.robot_check import check_robot_folder
+    from gaitstack.sensors.offscreen_rgbd import gl_context_error
+    from gaitstack.sensors.rgbd_camera import RGBDCamera
+    from gaitstack.sensors.sensor import Sensor, SensorReading
     from gaitstack.sim.command_applier import PDServo
     from gaitstack.sim.recorder import Recording
     from gaitstack.sim.rollout import RolloutResult, batch_rollout, open_loop_controls, rollout
@@ -151,6 +159,7 @@ __all__ = sorted(
         "RewardTermSpec",
         "RobotModelError",
         "RobotSpec",
+        "SensorSpec",
         "TaskSpec",
         "TerrainSpec",
         "__version__",

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -26,6 +26,8 @@ class ControlContext:
     physics_dt: physics step [s]
     control_dt: control period [s]; ``compute`` is called once per period
     seed: the manifest's seed; :meth:`rng` derives every component's generator from it
+    sensors: the latest reading of each sensor by its id (``[[sensors]]`` in the manifest), updated by
+        the run loop at each sensor's rate before ``compute``; empty without sensors
     """
 
     robot: RobotDescription
@@ -33,6 +35,7 @@ class ControlContext:
     physics_dt: float
     control_dt: float
     seed: int = 0
+    sensors: dict[str, dict[str, np.ndarray]] = field(default_factory=dict)
 
     def rng(self, stream: str) -> np.random.Generator:
         """An independent generator for one consumer (``"task"``, ``"planner"``, ``"controller"``,

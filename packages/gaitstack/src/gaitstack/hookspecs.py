@@ -27,6 +27,7 @@ from gaitstack.specs import (
     RewardMachineSpec,
     RewardTermSpec,
     RobotSpec,
+    SensorSpec,
     TaskSpec,
     TerrainSpec,
 )
@@ -244,6 +245,39 @@ def gaitstack_reward_machines() -> Iterable[RewardMachineSpec]:
         def gaitstack_reward_machines():
             yield gaitstack.RewardMachineSpec("hop", "Both feet leave and land together",
                                               factory=lambda p: RewardMachine.from_spec(MachineFile.model_validate(HOP)))
+    """
+
+
+@hookspec
+def gaitstack_sensors() -> Iterable[SensorSpec]:
+    """Register sensors (cameras, lidars, IMUs): attached to the model as the world is built, read at
+    their own rate; readings reach controllers and tasks as ``context.sensors[id]``.
+
+    Example plugin::
+
+        import numpy as np
+        from pydantic import Field
+
+        import gaitstack
+
+
+        class HeightParams(gaitstack.Params):
+            rate_hz: float = Field(50.0, gt=0, description="readings per second [Hz]")
+
+
+        class BaseHeight(gaitstack.Sensor):
+            \"\"\"The base's height above z = 0 [m], with no noise.\"\"\"
+
+            def __init__(self, params):
+                self.rate_hz = params.rate_hz
+
+            def read(self, world, data):
+                return {"height": np.array(data.xpos[world.indices.base_body, 2]), "t": np.array(data.time)}
+
+
+        @gaitstack.hookimpl
+        def gaitstack_sensors():
+            yield gaitstack.SensorSpec("base-height", "Height of the base [m]", factory=BaseHeight, params=HeightParams)
     """
 
 

@@ -53,6 +53,16 @@ class WorldSection(_Strict):
     )
 
 
+class SensorEntry(_Strict):
+    name: str = Field(..., description="registered sensor (gaitstack components sensors)")
+    id: str | None = Field(
+        None,
+        pattern=r"^[a-z][a-z0-9_-]*$",
+        description="key of its readings in ControlContext.sensors and of its run-folder file; default the name",
+    )
+    params: dict[str, Any] = Field(default_factory=dict, description="the sensor's parameters")
+
+
 class RunSection(_Strict):
     physics_dt: float = Field(0.001, gt=0, le=0.05, description="physics step [s]")
     control_dt: float = Field(0.002, gt=0, le=1.0, description="control period [s], a multiple of physics_dt")
@@ -91,6 +101,15 @@ class ManifestModel(_Strict):
     controller: ComponentRef
     task: ComponentRef
     run: RunSection = Field(default_factory=lambda: RunSection())
+    sensors: list[SensorEntry] = Field(default_factory=list, description="sensors read during the run")
+
+    @model_validator(mode="after")
+    def _unique_sensor_ids(self) -> ManifestModel:
+        ids = [entry.id or entry.name for entry in self.sensors]
+        twice = sorted({i for i in ids if ids.count(i) > 1})
+        if twice:
+            raise ValueError(f"sensor ids must be unique, {twice} appear twice: give each an 'id'")
+        return self
 
 
 @dataclass(frozen=True)
@@ -115,6 +134,7 @@ class Manifest:
     text: str
     raw: dict = field(default_factory=dict)  # the parsed manifest after overrides, before ${GAITSTACK_DATA}
     overrides: dict = field(default_factory=dict)  # the dotted-key overrides applied to ``text``
+    sensors: tuple[tuple[str, ResolvedComponent], ...] = ()  # (id, sensor) in manifest order
 
     @property
     def name(self) -> str:
@@ -179,12 +199,21 @@ def validate_manifest(
         )
         controller = resolve("controllers", skeleton.controller, "controller")
         task = resolve("tasks", skeleton.task, "task")
+        sensors = tuple(
+            (
+                entry.id or entry.name,
+                resolve("sensors", ComponentRef(name=entry.name, params=entry.params), f"sensors[{i}]"),
+            )
+            for i, entry in enumerate(skeleton.sensors)
+        )
     except RegistryError as exc:
         raise ManifestError(
             exc.what, where=exc.where, choices=exc.choices, got=exc.got, provider=exc.provider, fix=exc.fix
         ) from None
     _check_run_length(task, skeleton.run.control_dt, source)
-    return Manifest(skeleton, robot, terrains, controller, task, path, text, given, dict(overrides or {}))
+    return Manifest(
+        skeleton, robot, terrains, controller, task, path, text, given, dict(overrides or {}), sensors=sensors
+    )
 
 
 def _check_run_length(task: ResolvedComponent, control_dt: float, source: str) -> None:

@@ -131,6 +131,14 @@ class OptimizerSpec(ComponentSpec):
 
 
 @dataclass(frozen=True)
+class SensorSpec(ComponentSpec):
+    """A sensor: ``factory(params)`` returns a :class:`gaitstack.sensors.sensor.Sensor`, attached to the
+    model while the world is built and read at its own rate during a run."""
+
+    kind: ClassVar[str] = "sensor"
+
+
+@dataclass(frozen=True)
 class RobotSpec:
     """A robot folder: ``<folder>/<name>.xml`` (MJCF), ``robot.toml`` and ``README.md``."""
 
@@ -160,5 +168,6 @@ SPEC_TYPES: dict[str, Any] = {
     "reward_terms": RewardTermSpec,
     "reward_machines": RewardMachineSpec,
     "optimizers": OptimizerSpec,
+    "sensors": SensorSpec,
 }
 """Registration hook suffix (``gaitstack_<kind>``) -> record type it yields."""

@@ -28,6 +28,7 @@ class RunResult:
     recording: Recording
     run_dir: Path | None
     files: dict[str, Path] = field(default_factory=dict)
+    sensor_log: dict[str, list[dict[str, np.ndarray]]] = field(default_factory=dict)  # recorded readings by id
 
     @property
     def success(self) -> bool:
@@ -53,6 +54,7 @@ class Stack:
     world: World
     controller: Controller
     task: Task
+    sensors: list[tuple[str, Any]] = field(default_factory=list)  # (id, Sensor) in manifest order
 
     @classmethod
     def from_manifest(cls, manifest: Manifest) -> Stack:
@@ -60,16 +62,18 @@ class Stack:
         steps_per_tick(run.physics_dt, run.control_dt)
         robot = RobotDescription.from_folder(manifest.robot.spec.folder)
         terrains = [(r.spec.name, _build(r)) for r in manifest.terrains]
+        sensors = [(sensor_id, _build(r)) for sensor_id, r in manifest.sensors]
         world = build_world(
             robot,
             terrains,
             physics_dt=run.physics_dt,
             seed=manifest.model.seed,
             robot_params=manifest.robot.params,  # type: ignore[arg-type]
+            sensors=sensors,
         )
         controller = _build(manifest.controller)
         task = _build(manifest.task)
-        stack = cls(manifest, world, controller, task)
+        stack = cls(manifest, world, controller, task, sensors)
         get_plugin_manager().hook.gaitstack_stack_assembled(stack=stack)
         return stack
 
@@ -85,6 +89,10 @@ class Stack:
         data = self.world.make_data()
         state = StateReader(self.world).read(data)
         context = ControlContext(self.world.robot, self.world, run.physics_dt, run.control_dt, self.manifest.model.seed)
+        for sensor_id, sensor in self.sensors:
+            sensor.reset(self.world)
+            context.sensors[sensor_id] = sensor.read(self.world, data)
+            sensor.close()
         self.controller.reset(context, state)
         self.task.reset(context, state)
 
@@ -154,6 +162,7 @@ class Stack:
                 on_tick=on_tick if (video or bar) else None,
                 seed=manifest.model.seed,
                 tick_info=tick_info,
+                sensors=self.sensors,
             )
         finally:
             if bar is not None:
@@ -168,6 +177,10 @@ class Stack:
             raise TypeError(f"task {manifest.task.spec.name!r} returned metrics without 'success'")
         metrics.update(task_metrics)
         metrics["success"] = bool(metrics["success"]) and not loop.fell and not loop.diverged
+        if self.sensors:
+            metrics["sensors"] = {
+                sid: {"recorded": len(loop.sensor_log.get(sid, [])), **sensor.metrics()} for sid, sensor in self.sensors
+            }
         controller_metrics = self.controller.metrics()
         if controller_metrics:
             metrics["controller"] = controller_metrics
@@ -175,7 +188,7 @@ class Stack:
         metrics["robot"] = self.world.robot.name
         metrics["controller_name"] = manifest.controller.spec.name
         metrics["task_name"] = manifest.task.spec.name
-        result = RunResult(metrics, rec, run_dir)
+        result = RunResult(metrics, rec, run_dir, sensor_log=loop.sensor_log)
         if run_dir is not None:
             result.files = self._write(run_dir, result, video)
             write_metrics(run_dir / "metrics.json", metrics)
@@ -191,6 +204,13 @@ class Stack:
         rec = result.recording
         rec.save(run_dir / "timeseries.npz")
         files["timeseries"] = run_dir / "timeseries.npz"
+        for sensor_id, readings in result.sensor_log.items():
+            if readings:  # sensors/<id>.npz: each array of the readings stacked along a first axis
+                (run_dir / "sensors").mkdir(exist_ok=True)
+                path = run_dir / "sensors" / f"{sensor_id}.npz"
+                stacked: dict[str, Any] = {key: np.stack([r[key] for r in readings]) for key in readings[0]}
+                np.savez_compressed(path, **stacked)
+                files[f"sensor_{sensor_id}"] = path
         if self.manifest.run.plots and rec.n > 1:
             from gaitstack import plots
 

@@ -7,7 +7,8 @@ from gaitstack.builtins.joint_replay import JointReplay, JointReplayParams
 from gaitstack.builtins.pd_hold import PDHold, PDHoldParams
 from gaitstack.builtins.stand_task import Stand, StandParams
 from gaitstack.builtins.track_velocity_task import TrackVelocity, TrackVelocityParams
-from gaitstack.specs import ControllerSpec, TaskSpec, TerrainSpec
+from gaitstack.sensors.rgbd_camera import RGBDCamera, RGBDCameraParams
+from gaitstack.specs import ControllerSpec, SensorSpec, TaskSpec, TerrainSpec
 from gaitstack.world.box_obstacle import BoxObstacle, BoxParams
 from gaitstack.world.flat import FlatGround, FlatParams
 from gaitstack.world.heightfield import Heightfield, HeightfieldParams
@@ -44,4 +45,14 @@ def gaitstack_tasks():
         "Stand, then follow velocity commands; scores tracking error",
         TrackVelocity,
         TrackVelocityParams,
+    )
+
+
+@gaitstack.hookimpl
+def gaitstack_sensors():
+    yield SensorSpec(
+        "rgbd-camera",
+        "Body-mounted RGB-D camera: RGB, metric depth and geom labels, with noise profiles",
+        RGBDCamera,
+        RGBDCameraParams,
     )

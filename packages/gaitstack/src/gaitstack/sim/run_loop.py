@@ -19,13 +19,14 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
 
 from gaitstack.controller import ControlContext, Controller
 from gaitstack.errors import GaitstackError
+from gaitstack.sensors.sensor import Sensor
 from gaitstack.sim.command_applier import CommandApplier
 from gaitstack.sim.fall_detection import FallDetector
 from gaitstack.sim.limits import MAX_TICKS
@@ -44,6 +45,7 @@ class LoopResult:
     data: mujoco.MjData
     diverged: bool = False
     diverge_reason: str | None = None
+    sensor_log: dict[str, list[dict[str, np.ndarray]]] = field(default_factory=dict)  # kept readings by id
 
 
 INSTABILITY_WARNINGS = (
@@ -98,6 +100,7 @@ def run_loop(
     data: mujoco.MjData | None = None,
     seed: int = 0,
     tick_info: dict | None = None,
+    sensors: list[tuple[str, Sensor]] | None = None,
 ) -> LoopResult:
     """Run ``task`` with ``controller`` on ``world`` for at most ``task.duration`` seconds.
 
@@ -123,6 +126,11 @@ def run_loop(
         )
     n_ticks = max(int(math.ceil(ticks - 1e-9)), 1)
     recorder = Recorder(n_ticks + 1, world.robot.joint_names, world.robot.foot_names, len(world.terrains))
+    sensors = sensors or []
+    for _, sensor in sensors:
+        sensor.reset(world)
+    schedule = SensorSchedule(sensors)
+    schedule.read(world, data, context)  # the first reading exists before the first reset
     state = reader.read(data)
     controller.reset(context, state)
     task.reset(context, state)
@@ -133,6 +141,8 @@ def run_loop(
     warnings_before = [data.warning[w].number for w in INSTABILITY_WARNINGS]
     start = time.perf_counter()
     for k in range(n_ticks + 1):
+        if k > 0:
+            schedule.read(world, data, context)
         state = reader.read(data)
         command = task.command(state)
         joint = controller.compute(state, command)
@@ -159,6 +169,40 @@ def run_loop(
         if on_tick is not None:
             on_tick(k, n_ticks, data)
     wall = time.perf_counter() - start
+    for _, sensor in sensors:
+        sensor.close()
     return LoopResult(
-        recorder.finish(), fell, detector.reason if fell else None, wall, data, diverged is not None, diverged
+        recorder.finish(),
+        fell,
+        detector.reason if fell else None,
+        wall,
+        data,
+        diverged is not None,
+        diverged,
+        schedule.log,
     )
+
+
+class SensorSchedule:
+    """Reads each sensor when its period has elapsed (``rate_hz``) into ``context.sensors[id]`` and
+    keeps every reading due under ``record_hz`` for the run folder. Times are simulation time."""
+
+    def __init__(self, sensors: list[tuple[str, Sensor]]) -> None:
+        self.sensors = sensors
+        self.next_read = {sid: 0.0 for sid, _ in sensors}
+        self.next_record = {sid: 0.0 for sid, _ in sensors}
+        self.log: dict[str, list[dict[str, np.ndarray]]] = {sid: [] for sid, _ in sensors}
+
+    def read(self, world: World, data: mujoco.MjData, context: ControlContext) -> None:
+        t = data.time + 1e-9
+        for sid, sensor in self.sensors:
+            if t < self.next_read[sid]:
+                continue
+            reading = sensor.read(world, data)
+            context.sensors[sid] = reading
+            period = 1.0 / sensor.rate_hz
+            due = self.next_read[sid] + period
+            self.next_read[sid] = due if due > t else (math.floor(t / period) + 1) * period  # skip missed periods
+            if sensor.record_hz > 0 and t >= self.next_record[sid]:
+                self.log[sid].append(reading)
+                self.next_record[sid] = t - 1e-9 + 1.0 / sensor.record_hz

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -199,6 +200,7 @@ def build_world(
     physics_dt: float = 0.001,
     seed: int = 0,
     robot_params: RobotParams | None = None,
+    sensors: list[tuple[str, Any]] | None = None,
 ) -> World:
     """Compile ``robot`` on ``terrains`` into a :class:`World`.
 
@@ -215,6 +217,12 @@ def build_world(
     rng = np.random.default_rng(seed)
     for i, (name, terrain) in enumerate(terrains):
         terrain.add_to(spec, rng, prefix=f"terrain{i}_{name}_")
+    for sensor_id, sensor in sensors or []:  # cameras and sites, each sensor with its own RNG stream
+        import zlib
+
+        sensor.attach(
+            spec, robot, np.random.default_rng(np.random.SeedSequence([seed, zlib.crc32(sensor_id.encode())]))
+        )
     try:
         model = spec.compile()
     except Exception as exc:
