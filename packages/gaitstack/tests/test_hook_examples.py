@@ -62,7 +62,17 @@ def test_hook_docstring_example_runs_as_written(kind, register_plugin, tmp_path)
             assert opt.best_cost < 0.5 * 0.18  # better than the start at the centre (0.08)
             return
         component = spec.factory(params)
-        expected = {"controllers": gaitstack.Controller, "tasks": gaitstack.Task, "terrains": gaitstack.Terrain}
+        expected = {
+            "controllers": gaitstack.Controller,
+            "tasks": gaitstack.Task,
+            "terrains": gaitstack.Terrain,
+            "sensors": gaitstack.Sensor,
+        }
+        if kind == "perceptors":
+            import numpy as np
+
+            estimate = component.perceive({"depth": np.full((30, 40), 0.3, dtype=np.float32)})
+            assert isinstance(estimate, gaitstack.TerrainEstimate) and estimate.label == "wall"
         if kind in expected:
             assert isinstance(component, expected[kind])
         if kind == "reward_terms":

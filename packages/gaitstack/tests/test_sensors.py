@@ -155,3 +155,20 @@ def test_an_unknown_sensor_is_named(testbot, tmp_path, capsys):
     path.write_text(camera_manifest().replace('name = "rgbd-camera"', 'name = "rgbd-camra"'))
     assert main(["validate", str(path)]) == 2
     assert "Did you mean 'rgbd-camera'" in capsys.readouterr().err
+
+
+@needs_gl
+def test_a_collected_renderer_does_not_break_another():
+    """An unclosed renderer garbage-collected while another's GL context is current must free its own
+    GL objects, not the other's (they share ids)."""
+    import gc
+
+    model = mujoco.MjModel.from_xml_string(SCENE)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    first = OffscreenRGBD(model, 0, 160, 120)
+    expected = first.render(data)["labels"]
+    second = OffscreenRGBD(model, 0, 160, 120)
+    del first
+    gc.collect()
+    assert np.array_equal(second.render(data)["labels"], expected)

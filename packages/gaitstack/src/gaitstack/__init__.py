@@ -28,6 +28,7 @@ from gaitstack.specs import (
     NoParams,
     OptimizerSpec,
     Params,
+    PerceptorSpec,
     PlannerSpec,
     RetargeterSpec,
     RewardMachineSpec,
@@ -62,6 +63,11 @@ _LAZY = {
     "SensorReading": "gaitstack.sensors.sensor",
     "RGBDCamera": "gaitstack.sensors.rgbd_camera",
     "gl_context_error": "gaitstack.sensors.offscreen_rgbd",
+    "OffscreenRGBD": "gaitstack.sensors.offscreen_rgbd",
+    "camera_quaternion": "gaitstack.sensors.rgbd_camera",
+    "noisy_depth": "gaitstack.sensors.rgbd_camera",
+    "NOISE_PROFILES": "gaitstack.sensors.rgbd_camera",
+    "InstanceMask": "gaitstack.types",
     "RunResult": "gaitstack.stack",
     # core types
     "RobotState": "gaitstack.types",
@@ -119,8 +125,8 @@ if TYPE_CHECKING:  # the lazy names, for type checkers and editors
     from gaitstack.registry import get_registry
     from gaitstack.robot import RobotDescription
     from gaitstack.robot_check import check_robot_folder
-    from gaitstack.sensors.offscreen_rgbd import gl_context_error
-    from gaitstack.sensors.rgbd_camera import RGBDCamera
+    from gaitstack.sensors.offscreen_rgbd import OffscreenRGBD, gl_context_error
+    from gaitstack.sensors.rgbd_camera import NOISE_PROFILES, RGBDCamera, camera_quaternion, noisy_depth
     from gaitstack.sensors.sensor import Sensor, SensorReading
     from gaitstack.sim.command_applier import PDServo
     from gaitstack.sim.recorder import Recording
@@ -129,6 +135,7 @@ if TYPE_CHECKING:  # the lazy names, for type checkers and editors
     from gaitstack.stack import RunResult, Stack
     from gaitstack.task import Task
     from gaitstack.types import (
+        InstanceMask,
         JointCommand,
         Path,
         RobotState,
@@ -152,6 +159,7 @@ __all__ = sorted(
         "NoParams",
         "OptimizerSpec",
         "Params",
+        "PerceptorSpec",
         "PlannerSpec",
         "RegistryError",
         "RetargeterSpec",

@@ -22,6 +22,7 @@ from gaitstack.specs import (
     FollowerSpec,
     GaitSpec,
     OptimizerSpec,
+    PerceptorSpec,
     PlannerSpec,
     RetargeterSpec,
     RewardMachineSpec,
@@ -278,6 +279,34 @@ def gaitstack_sensors() -> Iterable[SensorSpec]:
         @gaitstack.hookimpl
         def gaitstack_sensors():
             yield gaitstack.SensorSpec("base-height", "Height of the base [m]", factory=BaseHeight, params=HeightParams)
+    """
+
+
+@hookspec
+def gaitstack_perceptors() -> Iterable[PerceptorSpec]:
+    """Register perceptors: from one RGB-D reading (``rgb``, ``depth``, camera pose and intrinsics) to a
+    :class:`gaitstack.TerrainEstimate` (class, confidence, boundary distance, passable region).
+
+    Example plugin::
+
+        import numpy as np
+
+        import gaitstack
+
+
+        class NearWall:
+            \"\"\"Calls anything closer than 0.5 m in the middle of the image a wall.\"\"\"
+
+            def perceive(self, reading, camera=None):
+                depth = reading["depth"]
+                h, w = depth.shape
+                near = float(np.nanmedian(depth[h // 3 : 2 * h // 3, w // 3 : 2 * w // 3]))
+                return gaitstack.TerrainEstimate(label="wall" if near < 0.5 else "flat", confidence=0.5)
+
+
+        @gaitstack.hookimpl
+        def gaitstack_perceptors():
+            yield gaitstack.PerceptorSpec("near-wall", "A wall closer than 0.5 m ahead", factory=lambda p: NearWall())
     """
 
 

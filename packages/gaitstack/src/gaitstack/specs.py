@@ -139,6 +139,14 @@ class SensorSpec(ComponentSpec):
 
 
 @dataclass(frozen=True)
+class PerceptorSpec(ComponentSpec):
+    """A perceptor: ``factory(params)`` returns an object with ``perceive(reading, camera) ->
+    TerrainEstimate`` over one RGB-D reading (see gaitstack-perception)."""
+
+    kind: ClassVar[str] = "perceptor"
+
+
+@dataclass(frozen=True)
 class RobotSpec:
     """A robot folder: ``<folder>/<name>.xml`` (MJCF), ``robot.toml`` and ``README.md``."""
 
@@ -169,5 +177,6 @@ SPEC_TYPES: dict[str, Any] = {
     "reward_machines": RewardMachineSpec,
     "optimizers": OptimizerSpec,
     "sensors": SensorSpec,
+    "perceptors": PerceptorSpec,
 }
 """Registration hook suffix (``gaitstack_<kind>``) -> record type it yields."""

@@ -130,6 +130,11 @@ class TerrainEstimate:
     slope: inclination ahead [rad]
     step_height: stair riser height [m], 0 when none
     clearance: free height above ground [m], inf when open
+    boundary_distance: horizontal distance from the robot to where the terrain ahead changes [m],
+        inf when it does not (flat ground)
+    passable_mask: (H, W) bool, the image pixels the robot can walk on (None without an image)
+    passable_points: (k, 3) those pixels' ground points in the robot's heading frame [m]
+    instances: per-object masks (backends with object classes)
     """
 
     label: str = "flat"
@@ -137,6 +142,19 @@ class TerrainEstimate:
     slope: float = 0.0
     step_height: float = 0.0
     clearance: float = float("inf")
+    boundary_distance: float = float("inf")
+    passable_mask: np.ndarray | None = None
+    passable_points: np.ndarray | None = None
+    instances: tuple[InstanceMask, ...] = ()
+
+
+@dataclass(frozen=True)
+class InstanceMask:
+    """One object a perceptor found in an image: its class, score and pixel mask (H, W) bool."""
+
+    label: str
+    score: float
+    mask: np.ndarray
 
 
 @dataclass(frozen=True)

@@ -50,7 +50,7 @@ class OffscreenRGBD:
         if reason is not None:
             raise GaitstackError(reason, where="sensors", fix="Run where MuJoCo can render offscreen (MUJOCO_GL=egl)")
         self.model, self.width, self.height = model, width, height
-        self._gl = mujoco.GLContext(width, height)
+        self._gl: mujoco.GLContext | None = mujoco.GLContext(width, height)
         self._gl.make_current()
         self._scene = mujoco.MjvScene(model, maxgeom=20_000)
         self._context = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150)
@@ -72,6 +72,8 @@ class OffscreenRGBD:
         self._c, self._d, self._far = np.float32(-0.5) * c - np.float32(0.5), np.float32(-0.5) * d, float(far)
 
     def render(self, data: mujoco.MjData) -> dict[str, np.ndarray]:
+        if self._gl is None:
+            raise GaitstackError("render after close()", where="sensors")
         self._gl.make_current()
         mujoco.mjv_updateScene(
             self.model, data, self._option, self._perturb, self._camera, mujoco.mjtCatBit.mjCAT_ALL, self._scene
@@ -102,7 +104,18 @@ class OffscreenRGBD:
         return lookup[np.clip(segid, 0, len(lookup) - 1)]
 
     def close(self) -> None:
-        if self._gl is not None:
+        """Free the GL objects in this renderer's own context. Freeing them while another renderer's
+        context is current (what garbage collection of an unclosed MjrContext does) deletes that
+        renderer's objects of the same ids instead, so every renderer closes itself, also on collection."""
+        gl = getattr(self, "_gl", None)
+        if gl is not None:
+            gl.make_current()
             self._context.free()
-            self._gl.free()
+            gl.free()
             self._gl = None
+
+    def __del__(self) -> None:
+        try:
+            self.close()
+        except Exception:  # interpreter shutdown: GL may already be gone
+            pass

@@ -104,17 +104,8 @@ class RGBDCamera(Sensor):
     def read(self, world: World, data: mujoco.MjData) -> SensorReading:
         assert self._renderer is not None, "reset() first"
         frame = self._renderer.render(data)
-        depth = frame["depth"]
-        if self.depth_noise > 0:
-            depth = depth * (1.0 + self.depth_noise * self._rng.standard_normal(depth.shape)).astype(np.float32)
-        if self.dropout > 0:
-            depth = np.where(self._rng.random(depth.shape) < self.dropout, np.float32(0.0), depth)
-        return {
-            "rgb": frame["rgb"],
-            "depth": depth.astype(np.float32),
-            "labels": frame["labels"],
-            "t": np.array(data.time),
-        }
+        depth = noisy_depth(frame["depth"], self.depth_noise, self.dropout, self._rng)
+        return {"rgb": frame["rgb"], "depth": depth, "labels": frame["labels"], "t": np.array(data.time)}
 
     def close(self) -> None:
         if self._renderer is not None:
@@ -129,6 +120,17 @@ class RGBDCamera(Sensor):
         p = self.params
         fy = 0.5 * p.height / math.tan(math.radians(p.fov_y) / 2)
         return fy, fy, (p.width - 1) / 2, (p.height - 1) / 2
+
+
+def noisy_depth(depth: np.ndarray, depth_noise: float, dropout: float, rng: np.random.Generator) -> np.ndarray:
+    """(H, W) float32: ``d (1 + depth_noise n)`` with n ~ N(0, 1) per pixel, and a ``dropout`` share of
+    pixels set to 0 m (no return). The camera's noise model, for data sets rendered outside a run."""
+    out = depth.astype(np.float32, copy=True)
+    if depth_noise > 0:
+        out *= (1.0 + depth_noise * rng.standard_normal(out.shape)).astype(np.float32)
+    if dropout > 0:
+        out[rng.random(out.shape) < dropout] = 0.0
+    return out
 
 
 def camera_quaternion(pitch_deg: float, roll_deg: float = 0.0) -> np.ndarray:

@@ -1,0 +1,1 @@
+"""gaitstack-perception: terrain understanding from an onboard RGB-D camera."""

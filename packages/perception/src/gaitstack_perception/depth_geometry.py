@@ -1,0 +1,277 @@
+"""``depth-geometry``: the terrain ahead from one depth image, by geometry alone (no learning).
+
+1. Back-project the depth image into the heading frame with the camera's nominal mount
+   (``CameraModel.back_project``); dropped-out pixels (0 m) and sky (inf) are ignored.
+2. Re-level the floor: RANSAC plane fit ``z = a x + b y + c`` on points ``near_x`` ahead, with a tilt
+   prior (normal within ``max_tilt_deg`` of vertical, offset within ``max_offset`` m of 0; without the
+   prior RANSAC locks onto a ramp at its foot), refined by least squares on its inliers; every point
+   is then expressed relative to that plane, which removes an unknown mount tilt.
+3. A height map of ``cell`` m cells ahead: per cell the lowest point (the ground layer) and the lowest
+   point more than ``overhead_gap`` m above that (overhead clearance).
+4. The corridor profile (cells within ``corridor_half_width`` of the heading): ground height and
+   overhead clearance per x bin. The class: ``passage`` if the clearance is below ``passage_clearance``
+   over ``passage_bins`` consecutive bins; else ``flat`` if the ground never rises ``rise_threshold``
+   m; else ``stairs`` when its rise is made of jumps (adjacent bins differing by more than
+   ``jump_threshold`` carry most of it), ``slope`` when it is smooth. The boundary: where the
+   clearance drops (passage), where the fitted ramp line crosses the floor (slope: the last-floor-bin
+   rule is biased by half a bin and the ramp's first centimetres), the first raised bin (stairs).
+5. The passable region: cells with a ground layer, a local height range under ``max_roughness`` m, an
+   inclination under ``max_incline_deg``, no overhead within ``min_headroom`` m, connected to the cells
+   in front of the robot through neighbour steps of at most ``max_step`` m; a pixel is passable when
+   its point lies within ``surface_band`` m of its passable cell's ground (or of a step edge's top).
+   OpenCV does the connected components, the removal of specks under 4 cells and a closing of the
+   pixel mask.
+
+Confidence: a squashed margin of the deciding quantity (how far the clearance is under the passage
+bound, how far the rise is over the flat bound, how clearly the rise is jumps or smooth), in [0.5, 1].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+from gaitstack import Params, TerrainEstimate
+from pydantic import Field
+
+from gaitstack_perception.camera_model import CameraModel
+
+
+class DepthGeometryParams(Params):
+    cell: float = Field(0.05, gt=0, le=0.5, description="height-map cell [m]")
+    range_x: float = Field(4.5, gt=0.5, le=20, description="how far ahead the map reaches [m]")
+    half_width: float = Field(2.0, gt=0.2, le=10, description="map half width [m]")
+    corridor_half_width: float = Field(0.4, gt=0, description="half width of the corridor profile [m]")
+    near_x: tuple[float, float] = Field((0.3, 3.0), description="x range of the floor fit [m]")
+    max_tilt_deg: float = Field(10.0, gt=0, le=45, description="tilt prior of the floor plane [deg]")
+    max_offset: float = Field(0.15, gt=0, description="height prior of the floor plane [m]")
+    ransac_iterations: int = Field(60, ge=1, description="RANSAC hypotheses")
+    inlier_band: float = Field(0.03, gt=0, description="RANSAC inlier distance [m]")
+    overhead_gap: float = Field(0.3, gt=0, description="points this far above the ground count as overhead [m]")
+    passage_clearance: float = Field(1.75, gt=0, description="overhead clearance below this is a passage [m]")
+    passage_bins: int = Field(3, ge=1, description="consecutive low-clearance bins that make a passage")
+    rise_threshold: float = Field(0.06, gt=0, description="ground rise that is not flat [m]")
+    jump_threshold: float = Field(0.05, gt=0, description="a bin-to-bin rise this large is a step edge [m]")
+    max_step: float = Field(0.22, gt=0, description="largest step between passable cells [m]")
+    max_roughness: float = Field(0.10, gt=0, description="largest height range within a passable cell [m]")
+    max_incline_deg: float = Field(25.0, gt=0, lt=90, description="steepest passable incline [deg]")
+    min_headroom: float = Field(0.5, gt=0, description="no overhead within this height above passable ground [m]")
+    surface_band: float = Field(
+        0.04, gt=0, description="a pixel within this of its cell's ground (or of a step edge's top) is on it [m]"
+    )
+    seed: int = Field(0, ge=0, description="RANSAC RNG seed (one sequence per perceptor)")
+
+
+@dataclass(frozen=True)
+class FloorPlane:
+    """z = a x + b y + c in the heading frame; ``inliers`` share of the points fitted."""
+
+    a: float
+    b: float
+    c: float
+    inliers: float
+
+    def height_of(self, points: np.ndarray) -> np.ndarray:
+        """Height of points (..., 3) above the plane, along the plane's normal [m]."""
+        n = math.sqrt(self.a**2 + self.b**2 + 1)
+        return (points[..., 2] - self.a * points[..., 0] - self.b * points[..., 1] - self.c) / n
+
+
+class DepthGeometry:
+    """The depth-geometry perceptor: ``perceive(reading, camera) -> TerrainEstimate``."""
+
+    def __init__(self, params: DepthGeometryParams | None = None) -> None:
+        self.p = params or DepthGeometryParams()
+        self._rng = np.random.default_rng(self.p.seed)
+
+    # -- 2. floor ---------------------------------------------------------------------------------
+    def fit_floor(self, points: np.ndarray) -> FloorPlane:
+        """RANSAC with the tilt and height priors on (k, 3) points; the identity plane if none fits."""
+        p = self.p
+        near = points[(points[:, 0] > p.near_x[0]) & (points[:, 0] < p.near_x[1])]
+        near = near[np.abs(near[:, 2]) < p.max_offset + math.tan(math.radians(p.max_tilt_deg)) * p.near_x[1]]
+        if len(near) < 30:
+            return FloorPlane(0.0, 0.0, 0.0, 0.0)
+        if len(near) > 3000:
+            near = near[self._rng.choice(len(near), 3000, replace=False)]
+        best, best_count = None, 0
+        max_slope = math.tan(math.radians(p.max_tilt_deg))
+        design = np.column_stack([near[:, 0], near[:, 1], np.ones(len(near))])
+        for _ in range(p.ransac_iterations):
+            sample = near[self._rng.choice(len(near), 3, replace=False)]
+            try:
+                a, b, c = np.linalg.solve(np.column_stack([sample[:, 0], sample[:, 1], np.ones(3)]), sample[:, 2])
+            except np.linalg.LinAlgError:
+                continue
+            if math.hypot(a, b) > max_slope or abs(c) > p.max_offset:
+                continue
+            count = int((np.abs(design @ np.array([a, b, c]) - near[:, 2]) < p.inlier_band).sum())
+            if count > best_count:
+                best, best_count = (a, b, c), count
+        if best is None:
+            return FloorPlane(0.0, 0.0, 0.0, 0.0)
+        inliers = np.abs(design @ np.array(best) - near[:, 2]) < p.inlier_band
+        a, b, c = np.linalg.lstsq(design[inliers], near[inliers, 2], rcond=None)[0]
+        return FloorPlane(float(a), float(b), float(c), float(inliers.mean()))
+
+    # -- the whole pipeline -------------------------------------------------------------------------
+    def perceive(self, reading: dict[str, np.ndarray], camera: CameraModel) -> TerrainEstimate:
+        p = self.p
+        depth = reading["depth"]
+        points_img = camera.back_project(depth)  # (H, W, 3), NaN where no return
+        valid = np.isfinite(points_img[..., 0])
+        points = points_img[valid]
+        floor = self.fit_floor(points)
+        # re-levelled coordinates: height above the floor plane, x and y unchanged (small tilts)
+        z = floor.height_of(points)
+        x, y = points[:, 0], points[:, 1]
+        nx, ny = int(round(p.range_x / p.cell)), int(round(2 * p.half_width / p.cell))
+        ix = np.floor(x / p.cell).astype(np.int64)
+        iy = np.floor((y + p.half_width) / p.cell).astype(np.int64)
+        inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+        cells = ix[inside] * ny + iy[inside]
+        zi = z[inside]
+        ground = np.full(nx * ny, np.inf)
+        np.minimum.at(ground, cells, zi)
+        top_ground = np.full(nx * ny, -np.inf)  # highest point within the ground layer band (roughness)
+        overhead = np.full(nx * ny, np.inf)
+        layer = zi - ground[cells]
+        in_band = layer <= p.overhead_gap
+        np.maximum.at(top_ground, cells[in_band], zi[in_band])
+        np.minimum.at(overhead, cells[~in_band], zi[~in_band])
+        ground, top_ground, overhead = (a.reshape(nx, ny) for a in (ground, top_ground, overhead))
+        seen = np.isfinite(ground)
+        clearance = overhead - np.where(seen, ground, 0.0)
+        label, confidence, boundary, slope_deg, step_height, min_clear = self._classify(ground, clearance, seen)
+        passable_cells = self._passable_cells(ground, top_ground, clearance, seen)
+        # pixels on passable ground
+        pix_passable = np.zeros(depth.shape, dtype=bool)
+        valid_idx = np.flatnonzero(valid.ravel())[inside]
+        cell_ok = passable_cells.ravel()[cells]
+        top_of_cell = top_ground.ravel()[cells]
+        near_ground = (layer <= p.surface_band) | (np.abs(zi - top_of_cell) <= p.surface_band)
+        up = _upward_pixels(points_img, p.max_incline_deg + 20.0).ravel()[valid_idx]  # risers are not ground
+        pix_passable.ravel()[valid_idx[cell_ok & near_ground & up]] = True
+        pix_passable = cv2.morphologyEx(pix_passable.astype(np.uint8), cv2.MORPH_CLOSE, np.ones((3, 3), np.uint8)) > 0
+        ground_points = np.column_stack([x[inside][cell_ok & near_ground], y[inside][cell_ok & near_ground], zi[cell_ok & near_ground]])
+        return TerrainEstimate(
+            label=label,
+            confidence=confidence,
+            slope=math.radians(slope_deg),
+            step_height=step_height,
+            clearance=min_clear,
+            boundary_distance=boundary,
+            passable_mask=pix_passable,
+            passable_points=ground_points.astype(np.float32),
+        )
+
+    # -- 4. the corridor profile and the class --------------------------------------------------------
+    def _classify(self, ground: np.ndarray, clearance: np.ndarray, seen: np.ndarray) -> tuple:
+        p = self.p
+        ny = ground.shape[1]
+        half = int(round(p.corridor_half_width / p.cell))
+        mid = ny // 2
+        band = slice(max(mid - half, 0), min(mid + half, ny))
+        g = np.where(seen[:, band], ground[:, band], np.nan)
+        with np.errstate(all="ignore"):
+            profile = np.nanmedian(g, axis=1) if np.isfinite(g).any() else np.full(len(g), np.nan)
+            clear = np.nanmin(np.where(seen[:, band], clearance[:, band], np.nan), axis=1)
+        xs = (np.arange(len(profile)) + 0.5) * p.cell
+        known = np.isfinite(profile)
+        clear = np.where(np.isfinite(clear), clear, np.inf)
+        low = (clear < p.passage_clearance) & known
+        run = _first_run(low, p.passage_bins)
+        if run is not None:
+            margin = float(np.clip((p.passage_clearance - np.median(clear[low])) / 0.3, 0, 1))
+            return "passage", 0.5 + 0.5 * margin, float(xs[run] - p.cell / 2), 0.0, 0.0, float(np.min(clear[low]))
+        prof = profile[known]
+        px = xs[known]
+        if len(prof) < 5:
+            return "flat", 0.5, math.inf, 0.0, 0.0, math.inf
+        raised = prof > p.rise_threshold
+        if not raised.any():
+            margin = float(np.clip(1 - np.nanmax(prof) / p.rise_threshold, 0, 1))
+            return "flat", 0.5 + 0.5 * margin, math.inf, 0.0, 0.0, math.inf
+        first = int(np.argmax(raised))
+        # the rising part: from a little before the first raised bin to the top (or 1.6 m on)
+        start = max(first - 3, 0)
+        stop = min(len(prof), start + int(round(1.6 / p.cell)))
+        seg_x, seg_z = px[start:stop], prof[start:stop]
+        diffs = np.diff(seg_z)
+        jumps = diffs[diffs > p.jump_threshold]
+        total_rise = float(max(seg_z.max() - seg_z.min(), 1e-6))
+        jump_share = float(jumps.sum() / total_rise) if len(jumps) else 0.0
+        if jump_share > 0.5 and len(jumps) >= 1:
+            step_height = float(np.median(jumps))
+            confidence = 0.5 + 0.5 * float(np.clip((jump_share - 0.5) / 0.3, 0, 1))
+            boundary = float(px[first] - p.cell / 2)
+            return "stairs", confidence, boundary, 0.0, step_height, math.inf
+        # slope: a line through the rising bins (those above the floor), its zero crossing
+        rising = seg_z > p.rise_threshold / 2
+        if rising.sum() >= 3:
+            k, b = np.polyfit(seg_x[rising], seg_z[rising], 1)
+        else:
+            k, b = np.polyfit(seg_x, seg_z, 1)
+        angle = math.degrees(math.atan(max(k, 0.0)))
+        boundary = float(-b / k) if k > 1e-3 else float(px[first])
+        confidence = 0.5 + 0.5 * float(np.clip((0.5 - jump_share) / 0.3, 0, 1))
+        return "slope", confidence, boundary, angle, 0.0, math.inf
+
+    # -- 5. the passable cells ---------------------------------------------------------------------------
+    def _passable_cells(
+        self, ground: np.ndarray, top_ground: np.ndarray, clearance: np.ndarray, seen: np.ndarray
+    ) -> np.ndarray:
+        """(nx, ny) bool: cells reachable from the first metre ahead through neighbour steps of at most
+        ``max_step`` under ``min_headroom`` of free height, whose own surface is smooth and not steep."""
+        p = self.p
+        g = np.where(seen, ground, np.nan)
+        step = np.zeros_like(g)
+        incline = np.zeros_like(g)
+        for axis in (0, 1):
+            ahead, behind = np.roll(g, -1, axis), np.roll(g, 1, axis)
+            for neighbour in (ahead, behind):
+                d = np.abs(neighbour - g)
+                step = np.fmax(step, np.where(np.isfinite(d), d, 0.0))
+            central = np.abs(ahead - behind) / (2 * p.cell)
+            incline = np.fmax(incline, np.where(np.isfinite(central), central, 0.0))
+        connect = (seen & (step <= p.max_step) & (clearance > p.min_headroom)).astype(np.uint8)
+        # far cells hold few points and leave unseen gaps: close one-cell holes before connecting
+        connect = cv2.morphologyEx(connect, cv2.MORPH_CLOSE, np.ones((3, 3), np.uint8)) & (step <= p.max_step)
+        _, components = cv2.connectedComponents(connect, connectivity=4)
+        start = components[: max(int(round(1.0 / p.cell)), 1), :]  # the first metre ahead
+        reachable = np.isin(components, np.unique(start[start > 0]))
+        smooth = (top_ground - ground < p.max_roughness) & (incline < math.tan(math.radians(p.max_incline_deg)))
+        # a stair's edge cells are rough (both levels in one cell) but walked over: keep cells whose
+        # rough part is a single step of at most max_step between two smooth neighbours
+        edge = reachable & ~smooth & (top_ground - ground <= p.max_step)
+        ok = (reachable & (smooth | edge)).astype(np.uint8)
+        # specks: components of fewer than min_cells cells (an opening would also eat the map's first row)
+        count, parts, stats, _ = cv2.connectedComponentsWithStats(ok, connectivity=4)
+        small = np.flatnonzero(stats[:, cv2.CC_STAT_AREA] < 4)
+        return (ok > 0) & ~np.isin(parts, small[small > 0])
+
+
+def _upward_pixels(points: np.ndarray, max_tilt_deg: float) -> np.ndarray:
+    """(H, W) bool: pixels whose surface normal, from 5 x 5 box-averaged points (noise averaged out,
+    dropouts skipped), lies within ``max_tilt_deg`` of vertical."""
+    valid = np.isfinite(points[..., 0]).astype(np.float32)
+    filled = np.nan_to_num(points, nan=0.0).astype(np.float32)
+    weight = cv2.blur(valid, (5, 5))
+    smooth = np.stack([cv2.blur(filled[..., k], (5, 5)) for k in range(3)], axis=-1) / np.maximum(weight, 1e-6)[..., None]
+    dv, du = np.gradient(smooth, axis=(0, 1))
+    normal = np.cross(du, dv)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cos = np.abs(normal[..., 2]) / np.linalg.norm(normal, axis=-1)
+    return np.nan_to_num(cos, nan=1.0) > math.cos(math.radians(max_tilt_deg))
+
+
+def _first_run(mask: np.ndarray, length: int) -> int | None:
+    """Index where ``mask`` first holds ``length`` True values in a row, or None."""
+    count = 0
+    for i, value in enumerate(mask):
+        count = count + 1 if value else 0
+        if count >= length:
+            return i - length + 1
+    return None

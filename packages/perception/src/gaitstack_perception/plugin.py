@@ -1,0 +1,5 @@
+"""Registers the perceptors and the ``gaitstack perception`` commands."""
+
+from __future__ import annotations
+
+import gaitstack
