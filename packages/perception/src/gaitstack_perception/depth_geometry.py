@@ -45,15 +45,20 @@ class DepthGeometryParams(Params):
     half_width: float = Field(2.0, gt=0.2, le=10, description="map half width [m]")
     corridor_half_width: float = Field(0.4, gt=0, description="half width of the corridor profile [m]")
     near_x: tuple[float, float] = Field((0.3, 3.0), description="x range of the floor fit [m]")
-    max_tilt_deg: float = Field(10.0, gt=0, le=45, description="tilt prior of the floor plane [deg]")
+    max_tilt_deg: float = Field(
+        5.0, gt=0, le=45, description="tilt prior of the floor plane [deg]: above the mount's error, below ramps"
+    )
     max_offset: float = Field(0.15, gt=0, description="height prior of the floor plane [m]")
     ransac_iterations: int = Field(60, ge=1, description="RANSAC hypotheses")
     inlier_band: float = Field(0.03, gt=0, description="RANSAC inlier distance [m]")
     overhead_gap: float = Field(0.3, gt=0, description="points this far above the ground count as overhead [m]")
     passage_clearance: float = Field(1.75, gt=0, description="overhead clearance below this is a passage [m]")
-    passage_bins: int = Field(3, ge=1, description="consecutive low-clearance bins that make a passage")
+    passage_bins: int = Field(3, ge=1, description="consecutive low-clearance or narrow bins that make a passage")
+    passage_width: float = Field(1.4, gt=0, description="a free width below this between obstacles is a passage [m]")
     rise_threshold: float = Field(0.06, gt=0, description="ground rise that is not flat [m]")
-    jump_threshold: float = Field(0.05, gt=0, description="a bin-to-bin rise this large is a step edge [m]")
+    jump_threshold: float = Field(0.05, gt=0, description="a riser event this high is a step edge [m]")
+    flat_tolerance: float = Field(0.02, ge=0, description="bin-to-bin rise still counted as flat tread [m]")
+    riser_length: float = Field(0.3, gt=0, description="longest x extent of one riser event [m] (under a tread)")
     max_step: float = Field(0.22, gt=0, description="largest step between passable cells [m]")
     max_roughness: float = Field(0.10, gt=0, description="largest height range within a passable cell [m]")
     max_incline_deg: float = Field(25.0, gt=0, lt=90, description="steepest passable incline [deg]")
@@ -141,10 +146,17 @@ class DepthGeometry:
         in_band = layer <= p.overhead_gap
         np.maximum.at(top_ground, cells[in_band], zi[in_band])
         np.minimum.at(overhead, cells[~in_band], zi[~in_band])
-        ground, top_ground, overhead = (a.reshape(nx, ny) for a in (ground, top_ground, overhead))
+        # the ground level of a cell: the mean of its lowest band of points (the minimum alone is biased
+        # low by depth noise)
+        low_band = layer <= p.surface_band
+        level_sum = np.bincount(cells[low_band], zi[low_band], minlength=nx * ny)
+        level_count = np.bincount(cells[low_band], minlength=nx * ny)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            level = np.where(level_count > 0, level_sum / level_count, np.inf)
+        ground, top_ground, overhead, level = (a.reshape(nx, ny) for a in (ground, top_ground, overhead, level))
         seen = np.isfinite(ground)
         clearance = overhead - np.where(seen, ground, 0.0)
-        label, confidence, boundary, slope_deg, step_height, min_clear = self._classify(ground, clearance, seen)
+        label, confidence, boundary, slope_deg, step_height, min_clear = self._classify(level, clearance, seen)
         passable_cells = self._passable_cells(ground, top_ground, clearance, seen)
         # pixels on passable ground
         pix_passable = np.zeros(depth.shape, dtype=bool)
@@ -155,7 +167,9 @@ class DepthGeometry:
         up = _upward_pixels(points_img, p.max_incline_deg + 20.0).ravel()[valid_idx]  # risers are not ground
         pix_passable.ravel()[valid_idx[cell_ok & near_ground & up]] = True
         pix_passable = cv2.morphologyEx(pix_passable.astype(np.uint8), cv2.MORPH_CLOSE, np.ones((3, 3), np.uint8)) > 0
-        ground_points = np.column_stack([x[inside][cell_ok & near_ground], y[inside][cell_ok & near_ground], zi[cell_ok & near_ground]])
+        ground_points = np.column_stack(
+            [x[inside][cell_ok & near_ground], y[inside][cell_ok & near_ground], zi[cell_ok & near_ground]]
+        )
         return TerrainEstimate(
             label=label,
             confidence=confidence,
@@ -179,18 +193,41 @@ class DepthGeometry:
             profile = np.nanmedian(g, axis=1) if np.isfinite(g).any() else np.full(len(g), np.nan)
             clear = np.nanmin(np.where(seen[:, band], clearance[:, band], np.nan), axis=1)
         xs = (np.arange(len(profile)) + 0.5) * p.cell
+        edges = _running_nanmedian(profile, 3)  # keeps 25-35 cm stair treads' edges for the jump test
+        profile = _running_nanmedian(profile, 5)  # 25 cm: depth noise out, for rises and ramp lines
         known = np.isfinite(profile)
+        # the ground cannot rise more than a step between bins: higher bins are obstacles (a box, the
+        # underside of smoke or a fallen shelf seen with no floor below), not ground
+        level = 0.0
+        for i in np.flatnonzero(known):
+            if profile[i] > level + p.max_step:
+                known[i] = False
+            else:
+                level = max(level, profile[i]) if profile[i] > level else level
         clear = np.where(np.isfinite(clear), clear, np.inf)
-        low = (clear < p.passage_clearance) & known
+        width = self._free_width(clearance, seen)
+        low = ((clear < p.passage_clearance) & known) | (width < p.passage_width)
         run = _first_run(low, p.passage_bins)
         if run is not None:
-            margin = float(np.clip((p.passage_clearance - np.median(clear[low])) / 0.3, 0, 1))
-            return "passage", 0.5 + 0.5 * margin, float(xs[run] - p.cell / 2), 0.0, 0.0, float(np.min(clear[low]))
+            lows = clear[low & np.isfinite(clear)]
+            margin = float(np.clip((p.passage_clearance - np.median(lows)) / 0.3, 0, 1)) if len(lows) else 0.5
+            return (
+                "passage",
+                0.5 + 0.5 * margin,
+                float(xs[run] - p.cell / 2),
+                0.0,
+                0.0,
+                float(np.min(lows, initial=np.inf)),
+            )
         prof = profile[known]
+        prof_edges = edges[known]
         px = xs[known]
         if len(prof) < 5:
             return "flat", 0.5, math.inf, 0.0, 0.0, math.inf
-        raised = prof > p.rise_threshold
+        raised = np.zeros(len(prof), dtype=bool)
+        run_start = _first_run(prof > p.rise_threshold, 4)  # a rise persists over 20 cm, noise does not
+        if run_start is not None:
+            raised[run_start:] = prof[run_start:] > p.rise_threshold
         if not raised.any():
             margin = float(np.clip(1 - np.nanmax(prof) / p.rise_threshold, 0, 1))
             return "flat", 0.5 + 0.5 * margin, math.inf, 0.0, 0.0, math.inf
@@ -199,13 +236,33 @@ class DepthGeometry:
         start = max(first - 3, 0)
         stop = min(len(prof), start + int(round(1.6 / p.cell)))
         seg_x, seg_z = px[start:stop], prof[start:stop]
-        diffs = np.diff(seg_z)
-        jumps = diffs[diffs > p.jump_threshold]
-        total_rise = float(max(seg_z.max() - seg_z.min(), 1e-6))
-        jump_share = float(jumps.sum() / total_rise) if len(jumps) else 0.0
-        if jump_share > 0.5 and len(jumps) >= 1:
-            step_height = float(np.median(jumps))
-            confidence = 0.5 + 0.5 * float(np.clip((jump_share - 0.5) / 0.3, 0, 1))
+        seg_edges = prof_edges[start:stop]
+        finite = np.isfinite(seg_edges)
+        ex, ez = seg_x[finite], seg_edges[finite]
+        # stairs rise in sharp risers between flat treads; a ramp rises all along. Consecutive rising
+        # differences are merged into one riser event (a riser seen between two bins splits its jump);
+        # ``sharpness`` = share of the total rise made in events no longer than ``riser_length``.
+        diffs = np.diff(ez)
+        dx = np.diff(ex)
+        rising_step = diffs > p.flat_tolerance
+        total = float(np.clip(diffs, 0, None).sum()) or 1e-6
+        sharp, jumps, k = 0.0, [], 0
+        while k < len(diffs):
+            if not rising_step[k]:
+                k += 1
+                continue
+            m = k
+            while m + 1 < len(diffs) and rising_step[m + 1]:
+                m += 1
+            rise, length = float(diffs[k : m + 1].sum()), float(dx[k : m + 1].sum())
+            if rise > p.jump_threshold and length <= p.riser_length:
+                sharp += rise
+                jumps.append(rise)
+            k = m + 1
+        flatness = 1.0 - sharp / total  # ~0 for stairs, ~1 for a ramp
+        if flatness < 0.4:
+            step_height = float(np.median(jumps)) if jumps else 0.0
+            confidence = 0.5 + 0.5 * float(np.clip((0.4 - flatness) / 0.3, 0, 1))
             boundary = float(px[first] - p.cell / 2)
             return "stairs", confidence, boundary, 0.0, step_height, math.inf
         # slope: a line through the rising bins (those above the floor), its zero crossing
@@ -216,8 +273,26 @@ class DepthGeometry:
             k, b = np.polyfit(seg_x, seg_z, 1)
         angle = math.degrees(math.atan(max(k, 0.0)))
         boundary = float(-b / k) if k > 1e-3 else float(px[first])
-        confidence = 0.5 + 0.5 * float(np.clip((0.5 - jump_share) / 0.3, 0, 1))
+        confidence = 0.5 + 0.5 * float(np.clip((flatness - 0.4) / 0.4, 0, 1))
         return "slope", confidence, boundary, angle, 0.0, math.inf
+
+    def _free_width(self, clearance: np.ndarray, seen: np.ndarray) -> np.ndarray:
+        """(nx,) free width [m] around the heading axis per x bin: the run of cells about y = 0 without
+        an obstacle under ``passage_clearance`` (inf where the bin is not seen across the corridor)."""
+        p = self.p
+        nx, ny = clearance.shape
+        mid = ny // 2
+        blocked = seen & (clearance < p.passage_clearance)
+        width = np.full(nx, np.inf)
+        reach = int(round(1.5 / p.cell))  # look 1.5 m to each side
+        for i in range(nx):
+            if not seen[i, mid - 2 : mid + 2].any():
+                continue
+            left = np.flatnonzero(blocked[i, mid : mid + reach])
+            right = np.flatnonzero(blocked[i, max(mid - reach, 0) : mid][::-1])
+            if len(left) and len(right):
+                width[i] = (left[0] + right[0]) * p.cell
+        return width
 
     # -- 5. the passable cells ---------------------------------------------------------------------------
     def _passable_cells(
@@ -240,7 +315,10 @@ class DepthGeometry:
         # far cells hold few points and leave unseen gaps: close one-cell holes before connecting
         connect = cv2.morphologyEx(connect, cv2.MORPH_CLOSE, np.ones((3, 3), np.uint8)) & (step <= p.max_step)
         _, components = cv2.connectedComponents(connect, connectivity=4)
-        start = components[: max(int(round(1.0 / p.cell)), 1), :]  # the first metre ahead
+        # start: the nearest half metre of seen ground in front of the robot (the view may begin 1.5 m out)
+        rows = np.flatnonzero(seen[:, ground.shape[1] // 2 - 6 : ground.shape[1] // 2 + 6].any(axis=1))
+        first = int(rows[0]) if len(rows) else 0
+        start = components[first : first + max(int(round(0.5 / p.cell)), 1), :]
         reachable = np.isin(components, np.unique(start[start > 0]))
         smooth = (top_ground - ground < p.max_roughness) & (incline < math.tan(math.radians(p.max_incline_deg)))
         # a stair's edge cells are rough (both levels in one cell) but walked over: keep cells whose
@@ -259,12 +337,28 @@ def _upward_pixels(points: np.ndarray, max_tilt_deg: float) -> np.ndarray:
     valid = np.isfinite(points[..., 0]).astype(np.float32)
     filled = np.nan_to_num(points, nan=0.0).astype(np.float32)
     weight = cv2.blur(valid, (5, 5))
-    smooth = np.stack([cv2.blur(filled[..., k], (5, 5)) for k in range(3)], axis=-1) / np.maximum(weight, 1e-6)[..., None]
+    smooth = (
+        np.stack([cv2.blur(filled[..., k], (5, 5)) for k in range(3)], axis=-1) / np.maximum(weight, 1e-6)[..., None]
+    )
     dv, du = np.gradient(smooth, axis=(0, 1))
     normal = np.cross(du, dv)
     with np.errstate(invalid="ignore", divide="ignore"):
         cos = np.abs(normal[..., 2]) / np.linalg.norm(normal, axis=-1)
     return np.nan_to_num(cos, nan=1.0) > math.cos(math.radians(max_tilt_deg))
+
+
+def _running_nanmedian(values: np.ndarray, window: int) -> np.ndarray:
+    """Median over a centred window, ignoring NaN; NaN where the window holds none or the value is NaN."""
+    half = window // 2
+    padded = np.pad(values, half, constant_values=np.nan)
+    windows = np.lib.stride_tricks.sliding_window_view(padded, window)
+    with np.errstate(all="ignore"):
+        import warnings
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            out = np.nanmedian(windows, axis=1)
+    return np.where(np.isfinite(values), out, np.nan)
 
 
 def _first_run(mask: np.ndarray, length: int) -> int | None:

@@ -1,5 +1,3 @@
 """Registers the perceptors and the ``gaitstack perception`` commands."""
 
 from __future__ import annotations
-
-import gaitstack

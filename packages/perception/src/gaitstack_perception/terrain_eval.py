@@ -118,7 +118,9 @@ class TerrainScores:
         }
 
 
-def evaluate_terrain(perceptor, frames: Iterator[EvalFrame], range_x: float = 4.5, half_width: float = 2.0) -> TerrainScores:
+def evaluate_terrain(
+    perceptor, frames: Iterator[EvalFrame], range_x: float = 4.5, half_width: float = 2.0
+) -> TerrainScores:
     scores = TerrainScores()
     for item in frames:
         start = time.perf_counter()
@@ -133,6 +135,10 @@ def evaluate_terrain(perceptor, frames: Iterator[EvalFrame], range_x: float = 4.
         union = (gt | pred).sum()
         scores.ious.append(float((gt & pred).sum() / union) if union else 1.0)
         true_boundary = truth.boundary_x - item.frame.pose.x
-        if math.isfinite(true_boundary) and math.isfinite(estimate.boundary_distance) and truth.terrain == estimate.label:
+        if (
+            math.isfinite(true_boundary)
+            and math.isfinite(estimate.boundary_distance)
+            and truth.terrain == estimate.label
+        ):
             scores.boundary_errors.append(abs(estimate.boundary_distance - true_boundary))
     return scores

@@ -4,7 +4,8 @@ A scene is a corridor of a warehouse in the robot's frame (the robot at the orig
 floor at z = 0): side walls ``width`` apart and an end wall; ahead at ``boundary_x`` one terrain
 feature (a ramp, a staircase, a passage under a collapsed shelf, or nothing); along the walls racks
 (``shelf``), boxes, fire hydrants and exit signs; in the air translucent smoke and, low down, flame
-look-alikes. Every geom is named ``<class>__<instance>__<part>`` (``scene_classes.geom_name``), so a
+look-alikes (smoke hangs as layers under the ceiling, above 1.85 m: a
+humanoid's head clears it). Every geom is named ``<class>__<instance>__<part>`` (``scene_classes.geom_name``), so a
 label render gives classes and instances directly. Everything is drawn from one seeded generator.
 
 Dimensions (uniform ranges): ramps 8-20 deg over 1.5-3 m; stairs 4-9 steps of 0.10-0.18 m rise and
@@ -70,7 +71,9 @@ def build_scene(rng: np.random.Generator, terrain: str | None = None) -> tuple[m
     if terrain not in TERRAIN_CLASSES:
         from gaitstack import GaitstackError
 
-        raise GaitstackError(f"unknown terrain class '{terrain}'", where="terrain", choices=TERRAIN_CLASSES, got=terrain)
+        raise GaitstackError(
+            f"unknown terrain class '{terrain}'", where="terrain", choices=TERRAIN_CLASSES, got=terrain
+        )
     spec = mujoco.MjSpec()
     spec.compiler.degree = False
     spec.visual.global_.offwidth = 640
@@ -122,8 +125,20 @@ def _add_feature(world, rng: np.random.Generator, terrain: str, x0: float, width
         rgba = _grey(rng, 0.5, 0.12)
         for k in range(n):
             top = (k + 1) * rise
-            _box(world, geom_name("steps", 0, f"step{k}"), (x0 + (k + 0.5) * run, 0, top / 2), (run / 2, hw, top / 2), rgba)
-        _box(world, geom_name("steps", 0, "landing"), (x0 + n * run + 0.75, 0, n * rise / 2), (0.75, hw, n * rise / 2), rgba)
+            _box(
+                world,
+                geom_name("steps", 0, f"step{k}"),
+                (x0 + (k + 0.5) * run, 0, top / 2),
+                (run / 2, hw, top / 2),
+                rgba,
+            )
+        _box(
+            world,
+            geom_name("steps", 0, "landing"),
+            (x0 + n * run + 0.75, 0, n * rise / 2),
+            (0.75, hw, n * rise / 2),
+            rgba,
+        )
         return SceneTruth("stairs", x0, step_height=rise, width=width)
     # passage: a shelf collapsed across the corridor, racks on both sides leaving a gap
     clearance = float(rng.uniform(1.0, 1.45))
@@ -132,7 +147,14 @@ def _add_feature(world, rng: np.random.Generator, terrain: str, x0: float, width
     board = _grey(rng, 0.35, 0.08)
     board[0] *= 1.25  # rusty
     tilt = float(rng.uniform(-0.08, 0.08))
-    _box(world, geom_name("shelf", 0, "collapsed"), (x0 + length / 2, 0, clearance + 0.04), (length / 2, hw + 0.3, 0.04), board, (tilt, 0, 0))
+    _box(
+        world,
+        geom_name("shelf", 0, "collapsed"),
+        (x0 + length / 2, 0, clearance + 0.04),
+        (length / 2, hw + 0.3, 0.04),
+        board,
+        (tilt, 0, 0),
+    )
     for k, side in enumerate((-1, 1)):
         y = side * (gap / 2 + 0.25)
         _box(world, geom_name("shelf", 1 + k, "rack"), (x0 + length / 2, y, 0.9), (length / 2, 0.25, 0.9), board)
@@ -162,31 +184,71 @@ def _add_clutter(world, rng: np.random.Generator, width: float, terrain: str, x0
         x, y, side = along_wall()
         k = instance["box"] = instance["box"] + 1
         s = float(rng.uniform(0.15, 0.35))
-        _box(world, geom_name("box", k, "body"), (x, y, s), (s, s, s), [0.6, 0.45, 0.25, 1.0], (0, 0, float(rng.uniform(0, 1))))
+        _box(
+            world,
+            geom_name("box", k, "body"),
+            (x, y, s),
+            (s, s, s),
+            [0.6, 0.45, 0.25, 1.0],
+            (0, 0, float(rng.uniform(0, 1))),
+        )
     for _ in range(int(rng.integers(0, 4))):  # hydrants: a red body and cap
         x, y, side = along_wall()
         k = instance["hydrant"] = instance["hydrant"] + 1
         red = [float(rng.uniform(0.7, 0.9)), 0.08, 0.06, 1.0]
-        world.add_geom(name=geom_name("hydrant", k, "body"), type=mujoco.mjtGeom.mjGEOM_CYLINDER, pos=[x, y, 0.3], size=[0.12, 0.3, 0], rgba=red)
-        world.add_geom(name=geom_name("hydrant", k, "cap"), type=mujoco.mjtGeom.mjGEOM_SPHERE, pos=[x, y, 0.62], size=[0.12, 0, 0], rgba=red)
-        world.add_geom(name=geom_name("hydrant", k, "nozzle"), type=mujoco.mjtGeom.mjGEOM_CYLINDER, pos=[x, y - 0.14 * (1 if y > 0 else -1), 0.42], size=[0.05, 0.06, 0], rgba=red, euler=[math.pi / 2, 0, 0])
+        world.add_geom(
+            name=geom_name("hydrant", k, "body"),
+            type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+            pos=[x, y, 0.3],
+            size=[0.12, 0.3, 0],
+            rgba=red,
+        )
+        world.add_geom(
+            name=geom_name("hydrant", k, "cap"),
+            type=mujoco.mjtGeom.mjGEOM_SPHERE,
+            pos=[x, y, 0.62],
+            size=[0.12, 0, 0],
+            rgba=red,
+        )
+        world.add_geom(
+            name=geom_name("hydrant", k, "nozzle"),
+            type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+            pos=[x, y - 0.14 * (1 if y > 0 else -1), 0.42],
+            size=[0.05, 0.06, 0],
+            rgba=red,
+            euler=[math.pi / 2, 0, 0],
+        )
     for _ in range(int(rng.integers(0, 3))):  # exit signs: green panels on the walls, low enough to be seen
         x, y, side = along_wall()
         k = instance["exit"] = instance["exit"] + 1
-        _box(world, geom_name("exit", k, "sign"), (x, side * (half - 0.02), float(rng.uniform(0.9, 1.8))), (0.2, 0.01, 0.1), [0.1, 0.75, 0.25, 1.0])
-    for _ in range(int(rng.integers(0, 4))):  # smoke: translucent grey clouds, no collision
+        _box(
+            world,
+            geom_name("exit", k, "sign"),
+            (x, side * (half - 0.02), float(rng.uniform(0.9, 1.8))),
+            (0.2, 0.01, 0.1),
+            [0.1, 0.75, 0.25, 1.0],
+        )
+    for _ in range(int(rng.integers(0, 4))):  # smoke: translucent grey layers under the ceiling, no collision
         k = instance["smoke"] = instance["smoke"] + 1
-        r = float(rng.uniform(0.3, 0.9))
+        r = float(rng.uniform(0.4, 1.0))
         world.add_geom(
-            name=geom_name("smoke", k, "cloud"), type=mujoco.mjtGeom.mjGEOM_ELLIPSOID,
-            pos=[float(rng.uniform(1.0, 8.0)), float(rng.uniform(-half, half)), float(rng.uniform(1.2, 2.8))],
-            size=[r, r * 0.8, r * 0.5], rgba=[0.45, 0.45, 0.45, float(rng.uniform(0.25, 0.55))], contype=0, conaffinity=0,
+            name=geom_name("smoke", k, "cloud"),
+            type=mujoco.mjtGeom.mjGEOM_ELLIPSOID,
+            pos=[float(rng.uniform(1.0, 8.0)), float(rng.uniform(-half, half)), float(rng.uniform(2.1, 2.9))],
+            size=[r, r * 0.8, 0.25],
+            rgba=[0.45, 0.45, 0.45, float(rng.uniform(0.25, 0.55))],
+            contype=0,
+            conaffinity=0,
         )
     for _ in range(int(rng.integers(0, 3))):  # flame look-alikes: orange, emissive, by the walls
         x, y, side = along_wall()
         k = instance["flame"] = instance["flame"] + 1
         world.add_geom(
-            name=geom_name("flame", k, "fire"), type=mujoco.mjtGeom.mjGEOM_ELLIPSOID,
-            pos=[x, y, 0.25], size=[0.15, 0.15, 0.3], rgba=[1.0, float(rng.uniform(0.35, 0.6)), 0.05, 0.85],
-            contype=0, conaffinity=0,
+            name=geom_name("flame", k, "fire"),
+            type=mujoco.mjtGeom.mjGEOM_ELLIPSOID,
+            pos=[x, y, 0.25],
+            size=[0.15, 0.15, 0.3],
+            rgba=[1.0, float(rng.uniform(0.35, 0.6)), 0.05, 0.85],
+            contype=0,
+            conaffinity=0,
         )
