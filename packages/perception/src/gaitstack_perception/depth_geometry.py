@@ -29,11 +29,12 @@ bound, how far the rise is over the flat bound, how clearly the rise is jumps or
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import cv2
 import numpy as np
-from gaitstack import Params, TerrainEstimate
+from gaitstack import InstanceMask, Params, TerrainEstimate
 from pydantic import Field
 
 from gaitstack_perception.camera_model import CameraModel
@@ -45,10 +46,18 @@ class DepthGeometryParams(Params):
     half_width: float = Field(2.0, gt=0.2, le=10, description="map half width [m]")
     corridor_half_width: float = Field(0.4, gt=0, description="half width of the corridor profile [m]")
     near_x: tuple[float, float] = Field((0.3, 3.0), description="x range of the floor fit [m]")
-    max_tilt_deg: float = Field(
-        5.0, gt=0, le=45, description="tilt prior of the floor plane [deg]: above the mount's error, below ramps"
+    floor_depth: float = Field(
+        1.0, gt=0, description="the floor fit uses points this far beyond the nearest one seen [m]"
     )
-    max_offset: float = Field(0.15, gt=0, description="height prior of the floor plane [m]")
+    max_tilt_deg: float = Field(
+        4.0, gt=0, le=45, description="tilt prior of the floor plane [deg]: above the mount's error, below ramps"
+    )
+    max_offset: float = Field(
+        0.03,
+        gt=0,
+        description="height prior of the floor plane at the robot [m]: a mis-tilted mount rotates the floor "
+        "about the camera, which moves it there by only h (1 - cos tilt)",
+    )
     ransac_iterations: int = Field(60, ge=1, description="RANSAC hypotheses")
     inlier_band: float = Field(0.03, gt=0, description="RANSAC inlier distance [m]")
     overhead_gap: float = Field(0.3, gt=0, description="points this far above the ground count as overhead [m]")
@@ -58,6 +67,10 @@ class DepthGeometryParams(Params):
     rise_threshold: float = Field(0.06, gt=0, description="ground rise that is not flat [m]")
     jump_threshold: float = Field(0.05, gt=0, description="a riser event this high is a step edge [m]")
     flat_tolerance: float = Field(0.02, ge=0, description="bin-to-bin rise still counted as flat tread [m]")
+    rise_window: float = Field(1.2, gt=0.2, description="length of the rise examined from its foot [m]")
+    stairs_flatness: float = Field(
+        0.5, gt=0, lt=1, description="below this share of the rise made outside sharp risers, it is stairs"
+    )
     riser_length: float = Field(0.3, gt=0, description="longest x extent of one riser event [m] (under a tread)")
     max_step: float = Field(0.22, gt=0, description="largest step between passable cells [m]")
     max_roughness: float = Field(0.10, gt=0, description="largest height range within a passable cell [m]")
@@ -97,6 +110,9 @@ class DepthGeometry:
         p = self.p
         near = points[(points[:, 0] > p.near_x[0]) & (points[:, 0] < p.near_x[1])]
         near = near[np.abs(near[:, 2]) < p.max_offset + math.tan(math.radians(p.max_tilt_deg)) * p.near_x[1]]
+        if len(near) >= 30:  # the robot stands on the floor: fit the nearest ``floor_depth`` m of it
+            closest = float(np.percentile(near[:, 0], 2))
+            near = near[near[:, 0] < closest + p.floor_depth]
         if len(near) < 30:
             return FloorPlane(0.0, 0.0, 0.0, 0.0)
         if len(near) > 3000:
@@ -118,8 +134,10 @@ class DepthGeometry:
         if best is None:
             return FloorPlane(0.0, 0.0, 0.0, 0.0)
         inliers = np.abs(design @ np.array(best) - near[:, 2]) < p.inlier_band
-        a, b, c = np.linalg.lstsq(design[inliers], near[inliers, 2], rcond=None)[0]
-        return FloorPlane(float(a), float(b), float(c), float(inliers.mean()))
+        # refine the tilt only (z = a x + b y): a mis-tilted mount turns the floor about the camera, so
+        # its height under the robot stays ~0, and a free intercept would lean the plane onto a ramp's foot
+        a, b = np.linalg.lstsq(design[inliers, :2], near[inliers, 2], rcond=None)[0]
+        return FloorPlane(float(a), float(b), 0.0, float(inliers.mean()))
 
     # -- the whole pipeline -------------------------------------------------------------------------
     def perceive(self, reading: dict[str, np.ndarray], camera: CameraModel) -> TerrainEstimate:
@@ -170,6 +188,10 @@ class DepthGeometry:
         ground_points = np.column_stack(
             [x[inside][cell_ok & near_ground], y[inside][cell_ok & near_ground], zi[cell_ok & near_ground]]
         )
+        cell_level = level.ravel()[cells]  # the cell's ground level: noise-averaged, unlike one pixel's height
+        instances = self._surface_instances(
+            label, confidence, depth.shape, valid_idx, cell_level, cell_ok, pix_passable
+        )
         return TerrainEstimate(
             label=label,
             confidence=confidence,
@@ -179,7 +201,26 @@ class DepthGeometry:
             boundary_distance=boundary,
             passable_mask=pix_passable,
             passable_points=ground_points.astype(np.float32),
+            instances=instances,
         )
+
+    def _surface_instances(self, label, confidence, shape, valid_idx, cell_level, cell_ok, passable) -> tuple:
+        """The walkable surfaces as object masks (the only COCO classes geometry can tell): ``floor`` =
+        passable pixels at floor level; ``slope`` / ``steps`` = the reachable raised surface (risers
+        included) when the scene is a ramp / stairs. Scores: the class confidence."""
+        raised = np.zeros(shape, dtype=bool)
+        raised.ravel()[valid_idx[cell_ok & (cell_level > self.p.rise_threshold / 2)]] = True
+        kernel = np.ones((5, 5), np.uint8)  # dropouts leave holes; masks are scored up to IoU 0.95
+        raised = cv2.morphologyEx(raised.astype(np.uint8), cv2.MORPH_CLOSE, kernel) > 0
+        floor = cv2.morphologyEx((passable & ~raised).astype(np.uint8), cv2.MORPH_CLOSE, kernel) > 0
+        floor &= ~raised
+        out = []
+        if floor.sum() >= 20:
+            out.append(InstanceMask("floor", 0.9, floor))
+        feature = {"slope": "slope", "stairs": "steps"}.get(label)
+        if feature is not None and raised.sum() >= 20:
+            out.append(InstanceMask(feature, float(confidence), raised))
+        return tuple(out)
 
     # -- 4. the corridor profile and the class --------------------------------------------------------
     def _classify(self, ground: np.ndarray, clearance: np.ndarray, seen: np.ndarray) -> tuple:
@@ -189,7 +230,8 @@ class DepthGeometry:
         mid = ny // 2
         band = slice(max(mid - half, 0), min(mid + half, ny))
         g = np.where(seen[:, band], ground[:, band], np.nan)
-        with np.errstate(all="ignore"):
+        with np.errstate(all="ignore"), warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)  # bins with nothing seen give NaN, on purpose
             profile = np.nanmedian(g, axis=1) if np.isfinite(g).any() else np.full(len(g), np.nan)
             clear = np.nanmin(np.where(seen[:, band], clearance[:, band], np.nan), axis=1)
         xs = (np.arange(len(profile)) + 0.5) * p.cell
@@ -234,7 +276,7 @@ class DepthGeometry:
         first = int(np.argmax(raised))
         # the rising part: from a little before the first raised bin to the top (or 1.6 m on)
         start = max(first - 3, 0)
-        stop = min(len(prof), start + int(round(1.6 / p.cell)))
+        stop = min(len(prof), start + int(round(p.rise_window / p.cell)))
         seg_x, seg_z = px[start:stop], prof[start:stop]
         seg_edges = prof_edges[start:stop]
         finite = np.isfinite(seg_edges)
@@ -260,20 +302,23 @@ class DepthGeometry:
                 jumps.append(rise)
             k = m + 1
         flatness = 1.0 - sharp / total  # ~0 for stairs, ~1 for a ramp
-        if flatness < 0.4:
+        if flatness < p.stairs_flatness:
             step_height = float(np.median(jumps)) if jumps else 0.0
-            confidence = 0.5 + 0.5 * float(np.clip((0.4 - flatness) / 0.3, 0, 1))
+            confidence = 0.5 + 0.5 * float(np.clip((p.stairs_flatness - flatness) / 0.3, 0, 1))
             boundary = float(px[first] - p.cell / 2)
             return "stairs", confidence, boundary, 0.0, step_height, math.inf
         # slope: a line through the rising bins (those above the floor), its zero crossing
-        rising = seg_z > p.rise_threshold / 2
+        # fit the incline only: from the floor to where the profile first reaches 90 % of its top (the
+        # plateau after it would flatten the line)
+        top = int(np.argmax(seg_z >= 0.9 * np.nanmax(seg_z)))
+        rising = (seg_z > p.rise_threshold / 2) & (np.arange(len(seg_z)) <= top)
         if rising.sum() >= 3:
             k, b = np.polyfit(seg_x[rising], seg_z[rising], 1)
         else:
             k, b = np.polyfit(seg_x, seg_z, 1)
         angle = math.degrees(math.atan(max(k, 0.0)))
         boundary = float(-b / k) if k > 1e-3 else float(px[first])
-        confidence = 0.5 + 0.5 * float(np.clip((flatness - 0.4) / 0.4, 0, 1))
+        confidence = 0.5 + 0.5 * float(np.clip((flatness - p.stairs_flatness) / 0.4, 0, 1))
         return "slope", confidence, boundary, angle, 0.0, math.inf
 
     def _free_width(self, clearance: np.ndarray, seen: np.ndarray) -> np.ndarray:
@@ -352,12 +397,9 @@ def _running_nanmedian(values: np.ndarray, window: int) -> np.ndarray:
     half = window // 2
     padded = np.pad(values, half, constant_values=np.nan)
     windows = np.lib.stride_tricks.sliding_window_view(padded, window)
-    with np.errstate(all="ignore"):
-        import warnings
-
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            out = np.nanmedian(windows, axis=1)
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        out = np.nanmedian(windows, axis=1)
     return np.where(np.isfinite(values), out, np.nan)
 
 

@@ -1,3 +1,24 @@
-"""Registers the perceptors and the ``gaitstack perception`` commands."""
+"""Registers the ``depth-geometry`` perceptor and the ``gaitstack perception`` commands."""
 
 from __future__ import annotations
+
+import gaitstack
+
+from gaitstack_perception.depth_geometry import DepthGeometry, DepthGeometryParams
+
+
+@gaitstack.hookimpl
+def gaitstack_perceptors():
+    yield gaitstack.PerceptorSpec(
+        "depth-geometry",
+        "Terrain class, boundary, slope / step height and passable region from depth geometry (no learning)",
+        DepthGeometry,
+        DepthGeometryParams,
+    )
+
+
+@gaitstack.hookimpl
+def gaitstack_cli(app):
+    from gaitstack_perception.perception_cli import add_perception_commands
+
+    add_perception_commands(app)

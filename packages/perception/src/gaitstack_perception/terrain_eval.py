@@ -61,7 +61,7 @@ def draw_pose(rng: np.random.Generator, tilt_deg: float = 0.0) -> tuple[CameraPo
     return nominal, rendered
 
 
-def held_out_frames(
+def scene_frames(
     n_scenes: int, *, noise: str = "none", frames_per_scene: int = 2, seed: int = HELD_OUT_SEED, size=(160, 120)
 ) -> Iterator[EvalFrame]:
     """Frames of scenes ``seed .. seed + n_scenes - 1``, terrain classes in turn (balanced)."""

@@ -44,6 +44,14 @@ class SceneTruth:
     width: float = 4.0
 
 
+def _quat(euler) -> list[float]:
+    """(w, x, y, z) of rotations about the fixed x, y then z axes [rad]."""
+    from scipy.spatial.transform import Rotation
+
+    x, y, z, w = Rotation.from_euler("xyz", list(euler)).as_quat()
+    return [w, x, y, z]
+
+
 def _box(spec_body, name: str, pos, size, rgba, euler=(0.0, 0.0, 0.0)) -> None:
     spec_body.add_geom(
         name=name,
@@ -51,7 +59,7 @@ def _box(spec_body, name: str, pos, size, rgba, euler=(0.0, 0.0, 0.0)) -> None:
         pos=list(pos),
         size=list(size),
         rgba=list(rgba),
-        euler=list(euler),
+        quat=_quat(euler),
         contype=1,
         conaffinity=1,
     )
@@ -216,7 +224,7 @@ def _add_clutter(world, rng: np.random.Generator, width: float, terrain: str, x0
             pos=[x, y - 0.14 * (1 if y > 0 else -1), 0.42],
             size=[0.05, 0.06, 0],
             rgba=red,
-            euler=[math.pi / 2, 0, 0],
+            quat=_quat([math.pi / 2, 0, 0]),
         )
     for _ in range(int(rng.integers(0, 3))):  # exit signs: green panels on the walls, low enough to be seen
         x, y, side = along_wall()

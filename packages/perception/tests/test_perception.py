@@ -1,0 +1,154 @@
+"""gaitstack-perception: scenes, labels, the depth-geometry perceptor, COCO data and mask AP."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import gaitstack
+import numpy as np
+import pytest
+
+NO_GL = gaitstack.gl_context_error()
+needs_gl = pytest.mark.skipif(NO_GL is not None, reason=NO_GL or "")
+
+
+def render(terrain: str, seed: int, pose=None, size=(160, 120)):
+    from gaitstack_perception.scene_render import CameraPose, SceneRenderer
+    from gaitstack_perception.warehouse_scene import build_scene
+
+    spec, truth = build_scene(np.random.default_rng(seed), terrain)
+    renderer = SceneRenderer(spec, *size)
+    pose = pose or CameraPose(pitch_deg=28.0, height=1.35)
+    try:
+        return renderer.render(pose), renderer.camera_model(pose), truth
+    finally:
+        renderer.close()
+
+
+def test_scenes_are_seeded():
+    from gaitstack_perception.warehouse_scene import build_scene
+
+    a, truth_a = build_scene(np.random.default_rng(7))
+    b, truth_b = build_scene(np.random.default_rng(7))
+    c, _ = build_scene(np.random.default_rng(8))
+    assert a.to_xml() == b.to_xml() and truth_a == truth_b
+    assert a.to_xml() != c.to_xml()
+
+
+@needs_gl
+def test_labels_name_classes_and_instances():
+    from gaitstack_perception.scene_classes import OBJECT_CLASSES
+
+    frame, _, _ = render("stairs", 3)
+    steps = OBJECT_CLASSES.index("steps")
+    assert (frame.classes == steps).mean() > 0.05  # the staircase is in view
+    # one staircase: one instance id for all its step geoms
+    assert len(np.unique(frame.instances[frame.classes == steps])) == 1
+    assert np.all(frame.instances[frame.classes == -1] == 0)
+    # treads are walkable, risers are not: both are 'steps'
+    on_steps = frame.classes == steps
+    assert 0.2 < frame.walkable[on_steps].mean() < 0.95
+
+
+@needs_gl
+@pytest.mark.parametrize("seed", [11, 12, 13])
+def test_a_known_ramp_gives_its_angle_and_boundary(seed):
+    from gaitstack_perception.depth_geometry import DepthGeometry
+
+    frame, camera, truth = render("slope", seed)
+    estimate = DepthGeometry().perceive({"depth": frame.depth}, camera)
+    assert estimate.label == "slope"
+    assert math.degrees(estimate.slope) == pytest.approx(truth.slope_deg, abs=2.0)
+    assert estimate.boundary_distance == pytest.approx(truth.boundary_x, abs=0.15)
+
+
+@needs_gl
+@pytest.mark.parametrize("seed", [21, 22, 23])
+def test_a_known_staircase_gives_its_step_height(seed):
+    from gaitstack_perception.depth_geometry import DepthGeometry
+
+    frame, camera, truth = render("stairs", seed)
+    estimate = DepthGeometry().perceive({"depth": frame.depth}, camera)
+    assert estimate.label == "stairs"
+    assert estimate.step_height == pytest.approx(truth.step_height, abs=0.03)
+    assert estimate.boundary_distance == pytest.approx(truth.boundary_x, abs=0.15)
+
+
+@needs_gl
+def test_a_passage_and_flat_ground():
+    from gaitstack_perception.depth_geometry import DepthGeometry
+
+    frame, camera, truth = render("passage", 31)
+    estimate = DepthGeometry().perceive({"depth": frame.depth}, camera)
+    assert estimate.label == "passage" and estimate.boundary_distance == pytest.approx(truth.boundary_x, abs=0.3)
+    frame, camera, _ = render("flat", 32)
+    estimate = DepthGeometry().perceive({"depth": frame.depth}, camera)
+    assert estimate.label == "flat" and math.isinf(estimate.boundary_distance)
+    assert estimate.passable_mask.shape == frame.depth.shape and estimate.passable_points.shape[1] == 3
+
+
+@needs_gl
+def test_held_out_terrain_scores_under_heavy_noise():
+    """A bounded sample (12 held-out scenes, 3 per class, 24 frames): the full figure is in the README
+    (`gaitstack perception eval`)."""
+    from gaitstack_perception.depth_geometry import DepthGeometry
+    from gaitstack_perception.terrain_eval import evaluate_terrain, scene_frames
+
+    scores = evaluate_terrain(DepthGeometry(), scene_frames(12, noise="heavy"))
+    assert len(scores.labels) == 24
+    assert scores.class_accuracy >= 0.8
+    assert scores.passable_iou >= 0.85
+
+
+@needs_gl
+def test_the_data_set_round_trips_through_pycocotools(tmp_path):
+    from gaitstack_perception.coco_dataset import load_depth, write_dataset
+    from gaitstack_perception.coco_eval import mask_ap
+    from pycocotools.coco import COCO
+
+    coco = write_dataset(tmp_path, 4, seed=5)
+    api = COCO(str(tmp_path / "annotations.json"))
+    assert sorted(api.getCatIds()) == [1, 2, 3, 4, 5, 6]
+    assert len(api.getImgIds()) == 8 and len(api.getAnnIds()) == len(coco["annotations"]) > 8
+    for ann in api.loadAnns(api.getAnnIds()[:10]):
+        mask = api.annToMask(ann)
+        assert mask.sum() == ann["area"] and mask.shape == (120, 160)
+    image = coco["images"][0]
+    depth = load_depth(tmp_path, image)
+    assert depth.shape == (120, 160) and np.isfinite(depth).mean() > 0.5
+    assert json.loads((tmp_path / "annotations.json").read_text())["categories"][0]["name"] == "floor"
+    # the ground truth as detections scores 1; shifted by 8 px, less
+    perfect = [{**a, "score": 1.0} for a in coco["annotations"]]
+    assert mask_ap(coco, perfect)["mAP"] == pytest.approx(1.0)
+    from gaitstack_perception.coco_dataset import encode_mask
+
+    shifted = [
+        {**a, "segmentation": encode_mask(np.roll(api.annToMask(a), 8, axis=1) > 0), "score": 1.0}
+        for a in coco["annotations"]
+    ]
+    assert mask_ap(coco, shifted)["mAP"] < 0.8
+
+
+def test_an_unknown_class_in_a_prompt_list_is_named():
+    from gaitstack_perception.coco_eval import mask_ap
+
+    with pytest.raises(gaitstack.GaitstackError, match="unknown class 'hydrnt'.*Did you mean 'hydrant'"):
+        mask_ap({"images": [], "annotations": [], "categories": []}, [], ("floor", "hydrnt"))
+
+
+def test_threads_are_pinned_to_one_by_default(monkeypatch):
+    import cv2
+    from gaitstack_perception.threads import pin_threads
+    from threadpoolctl import threadpool_info
+
+    monkeypatch.delenv("GAITSTACK_PERCEPTION_THREADS", raising=False)
+    assert pin_threads() == 1
+    assert cv2.getNumThreads() == 1
+    assert all(pool["num_threads"] == 1 for pool in threadpool_info())
+
+
+def test_the_perceptor_is_registered():
+    spec = gaitstack.get_registry().get("perceptors", "depth-geometry")
+    perceptor = spec.factory(spec.params())
+    assert hasattr(perceptor, "perceive") and spec.provider == "gaitstack-perception"
