@@ -34,6 +34,8 @@ def short_run_arguments(manifest: dict, out: Path) -> list[str]:
     task = manifest["task"]
     command = JOB_COMMANDS.get(task["name"], "run")
     args = [command, "--out", str(out), "-q"]
+    if task["name"] == "perceive-course":  # a job run by `gaitstack run`: a few frames of the course
+        return args + ["--set", "task.params.end_x=1.0", "--set", "task.params.video=false"]
     if command == "run":
         duration = short_duration(manifest)
         args += ["--set", f"task.params.duration={duration}", "--set", "run.video=false"]
@@ -79,7 +81,7 @@ def test_manifest_runs_from_the_cli(path, tmp_path):
     )
     assert result.returncode == 0, f"{' '.join(args)}\n{result.stdout[-2000:]}\n{result.stderr[-2000:]}"
     assert "Traceback" not in result.stderr
-    if args[0] == "run":
+    if args[0] == "run" and manifest["task"]["name"] != "perceive-course":
         metrics = json.loads((out / "metrics.json").read_text())
         assert metrics["duration_s"] == pytest.approx(short_duration(manifest), abs=0.05)
         assert not metrics.get("diverged", False)

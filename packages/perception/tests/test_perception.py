@@ -152,3 +152,50 @@ def test_the_perceptor_is_registered():
     spec = gaitstack.get_registry().get("perceptors", "depth-geometry")
     perceptor = spec.factory(spec.params())
     assert hasattr(perceptor, "perceive") and spec.provider == "gaitstack-perception"
+
+
+@needs_gl
+def test_the_course_job_scores_each_frame(tmp_path):
+    """A short course (a ramp, then a bar): per-frame rows, the plot, the video, and the ramp is seen."""
+    import csv
+
+    text = """name = "course-test"
+[robot]
+name = "humanoid22"
+[world]
+terrain = [{ name = "flat" }, { name = "slope", params = { angle = 12.0, start_x = 3.0, length = 2.0, plateau = 1.0 } },
+  { name = "overhead-bar", params = { x = 8.5, clearance = 1.3, depth = 1.0, thickness = 0.1 } }]
+[controller]
+name = "pd-hold"
+[task]
+name = "perceive-course"
+params = { start_x = 0.0, end_x = 6.0, speed = 1.0, frame_rate = 2.0, noise = "none" }
+"""
+    metrics = gaitstack.run_job(gaitstack.loads_manifest(text), out=tmp_path / "course")
+    rows = list(csv.DictReader((tmp_path / "course" / "frames.csv").open()))
+    assert len(rows) == metrics["frames"] == 13
+    assert {"course.png", "masks.mp4", "frames.csv", "metrics.json"} <= {
+        p.name for p in (tmp_path / "course").iterdir()
+    }
+    ahead = [r for r in rows if float(r["x"]) < 2.5]  # the ramp 0.5-3 m ahead
+    assert sum(r["estimate"] == "slope" for r in ahead) >= len(ahead) - 1
+    assert metrics["recall"]["slope"] >= 0.7
+
+
+def test_course_truth_from_the_terrain_parameters():
+    from types import SimpleNamespace
+
+    from gaitstack_perception.perceive_course import course_truth, truth_at
+
+    features = course_truth(
+        [
+            ("flat", SimpleNamespace()),
+            ("stairs", SimpleNamespace(start_x=5.0, count=4, step_depth=0.3, direction="up")),
+            ("overhead-bar", SimpleNamespace(x=10.0, depth=2.0)),
+        ]
+    )
+    assert features == [(5.0, 6.2, "stairs"), (9.0, 11.0, "passage")]
+    assert truth_at(features, 0.0, 4.5) == ("flat", math.inf)
+    assert truth_at(features, 1.0, 4.5) == ("stairs", 4.0)
+    assert truth_at(features, 5.5, 4.5) == ("stairs", 0.0)
+    assert truth_at(features, 7.0, 4.5) == ("passage", 2.0)

@@ -62,6 +62,7 @@ _LAZY = {
     "Sensor": "gaitstack.sensors.sensor",
     "SensorReading": "gaitstack.sensors.sensor",
     "RGBDCamera": "gaitstack.sensors.rgbd_camera",
+    "RGBDCameraParams": "gaitstack.sensors.rgbd_camera",
     "gl_context_error": "gaitstack.sensors.offscreen_rgbd",
     "OffscreenRGBD": "gaitstack.sensors.offscreen_rgbd",
     "camera_quaternion": "gaitstack.sensors.rgbd_camera",
@@ -126,7 +127,13 @@ if TYPE_CHECKING:  # the lazy names, for type checkers and editors
     from gaitstack.robot import RobotDescription
     from gaitstack.robot_check import check_robot_folder
     from gaitstack.sensors.offscreen_rgbd import OffscreenRGBD, gl_context_error
-    from gaitstack.sensors.rgbd_camera import NOISE_PROFILES, RGBDCamera, camera_quaternion, noisy_depth
+    from gaitstack.sensors.rgbd_camera import (
+        NOISE_PROFILES,
+        RGBDCamera,
+        RGBDCameraParams,
+        camera_quaternion,
+        noisy_depth,
+    )
     from gaitstack.sensors.sensor import Sensor, SensorReading
     from gaitstack.sim.command_applier import PDServo
     from gaitstack.sim.recorder import Recording

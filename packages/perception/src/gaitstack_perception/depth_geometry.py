@@ -266,13 +266,27 @@ class DepthGeometry:
         px = xs[known]
         if len(prof) < 5:
             return "flat", 0.5, math.inf, 0.0, 0.0, math.inf
+        rise = self._rise(px, prof, prof_edges)
+        if rise is None:  # going down: the same analysis of the mirrored profile (a descent's risers are hidden)
+            rise = self._rise(px, -prof, -prof_edges)
+            if rise is not None:
+                rise = (rise[0], rise[1], rise[2], -rise[3], rise[4])
+        if rise is None:
+            margin = float(np.clip(1 - np.nanmax(np.abs(prof)) / p.rise_threshold, 0, 1))
+            return "flat", 0.5 + 0.5 * margin, math.inf, 0.0, 0.0, math.inf
+        label, confidence, boundary, angle, step_height = rise
+        return label, confidence, boundary, angle, step_height, math.inf
+
+    def _rise(self, px: np.ndarray, prof: np.ndarray, prof_edges: np.ndarray) -> tuple | None:
+        """(label, confidence, boundary [m], angle [deg], step height [m]) of a rise in the corridor
+        profile (x ``px``, ground ``prof``, edge-keeping ``prof_edges``), None when it does not rise."""
+        p = self.p
         raised = np.zeros(len(prof), dtype=bool)
         run_start = _first_run(prof > p.rise_threshold, 4)  # a rise persists over 20 cm, noise does not
         if run_start is not None:
             raised[run_start:] = prof[run_start:] > p.rise_threshold
         if not raised.any():
-            margin = float(np.clip(1 - np.nanmax(prof) / p.rise_threshold, 0, 1))
-            return "flat", 0.5 + 0.5 * margin, math.inf, 0.0, 0.0, math.inf
+            return None
         first = int(np.argmax(raised))
         # the rising part: from a little before the first raised bin to the top (or 1.6 m on)
         start = max(first - 3, 0)
@@ -306,7 +320,7 @@ class DepthGeometry:
             step_height = float(np.median(jumps)) if jumps else 0.0
             confidence = 0.5 + 0.5 * float(np.clip((p.stairs_flatness - flatness) / 0.3, 0, 1))
             boundary = float(px[first] - p.cell / 2)
-            return "stairs", confidence, boundary, 0.0, step_height, math.inf
+            return "stairs", confidence, boundary, 0.0, step_height
         # slope: a line through the rising bins (those above the floor), its zero crossing
         # fit the incline only: from the floor to where the profile first reaches 90 % of its top (the
         # plateau after it would flatten the line)
@@ -319,7 +333,7 @@ class DepthGeometry:
         angle = math.degrees(math.atan(max(k, 0.0)))
         boundary = float(-b / k) if k > 1e-3 else float(px[first])
         confidence = 0.5 + 0.5 * float(np.clip((flatness - p.stairs_flatness) / 0.4, 0, 1))
-        return "slope", confidence, boundary, angle, 0.0, math.inf
+        return "slope", confidence, boundary, angle, 0.0
 
     def _free_width(self, clearance: np.ndarray, seen: np.ndarray) -> np.ndarray:
         """(nx,) free width [m] around the heading axis per x bin: the run of cells about y = 0 without

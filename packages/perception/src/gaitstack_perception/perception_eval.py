@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 
 from gaitstack_perception.backend_table import detections_of
 from gaitstack_perception.coco_dataset import CATEGORIES, instance_annotations
 from gaitstack_perception.coco_eval import mask_ap
-from gaitstack_perception.terrain_eval import HELD_OUT_SEED, TerrainScores, evaluate_terrain, scene_frames
+from gaitstack_perception.terrain_eval import HELD_OUT_SEED, TerrainScores, scene_frames, score_frame
 
 
 def evaluate_backend(
@@ -28,22 +29,12 @@ def evaluate_backend(
     for k, item in enumerate(
         scene_frames(n_scenes, noise=noise, frames_per_scene=frames_per_scene, seed=seed, size=size)
     ):
-        captured = []
-
-        class Capturing:
-            def perceive(self, reading, camera):
-                estimate = perceptor.perceive({**reading, "rgb": item.frame.rgb}, camera)
-                captured.append(estimate)
-                return estimate
-
-        part = evaluate_terrain(Capturing(), iter([item]))
-        scores.labels += part.labels
-        scores.ious += part.ious
-        scores.boundary_errors += part.boundary_errors
-        scores.seconds += part.seconds
+        start = time.perf_counter()
+        estimate = perceptor.perceive({"depth": item.depth, "rgb": item.frame.rgb}, item.camera)
+        score_frame(scores, item, estimate, time.perf_counter() - start)
         images.append({"id": k, "width": size[0], "height": size[1]})
         annotations += instance_annotations(item.frame.classes, item.frame.instances, k, len(annotations) + 1, 20)
-        estimates.append(captured[0])
+        estimates.append(estimate)
         ids.append(k)
         if progress is not None:
             progress(k + 1, total)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import gaitstack
 
 from gaitstack_perception.depth_geometry import DepthGeometry, DepthGeometryParams
+from gaitstack_perception.perceive_course import PerceiveCourse, PerceiveCourseParams
 
 
 @gaitstack.hookimpl
@@ -14,6 +15,16 @@ def gaitstack_perceptors():
         "Terrain class, boundary, slope / step height and passable region from depth geometry (no learning)",
         DepthGeometry,
         DepthGeometryParams,
+    )
+
+
+@gaitstack.hookimpl
+def gaitstack_tasks():
+    yield gaitstack.TaskSpec(
+        "perceive-course",
+        "Long job: carry the head camera through a course, score the perceptor per frame against the truth",
+        PerceiveCourse,
+        PerceiveCourseParams,
     )
 
 

@@ -124,21 +124,24 @@ def evaluate_terrain(
     scores = TerrainScores()
     for item in frames:
         start = time.perf_counter()
-        estimate = perceptor.perceive({"depth": item.depth}, item.camera)
-        scores.seconds.append(time.perf_counter() - start)
-        truth = item.truth
-        scores.labels.append((truth.terrain, estimate.label))
-        points = item.camera.back_project(item.frame.depth)  # true geometry, nominal mount
-        footprint = (points[..., 0] < range_x) & (np.abs(points[..., 1]) < half_width)
-        gt = item.frame.walkable & footprint
-        pred = estimate.passable_mask & footprint if estimate.passable_mask is not None else np.zeros_like(gt)
-        union = (gt | pred).sum()
-        scores.ious.append(float((gt & pred).sum() / union) if union else 1.0)
-        true_boundary = truth.boundary_x - item.frame.pose.x
-        if (
-            math.isfinite(true_boundary)
-            and math.isfinite(estimate.boundary_distance)
-            and truth.terrain == estimate.label
-        ):
-            scores.boundary_errors.append(abs(estimate.boundary_distance - true_boundary))
+        estimate = perceptor.perceive({"depth": item.depth, "rgb": item.frame.rgb}, item.camera)
+        score_frame(scores, item, estimate, time.perf_counter() - start, range_x, half_width)
     return scores
+
+
+def score_frame(
+    scores: TerrainScores, item: EvalFrame, estimate, seconds: float, range_x: float = 4.5, half_width: float = 2.0
+) -> None:
+    """Add one frame's class, passable IoU (inside the map footprint) and boundary error to ``scores``."""
+    scores.seconds.append(seconds)
+    truth = item.truth
+    scores.labels.append((truth.terrain, estimate.label))
+    points = item.camera.back_project(item.frame.depth)  # true geometry, nominal mount
+    footprint = (points[..., 0] < range_x) & (np.abs(points[..., 1]) < half_width)
+    gt = item.frame.walkable & footprint
+    pred = estimate.passable_mask & footprint if estimate.passable_mask is not None else np.zeros_like(gt)
+    union = (gt | pred).sum()
+    scores.ious.append(float((gt & pred).sum() / union) if union else 1.0)
+    true_boundary = truth.boundary_x - item.frame.pose.x
+    if math.isfinite(true_boundary) and math.isfinite(estimate.boundary_distance) and truth.terrain == estimate.label:
+        scores.boundary_errors.append(abs(estimate.boundary_distance - true_boundary))
