@@ -22,6 +22,7 @@ FIRST_PARTY: dict[str, dict[str, str]] = {
         "walk-forward": "gaitstack-evo",
         "navigate": "gaitstack-planner-rrt",
         "train-primitive": "gaitstack-primitives",
+        "perceive-course": "gaitstack-perception",
     },
     "gaits": {name: "gaitstack-mpc" for name in ("bound", "crawl", "gallop", "pace", "stand", "trot")},
     "planners": {name: "gaitstack-planner-rrt" for name in ("rrt", "rrt-connect", "rrt-star")},
@@ -29,6 +30,7 @@ FIRST_PARTY: dict[str, dict[str, str]] = {
     "retargeters": {"ik": "gaitstack-retarget", "joint-map": "gaitstack-retarget"},
     "reward_machines": {name: "gaitstack-reward-machines" for name in ("bound", "pace", "trot")},
     "optimizers": {name: "gaitstack-evo" for name in ("cma-es", "ga", "nelder-mead", "random-search")},
+    "perceptors": {"depth-geometry": "gaitstack-perception", "segmenter": "gaitstack-perception"},
 }
 """kind -> {component name -> distribution}; reward terms are many and come with gaitstack-rewards."""
 

@@ -96,8 +96,25 @@ def add_perception_commands(app: typer.Typer) -> None:
                 rows[name] = ap
                 notes[name] = "no object classes: floor, slope, steps only (mAP over those three)"
                 terrain[name] = scores.summary()
-        rows["segmenter"] = {}
-        notes["segmenter"] = "not trained yet"
+        from gaitstack_perception.segmenter import MODELS, Segmenter
+
+        if (MODELS / "segmenter.onnx").is_file():
+            with Progress(console=console, transient=True) as bar:
+                for noise in ("none", "heavy"):
+                    task = bar.add_task(f"segmenter, noise {noise}", total=scenes * 2)
+                    scores, ap = evaluate_backend(
+                        Segmenter(),
+                        scenes,
+                        noise=noise,
+                        size=_size(size),
+                        progress=lambda k, n, t=task: bar.update(t, completed=k),
+                    )
+                    name = f"segmenter ({'clean' if noise == 'none' else 'heavy noise'})"
+                    rows[name] = ap
+                    notes[name] = "instances of all six classes; terrain fields from depth-geometry"
+        else:
+            rows["segmenter"] = {}
+            notes["segmenter"] = "no model file: train one (gaitstack perception train)"
         table = markdown_table(rows, notes)
         from rich.markup import escape
 
@@ -124,5 +141,39 @@ def add_perception_commands(app: typer.Typer) -> None:
             )
             (out / "table.md").write_text(table + "\n" + "\n".join(lines) + "\n")
             console.print(f"written: {out}")
+
+    @group.command("train")
+    def train(
+        data: Annotated[Path, typer.Option("--data", help="training data set (gaitstack perception dataset)")],
+        out: Annotated[Path, typer.Option("--out", help="folder for segmenter.onnx, .json and .safetensors")],
+        epochs: Annotated[int, typer.Option("--epochs", min=1, help="passes over the data")] = 12,
+        batch: Annotated[int, typer.Option("--batch", min=1, help="images per step")] = 16,
+        lr: Annotated[float, typer.Option("--lr", min=1e-6, max=1.0, help="peak learning rate (one-cycle)")] = 3e-3,
+        width: Annotated[int, typer.Option("--width", min=4, max=64, help="channels of the first level")] = 16,
+    ) -> None:
+        """Train the segmenter (torch, one thread) and export it to ONNX (checked against torch)."""
+        # torch's compiler stack must load before any GL context exists in the process (importing it
+        # after EGL was initialised crashes in its CUDA bindings); this command renders nothing itself
+        import torch._dynamo  # noqa: F401
+        from gaitstack import console
+        from rich.progress import Progress
+
+        from gaitstack_perception.segmenter_training import train_segmenter
+
+        with Progress(console=console, transient=True) as bar:
+            task = bar.add_task("training", total=1)
+            record = train_segmenter(
+                data,
+                out,
+                epochs=epochs,
+                batch=batch,
+                lr=lr,
+                width=width,
+                progress=lambda k, n, loss: bar.update(task, total=n, completed=k, description=f"loss {loss:.3f}"),
+            )
+        console.print(
+            f"{record['parameters']} parameters, {record['train_frames']} frames, {record['train_seconds']:.0f} s; "
+            f"ONNX vs torch {record['onnx_vs_torch_max_abs']:.2e}: {out}"
+        )
 
     app.add_typer(group, name="perception")

@@ -6,6 +6,7 @@ import gaitstack
 
 from gaitstack_perception.depth_geometry import DepthGeometry, DepthGeometryParams
 from gaitstack_perception.perceive_course import PerceiveCourse, PerceiveCourseParams
+from gaitstack_perception.segmenter import Segmenter, SegmenterParams
 
 
 @gaitstack.hookimpl
@@ -15,6 +16,12 @@ def gaitstack_perceptors():
         "Terrain class, boundary, slope / step height and passable region from depth geometry (no learning)",
         DepthGeometry,
         DepthGeometryParams,
+    )
+    yield gaitstack.PerceptorSpec(
+        "segmenter",
+        "Instance masks of floor, slope, steps, shelf, hydrant, exit from RGB-D (small ONNX network)",
+        Segmenter,
+        SegmenterParams,
     )
 
 

@@ -173,9 +173,13 @@ def _add_clutter(world, rng: np.random.Generator, width: float, terrain: str, x0
     half = width / 2
     instance = {"shelf": 3, "hydrant": 0, "exit": 0, "box": 0, "smoke": 0, "flame": 0}
 
-    def along_wall() -> tuple[float, float, int]:
+    def along_wall(near: bool = False) -> tuple[float, float, int]:
+        """A spot by a wall; ``near``: within the first 6 m and sometimes out in the corridor, where the
+        camera sees it (hydrants and exit signs are rare in view otherwise)."""
         side = int(rng.choice((-1, 1)))
-        return float(rng.uniform(0.8, 8.5)), side * (half - 0.35), side
+        if near and rng.random() < 0.4:
+            return float(rng.uniform(1.2, 5.0)), side * float(rng.uniform(0.9, max(half - 0.35, 0.95))), side
+        return float(rng.uniform(0.8, 6.0 if near else 8.5)), side * (half - 0.35), side
 
     for _ in range(int(rng.integers(0, 4))):  # racks: two uprights, three boards
         x, y, side = along_wall()
@@ -201,7 +205,7 @@ def _add_clutter(world, rng: np.random.Generator, width: float, terrain: str, x0
             (0, 0, float(rng.uniform(0, 1))),
         )
     for _ in range(int(rng.integers(0, 4))):  # hydrants: a red body and cap
-        x, y, side = along_wall()
+        x, y, side = along_wall(near=True)
         k = instance["hydrant"] = instance["hydrant"] + 1
         red = [float(rng.uniform(0.7, 0.9)), 0.08, 0.06, 1.0]
         world.add_geom(
@@ -227,7 +231,8 @@ def _add_clutter(world, rng: np.random.Generator, width: float, terrain: str, x0
             quat=_quat([math.pi / 2, 0, 0]),
         )
     for _ in range(int(rng.integers(0, 3))):  # exit signs: green panels on the walls, low enough to be seen
-        x, y, side = along_wall()
+        x = float(rng.uniform(1.5, 6.0))
+        side = int(rng.choice((-1, 1)))
         k = instance["exit"] = instance["exit"] + 1
         _box(
             world,

@@ -1,0 +1,175 @@
+"""Training the segmenter on a rendered COCO data set (torch; one thread), exporting it to ONNX.
+
+Targets per image, from the data set's instance masks: ``semantic`` (H, W) class index (0 background,
+1 + the class's index) and ``boundary`` (H, W) 1 on pixels of an object whose 4-neighbour belongs to
+another instance (the borders instances are cut along). Loss: cross-entropy on the semantic logits
+with class weights ``(median frequency / frequency) ** 0.5`` (hydrants and exit signs are rare) plus
+``boundary_weight`` x binary cross-entropy on the boundary logit (positive weight 5). AdamW with a
+one-cycle learning rate; random horizontal flips. The exported ONNX file takes ``rgbd`` (1, 5, H, W)
+and returns ``semantic`` and ``boundary``; its outputs are checked against torch's before it is written.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+from gaitstack import GaitstackError
+from PIL import Image
+
+from gaitstack_perception.coco_dataset import load_depth
+from gaitstack_perception.scene_classes import OBJECT_CLASSES
+from gaitstack_perception.segmenter import encode_input
+
+
+def load_training_arrays(folder: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(inputs (N, 5, H, W) float16, semantic (N, H, W) uint8, boundary (N, H, W) uint8) of a data set."""
+    from pycocotools import mask as mask_utils
+
+    path = folder / "annotations.json"
+    if not path.is_file():
+        raise GaitstackError(
+            f"no annotations.json in '{folder}'", where="--data", fix="Write one with `gaitstack perception dataset`"
+        )
+    coco = json.loads(path.read_text())
+    by_image: dict[int, list[dict]] = {}
+    for ann in coco["annotations"]:
+        by_image.setdefault(ann["image_id"], []).append(ann)
+    inputs, semantic, boundary = [], [], []
+    for image in coco["images"]:
+        rgb = np.asarray(Image.open(folder / image["file_name"]).convert("RGB"))
+        depth = load_depth(folder, image)
+        inputs.append(encode_input(rgb, depth)[0].astype(np.float16))
+        sem = np.zeros(depth.shape, np.uint8)
+        inst = np.zeros(depth.shape, np.int32)
+        for ann in by_image.get(image["id"], []):
+            m = mask_utils.decode(ann["segmentation"]).astype(bool)
+            sem[m] = ann["category_id"]
+            inst[m] = ann["id"]
+        semantic.append(sem)
+        boundary.append(instance_borders(inst))
+    return np.stack(inputs), np.stack(semantic), np.stack(boundary)
+
+
+def instance_borders(instances: np.ndarray) -> np.ndarray:
+    """(H, W) uint8: object pixels with a 4-neighbour of another instance (background included)."""
+    out = np.zeros(instances.shape, bool)
+    for axis in (0, 1):
+        for shift in (1, -1):
+            other = np.roll(instances, shift, axis)
+            edge = (other != instances) & (instances > 0)
+            if shift == 1:
+                edge[(slice(0, 1) if axis == 0 else slice(None)), (slice(0, 1) if axis == 1 else slice(None))] = False
+            else:
+                edge[
+                    (slice(-1, None) if axis == 0 else slice(None)), (slice(-1, None) if axis == 1 else slice(None))
+                ] = False
+            out |= edge
+    return out.astype(np.uint8)
+
+
+def train_segmenter(
+    data: Path,
+    out: Path,
+    *,
+    epochs: int = 12,
+    batch: int = 16,
+    lr: float = 3e-3,
+    width: int = 16,
+    boundary_weight: float = 0.5,
+    seed: int = 0,
+    progress: Callable[[int, int, float], None] | None = None,
+) -> dict:
+    """Train on ``data`` (a COCO folder), write ``out/segmenter.onnx``, ``segmenter.json`` and the
+    weights ``segmenter.safetensors``; returns the training record."""
+    import torch
+    from safetensors.torch import save_file
+
+    from gaitstack_perception.segmenter_net import SegmenterNet
+
+    torch.set_num_threads(1)
+    torch.manual_seed(seed)
+    rng = np.random.default_rng(seed)
+    x, sem, bnd = load_training_arrays(data)
+    n = len(x)
+    counts = np.bincount(sem.ravel(), minlength=1 + len(OBJECT_CLASSES)).astype(np.float64) + 1.0
+    weights = (np.median(counts) / counts) ** 0.5
+    net = SegmenterNet(len(OBJECT_CLASSES), width)
+    optimiser = torch.optim.AdamW(net.parameters(), lr=lr, weight_decay=1e-4)
+    steps = epochs * max(n // batch, 1)
+    schedule = torch.optim.lr_scheduler.OneCycleLR(optimiser, max_lr=lr, total_steps=steps)
+    ce = torch.nn.CrossEntropyLoss(weight=torch.tensor(weights, dtype=torch.float32))
+    bce = torch.nn.BCEWithLogitsLoss(pos_weight=torch.tensor(5.0))
+    history = []
+    start = time.perf_counter()
+    step = 0
+    for epoch in range(epochs):
+        order = rng.permutation(n)
+        losses = []
+        net.train()
+        for b in range(n // batch):
+            idx = order[b * batch : (b + 1) * batch]
+            xb = torch.from_numpy(x[idx].astype(np.float32))
+            sb = torch.from_numpy(sem[idx].astype(np.int64))
+            bb = torch.from_numpy(bnd[idx].astype(np.float32))
+            if rng.random() < 0.5:
+                xb, sb, bb = xb.flip(-1), sb.flip(-1), bb.flip(-1)
+            semantic, boundary = net(xb)
+            loss = ce(semantic, sb) + boundary_weight * bce(boundary[:, 0], bb)
+            optimiser.zero_grad()
+            loss.backward()
+            optimiser.step()
+            schedule.step()
+            losses.append(float(loss))
+            step += 1
+            if progress is not None:
+                progress(step, steps, float(loss))
+        history.append({"epoch": epoch + 1, "loss": float(np.mean(losses))})
+    seconds = time.perf_counter() - start
+    out.mkdir(parents=True, exist_ok=True)
+    net.eval()
+    save_file({k: v.contiguous() for k, v in net.state_dict().items()}, str(out / "segmenter.safetensors"))
+    onnx_error = export_onnx(net, out / "segmenter.onnx", x[:1].astype(np.float32))
+    record = {
+        "classes": list(OBJECT_CLASSES),
+        "input": "rgbd (1, 5, H, W): RGB / 255 - 0.5, log1p(depth m, <= 10) / log1p(10), depth valid",
+        "width": width,
+        "parameters": int(sum(p.numel() for p in net.parameters())),
+        "train_frames": int(n),
+        "data": str(data),
+        "epochs": epochs,
+        "batch": batch,
+        "lr": lr,
+        "seed": seed,
+        "train_seconds": seconds,
+        "history": history,
+        "onnx_vs_torch_max_abs": onnx_error,
+    }
+    (out / "segmenter.json").write_text(json.dumps(record, indent=1))
+    return record
+
+
+def export_onnx(net, path: Path, sample: np.ndarray) -> float:
+    """Export with a dynamic image size; return the largest |ONNX - torch| over both outputs on ``sample``."""
+    import onnxruntime as ort
+    import torch
+
+    tensor = torch.from_numpy(sample)
+    torch.onnx.export(
+        net,
+        (tensor,),
+        str(path),
+        input_names=["rgbd"],
+        output_names=["semantic", "boundary"],
+        dynamic_axes={"rgbd": {2: "h", 3: "w"}, "semantic": {2: "h", 3: "w"}, "boundary": {2: "h", 3: "w"}},
+        opset_version=17,
+        dynamo=False,
+    )
+    with torch.no_grad():
+        ref = [t.numpy() for t in net(tensor)]
+    session = ort.InferenceSession(str(path), providers=["CPUExecutionProvider"])
+    got = session.run(None, {"rgbd": sample})
+    return float(max(np.abs(a - b).max() for a, b in zip(ref, got, strict=True)))
