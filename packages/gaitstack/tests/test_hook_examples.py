@@ -68,6 +68,9 @@ def test_hook_docstring_example_runs_as_written(kind, register_plugin, tmp_path)
             "terrains": gaitstack.Terrain,
             "sensors": gaitstack.Sensor,
         }
+        if kind == "schedulers":
+            assert component.update(gaitstack.TerrainEstimate(label="stairs", confidence=0.9), 0.0) == "stairs"
+            assert component.update(gaitstack.TerrainEstimate(label="slope", confidence=0.9), 0.1) == "walk"
         if kind == "perceptors":
             import numpy as np
 

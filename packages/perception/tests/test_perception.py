@@ -199,3 +199,85 @@ def test_course_truth_from_the_terrain_parameters():
     assert truth_at(features, 1.0, 4.5) == ("stairs", 4.0)
     assert truth_at(features, 5.5, 4.5) == ("stairs", 0.0)
     assert truth_at(features, 7.0, 4.5) == ("passage", 2.0)
+
+
+SHIPPED = __import__("pathlib").Path(__file__).resolve().parents[1] / "src" / "gaitstack_perception" / "models"
+WEIGHTS = __import__("pathlib").Path(__file__).resolve().parents[3] / "results" / "perception" / "segmenter"
+
+
+@pytest.mark.skipif(not (SHIPPED / "segmenter.onnx").is_file(), reason="no segmenter model shipped yet")
+def test_the_shipped_segmenter_onnx_equals_torch():
+    """The packaged ONNX file against the torch net rebuilt from the committed weights (results/)."""
+    if not (WEIGHTS / "segmenter.safetensors").is_file():
+        pytest.skip("the training weights are in the repository's results/, not in an installed package")
+    import onnxruntime as ort
+    import torch
+    from gaitstack_perception.segmenter_net import SegmenterNet
+    from safetensors.torch import load_file
+
+    meta = json.loads((SHIPPED / "segmenter.json").read_text())
+    net = SegmenterNet(len(meta["classes"]), meta["width"])
+    net.load_state_dict(load_file(str(WEIGHTS / "segmenter.safetensors")))
+    net.eval()
+    x = np.random.default_rng(0).uniform(-0.5, 1.0, size=(1, 5, 120, 160)).astype(np.float32)
+    with torch.no_grad():
+        ref = [t.numpy() for t in net(torch.from_numpy(x))]
+    got = ort.InferenceSession(str(SHIPPED / "segmenter.onnx"), providers=["CPUExecutionProvider"]).run(
+        None, {"rgbd": x}
+    )
+    assert max(float(np.abs(a - b).max()) for a, b in zip(ref, got, strict=True)) <= 1e-4
+
+
+def test_instances_from_logits_cut_along_borders():
+    from gaitstack_perception.segmenter import instances_from_logits
+
+    semantic = np.full((7, 40, 60), -5.0, dtype=np.float32)
+    semantic[0] = 5.0  # background
+    semantic[4, 5:30, 5:55] = 10.0  # one shelf region ...
+    boundary = np.full((40, 60), -5.0, dtype=np.float32)
+    boundary[:, 29:31] = 5.0  # ... cut in two by a border
+    found = instances_from_logits(semantic, boundary)
+    assert [i.label for i in found] == ["shelf", "shelf"]
+    assert sorted(int(i.mask.sum()) for i in found) == [25 * 25, 25 * 25]
+    assert all(i.score > 0.99 for i in found)
+
+
+@needs_gl
+def test_a_tiny_segmenter_trains_and_exports(tmp_path):
+    """Rendering here, training in a child process (torch's compiler stack must load before EGL)."""
+    import subprocess
+    import sys
+
+    from gaitstack_perception.coco_dataset import write_dataset
+
+    write_dataset(tmp_path / "data", 4, seed=3)
+    code = (
+        "import sys, json; from pathlib import Path; "
+        "from gaitstack_perception.segmenter_training import train_segmenter; "
+        "r = train_segmenter(Path(sys.argv[1]), Path(sys.argv[2]), epochs=3, batch=4, width=8); "
+        "print(json.dumps({'first': r['history'][0]['loss'], 'last': r['history'][-1]['loss'], 'err': r['onnx_vs_torch_max_abs']}))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code, str(tmp_path / "data"), str(tmp_path / "model")],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert out.returncode == 0, out.stderr[-2000:]
+    record = json.loads(out.stdout.strip().splitlines()[-1])
+    assert record["last"] < record["first"]  # the loss falls
+    assert record["err"] <= 1e-4
+    from gaitstack_perception.segmenter import Segmenter, SegmenterParams
+
+    frame, camera, _ = render("stairs", 5)
+    estimate = Segmenter(SegmenterParams(model=str(tmp_path / "model" / "segmenter.onnx"))).perceive(
+        {"rgb": frame.rgb, "depth": frame.depth}, camera
+    )
+    assert estimate.label == "stairs" and estimate.passable_mask is not None
+
+
+def test_a_missing_segmenter_model_is_named(tmp_path):
+    from gaitstack_perception.segmenter import Segmenter, SegmenterParams
+
+    with pytest.raises(gaitstack.GaitstackError, match="segmenter model .* does not exist"):
+        Segmenter(SegmenterParams(model=str(tmp_path / "none.onnx")))

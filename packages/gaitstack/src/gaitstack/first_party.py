@@ -31,6 +31,7 @@ FIRST_PARTY: dict[str, dict[str, str]] = {
     "reward_machines": {name: "gaitstack-reward-machines" for name in ("bound", "pace", "trot")},
     "optimizers": {name: "gaitstack-evo" for name in ("cma-es", "ga", "nelder-mead", "random-search")},
     "perceptors": {"depth-geometry": "gaitstack-perception", "segmenter": "gaitstack-perception"},
+    "schedulers": {"gait-scheduler": "gaitstack-scheduler"},
 }
 """kind -> {component name -> distribution}; reward terms are many and come with gaitstack-rewards."""
 

@@ -28,6 +28,7 @@ from gaitstack.specs import (
     RewardMachineSpec,
     RewardTermSpec,
     RobotSpec,
+    SchedulerSpec,
     SensorSpec,
     TaskSpec,
     TerrainSpec,
@@ -307,6 +308,28 @@ def gaitstack_perceptors() -> Iterable[PerceptorSpec]:
         @gaitstack.hookimpl
         def gaitstack_perceptors():
             yield gaitstack.PerceptorSpec("near-wall", "A wall closer than 0.5 m ahead", factory=lambda p: NearWall())
+    """
+
+
+@hookspec
+def gaitstack_schedulers() -> Iterable[SchedulerSpec]:
+    """Register gait schedulers: from the terrain perception sees to the gait to run.
+
+    Example plugin::
+
+        import gaitstack
+
+
+        class StairsOnly:
+            \"\"\"Stair gait as soon as stairs are seen with confidence, walk otherwise.\"\"\"
+
+            def update(self, estimate, t):
+                return "stairs" if estimate.label == "stairs" and estimate.confidence > 0.5 else "walk"
+
+
+        @gaitstack.hookimpl
+        def gaitstack_schedulers():
+            yield gaitstack.SchedulerSpec("stairs-only", "Stairs when seen, walk otherwise", factory=lambda p: StairsOnly())
     """
 
 

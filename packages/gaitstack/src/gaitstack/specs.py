@@ -147,6 +147,14 @@ class PerceptorSpec(ComponentSpec):
 
 
 @dataclass(frozen=True)
+class SchedulerSpec(ComponentSpec):
+    """A gait scheduler: ``factory(params)`` returns an object whose ``update(estimate, t)`` turns a
+    stream of :class:`gaitstack.TerrainEstimate` into the gait to run (see gaitstack-scheduler)."""
+
+    kind: ClassVar[str] = "scheduler"
+
+
+@dataclass(frozen=True)
 class RobotSpec:
     """A robot folder: ``<folder>/<name>.xml`` (MJCF), ``robot.toml`` and ``README.md``."""
 
@@ -178,5 +186,6 @@ SPEC_TYPES: dict[str, Any] = {
     "optimizers": OptimizerSpec,
     "sensors": SensorSpec,
     "perceptors": PerceptorSpec,
+    "schedulers": SchedulerSpec,
 }
 """Registration hook suffix (``gaitstack_<kind>``) -> record type it yields."""

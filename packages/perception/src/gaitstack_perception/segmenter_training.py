@@ -123,10 +123,10 @@ def train_segmenter(
             loss.backward()
             optimiser.step()
             schedule.step()
-            losses.append(float(loss))
+            losses.append(loss.item())
             step += 1
             if progress is not None:
-                progress(step, steps, float(loss))
+                progress(step, steps, losses[-1])
         history.append({"epoch": epoch + 1, "loss": float(np.mean(losses))})
     seconds = time.perf_counter() - start
     out.mkdir(parents=True, exist_ok=True)

@@ -1,0 +1,1 @@
+"""gaitstack-scheduler: perception-driven gait switching."""

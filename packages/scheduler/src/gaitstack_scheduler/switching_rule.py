@@ -1,0 +1,91 @@
+"""``gait-scheduler``: which gait to run, from a stream of terrain estimates.
+
+The method's rule: for a non-flat terrain, switch to its gait when the estimate's confidence
+``p > min_confidence`` (0.9), the terrain was seen in more than ``min_frames`` (5) consecutive
+frames, and the distance to its boundary ``x < switch_distance`` (1 m); otherwise keep the current
+gait. On flat ground with nothing else seen, walk (or run when ``explore``).
+
+Two options beyond it, both off by default (the method's rule): ``leave_frames`` — a terrain gait is
+left for the flat gait only after flat ground was seen that many consecutive frames (hysteresis:
+one stray flat frame on a staircase does not end the stair gait), and ``min_dwell`` [s] — no switch
+within that time of the last one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from gaitstack import GaitstackError, Params, TerrainEstimate
+from pydantic import Field
+
+TERRAIN_GAITS = {"flat": "walk", "slope": "slope", "stairs": "stairs", "passage": "crouch"}
+"""The gait each terrain class needs (names in the gait set)."""
+
+
+class GaitSchedulerParams(Params):
+    min_confidence: float = Field(0.9, ge=0, le=1, description="confidence a detection must exceed [-]")
+    min_frames: int = Field(5, ge=0, description="consecutive frames a terrain must be seen more than")
+    switch_distance: float = Field(1.0, gt=0, description="switch when the boundary is closer than this [m]")
+    explore: bool = Field(False, description="run instead of walk on open flat ground")
+    leave_frames: int = Field(
+        0, ge=0, description="hysteresis: flat frames in a row before leaving a terrain gait (0: off)"
+    )
+    min_dwell: float = Field(0.0, ge=0, description="no switch within this long of the last one [s] (0: off)")
+    terrain_gaits: dict[str, str] = Field(
+        default_factory=lambda: dict(TERRAIN_GAITS), description="gait name for each terrain class"
+    )
+
+
+@dataclass
+class Switch:
+    """One decision to change gait."""
+
+    t: float
+    from_gait: str
+    to_gait: str
+    terrain: str
+    boundary_distance: float
+    confidence: float
+
+
+@dataclass
+class GaitScheduler:
+    params: GaitSchedulerParams = field(default_factory=GaitSchedulerParams)
+    gait: str = ""
+    switches: list[Switch] = field(default_factory=list)
+    _streak_label: str = ""
+    _streak: int = 0
+    _flat_streak: int = 0
+    _last_switch_t: float = -1e9
+
+    def __post_init__(self) -> None:
+        missing = sorted({"flat", "slope", "stairs", "passage"} - set(self.params.terrain_gaits))
+        if missing:
+            raise GaitstackError(f"terrain_gaits names no gait for {missing}", where="scheduler.params.terrain_gaits")
+        self.gait = self.gait or self._flat_gait
+
+    @property
+    def _flat_gait(self) -> str:
+        return "run" if self.params.explore else self.params.terrain_gaits["flat"]
+
+    def update(self, estimate: TerrainEstimate, t: float) -> str:
+        """The gait to run after seeing ``estimate`` at time ``t`` [s]."""
+        p = self.params
+        label = estimate.label
+        confident = estimate.confidence > p.min_confidence
+        if label == self._streak_label and confident:
+            self._streak += 1
+        else:
+            self._streak_label, self._streak = (label, 1) if confident else ("", 0)
+        self._flat_streak = self._flat_streak + 1 if label == "flat" else 0
+        target = self.gait
+        if label != "flat":
+            if confident and self._streak > p.min_frames and estimate.boundary_distance < p.switch_distance:
+                target = p.terrain_gaits[label]
+        elif self.gait in (p.terrain_gaits[c] for c in ("slope", "stairs", "passage")):
+            if p.leave_frames == 0 or self._flat_streak >= p.leave_frames:
+                target = self._flat_gait
+        if target != self.gait and t - self._last_switch_t >= p.min_dwell:
+            self.switches.append(Switch(t, self.gait, target, label, estimate.boundary_distance, estimate.confidence))
+            self.gait, self._last_switch_t = target, t
+        return self.gait

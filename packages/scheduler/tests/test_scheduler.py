@@ -1,0 +1,123 @@
+"""The switching rule, transitions and heading (no rendering: recorded and synthetic sequences)."""
+
+from __future__ import annotations
+
+import math
+
+import gaitstack
+import numpy as np
+import pytest
+from gaitstack import TerrainEstimate
+from gaitstack_scheduler.heading import YawRate, ground_heading, mask_heading
+from gaitstack_scheduler.switch_quality import score, synthetic_approach
+from gaitstack_scheduler.switching_rule import GaitScheduler, GaitSchedulerParams
+from gaitstack_scheduler.transitions import JointTrajectory, smoothness, transition_duration, transition_path
+
+TERRAINS = ("slope", "stairs", "passage")
+
+
+def see(label, confidence=0.95, distance=0.8):
+    return TerrainEstimate(label=label, confidence=confidence, boundary_distance=distance)
+
+
+def test_the_methods_rule_needs_confidence_frames_and_distance():
+    s = GaitScheduler()
+    for k in range(5):  # five frames are not "more than five"
+        assert s.update(see("stairs"), 0.2 * k) == "walk"
+    assert s.update(see("stairs"), 1.0) == "stairs"
+    assert s.switches[-1].to_gait == "stairs" and s.switches[-1].boundary_distance == 0.8
+    s = GaitScheduler()
+    for k in range(10):
+        s.update(see("stairs", distance=1.5), 0.2 * k)  # too far
+        s.update(see("slope", confidence=0.8), 0.2 * k + 0.1)  # not confident
+    assert s.gait == "walk" and not s.switches
+    s = GaitScheduler(GaitSchedulerParams(explore=True))
+    assert s.update(see("flat", distance=math.inf), 0.0) == "run"
+
+
+def test_hysteresis_and_dwell_keep_a_terrain_gait_through_stray_frames():
+    def on_stairs(params):
+        s = GaitScheduler(params)
+        for k in range(8):
+            s.update(see("stairs"), 0.2 * k)
+        s.update(see("flat", distance=math.inf), 1.8)  # one stray frame
+        return s.update(see("stairs", distance=0.0), 2.0), len(s.switches)
+
+    assert on_stairs(GaitSchedulerParams()) == ("walk", 2)  # the method leaves the stairs gait on the stairs
+    assert on_stairs(GaitSchedulerParams(leave_frames=3)) == ("stairs", 1)
+    assert on_stairs(GaitSchedulerParams(min_dwell=1.0)) == ("stairs", 1)
+
+
+def test_a_gait_set_without_a_terrain_gait_is_refused():
+    with pytest.raises(gaitstack.GaitstackError, match="terrain_gaits names no gait for \\['passage'\\]"):
+        GaitScheduler(GaitSchedulerParams(terrain_gaits={"flat": "walk", "slope": "slope", "stairs": "stairs"}))
+
+
+def test_switching_quality_on_sequences_with_and_without_noise():
+    """60 approaches per setting (20 per terrain): clean, every approach switches once in time and
+    nothing else; with 15 % wrong frames the method makes false switches and hysteresis fewer."""
+    rng = np.random.default_rng(0)
+    clean = [synthetic_approach(t, rng) for t in TERRAINS for _ in range(20)]
+    noisy = [synthetic_approach(t, rng, noise=0.15) for t in TERRAINS for _ in range(20)]
+    method = score(lambda: GaitScheduler(), clean)
+    assert (method.correct, method.false, method.missed) == (60, 0, 0)
+    assert 0.5 < np.median(method.distances) <= 1.05  # switches in the last metre
+    method_noisy = score(lambda: GaitScheduler(), noisy)
+    hysteresis_noisy = score(lambda: GaitScheduler(GaitSchedulerParams(leave_frames=3, min_dwell=0.6)), noisy)
+    assert method_noisy.false > 0
+    assert hysteresis_noisy.false < method_noisy.false
+    assert hysteresis_noisy.missed <= 2  # wrong frames break the 5-frame streak: some switches come late
+
+
+def test_transition_paths():
+    assert transition_path("walk", "stairs") == ["walk", "stand", "crouch", "stairs"]
+    assert transition_path("stairs", "walk") == ["stairs", "crouch", "stand", "walk"]
+    assert transition_path("walk", "run") == ["walk", "stand", "run"]
+    assert transition_path("slope", "crouch") == ["slope", "crouch", "crouch"]
+    with pytest.raises(gaitstack.GaitstackError, match="unknown gait 'hop'"):
+        transition_path("walk", "hop")
+
+
+def test_the_quintic_matches_the_motion_it_interrupts():
+    rng = np.random.default_rng(1)
+    q0, q1 = rng.uniform(-0.5, 0.5, 6), rng.uniform(-0.5, 0.5, 6)
+    v0, a0 = rng.uniform(-2, 2, 6), rng.uniform(-10, 10, 6)
+    traj = JointTrajectory(q0, q1, 0.6, "quintic", v0, a0)
+    q, v, a = traj.sample(0.0)
+    assert np.allclose(q, q0) and np.allclose(v, v0) and np.allclose(a, a0)
+    q, v, a = traj.sample(0.6)
+    assert np.allclose(q, q1) and np.allclose(v, 0, atol=1e-9) and np.allclose(a, 0, atol=1e-9)
+
+
+def test_quintic_against_linear_switching_mid_stride():
+    """Interrupting a joint moving at 2 rad/s: the linear ramp jumps in velocity (a torque-rate spike
+    under PD), the quintic that starts at the current velocity does not."""
+    q0, q1, v0 = np.array([0.3, -0.6]), np.array([0.1, -0.2]), np.array([2.0, -1.5])
+    kp = np.array([200.0, 200.0])
+    T = transition_duration(q1 - q0, v0)
+    linear = smoothness(JointTrajectory(q0, q1, T, "linear"), kp, before=v0)
+    quintic = smoothness(JointTrajectory(q0, q1, T, "quintic", v0, np.zeros(2)), kp, before=v0)
+    assert quintic["peak_torque_rate"] < linear["peak_torque_rate"] / 10
+    assert quintic["peak_jerk"] < linear["peak_jerk"] / 10
+    assert 0.2 <= T <= 1.5
+
+
+def test_heading_from_a_mask_and_from_ground_points():
+    mask = np.zeros((60, 80), bool)
+    for r in range(60):  # a corridor drifting to the right as it recedes (up the image)
+        c = 40 + (59 - r) // 3
+        mask[r, c - 8 : c + 8] = True
+    assert mask_heading(mask) < -0.2  # turn right
+    assert mask_heading(mask[:, ::-1]) > 0.2  # mirrored: left
+    x = np.linspace(0.5, 3.0, 200)
+    points = np.column_stack([x, 0.3 * x, np.zeros_like(x)])
+    assert ground_heading(points) == pytest.approx(math.atan(0.3), abs=0.02)
+    assert mask_heading(np.zeros((10, 10), bool)) == 0.0 and ground_heading(np.zeros((0, 3))) == 0.0
+    rate = YawRate()
+    assert rate.update(0.0, 0.0) == 0.0 and rate.update(0.1, 0.2) == pytest.approx(0.5)
+
+
+def test_the_scheduler_is_registered():
+    spec = gaitstack.get_registry().get("schedulers", "gait-scheduler")
+    scheduler = spec.factory(spec.params())
+    assert scheduler.update(see("flat", distance=math.inf), 0.0) == "walk"
