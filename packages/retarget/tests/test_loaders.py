@@ -257,3 +257,13 @@ def test_mutated_deepmimic_bytes_never_crash(tmp_path, data):
     (tmp_path / "walk.txt").write_bytes(bytes(motion))
     (tmp_path / "character.txt").write_bytes(bytes(character))
     _loads_or_refuses(tmp_path / "walk.txt", skeleton=tmp_path / "character.txt")
+
+
+@pytest.mark.parametrize("encoding", ["latin-1", "utf-16", "utf-8-sig"])
+def test_asf_amc_in_legacy_encodings_and_windows_line_ends(tmp_path, encoding):
+    """HDM05-style files: a Latin-1 header comment (or UTF-16 / a BOM), CRLF line ends, no final newline."""
+    header = "# Aufnahme: Gehen, Schrittlänge normal\n"
+    (tmp_path / "t.asf").write_bytes((header + ASF).replace("\n", "\r\n").encode(encoding))
+    (tmp_path / "t.amc").write_bytes((header + AMC).rstrip("\n").replace("\n", "\r\n").encode(encoding))
+    clip = load_asf_amc(tmp_path / "t.asf", tmp_path / "t.amc", fps=60)
+    assert clip.n_frames == 2 and clip.skeleton.names == ("root", "femur", "tibia", "tibia_end")

@@ -19,6 +19,7 @@ import numpy as np
 from gaitstack import GaitstackError
 from scipy.spatial.transform import Rotation
 
+from gaitstack_retarget.clip_text import read_clip_text
 from gaitstack_retarget.deepmimic_loader import Y_UP_TO_Z_UP, _conjugate
 from gaitstack_retarget.motion_clip import MotionClip, Skeleton, rotation_to_wxyz
 
@@ -62,7 +63,7 @@ def load_asf_amc(asf_path: str | Path, amc_path: str | Path, fps: float = 120.0)
     for p in (asf_path, amc_path):
         if not p.is_file():
             raise GaitstackError(f"file '{p}' does not exist", where="clip")
-    sec = _sections(asf_path.read_text())
+    sec = _sections(read_clip_text(asf_path))
     units = {r[0].lower(): (n, r[1]) for n, r in sec.get("units", []) if len(r) >= 2}
     length_line, length_text = units.get("length", (0, "1.0"))
     (length_unit,) = _numbers([length_text], 1, f"{asf_path}:{length_line}", ":units length")
@@ -139,7 +140,7 @@ def load_asf_amc(asf_path: str | Path, amc_path: str | Path, fps: float = 120.0)
             offsets.append(bones[p]["direction"] * bones[p]["length"] if p != "root" else np.zeros(3))
     # motion
     frames: list[dict[str, list[float]]] = []
-    for k, raw in enumerate(amc_path.read_text().splitlines()):
+    for k, raw in enumerate(read_clip_text(amc_path).splitlines()):
         line = raw.strip()
         if not line or line.startswith("#") or line.startswith(":"):
             continue

@@ -15,6 +15,7 @@ import numpy as np
 from gaitstack import GaitstackError
 from scipy.spatial.transform import Rotation
 
+from gaitstack_retarget.clip_text import read_clip_text
 from gaitstack_retarget.deepmimic_loader import Y_UP_TO_Z_UP, _conjugate
 from gaitstack_retarget.motion_clip import MotionClip, Skeleton, rotation_to_wxyz
 
@@ -28,10 +29,7 @@ def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionC
         raise GaitstackError(f"unknown units '{units}'", where="bvh units", choices=UNITS, got=units)
     if not path.is_file():
         raise GaitstackError(f"BVH file '{path}' does not exist", where="clip")
-    try:
-        text = path.read_bytes().decode("utf-8")
-    except UnicodeDecodeError:
-        text = path.read_bytes().decode("latin-1")  # exporters write Latin-1 names and comments
+    text = read_clip_text(path)  # UTF-8, else Latin-1 (exporters write Latin-1 names and comments)
     tokens_by_line = [line.split() for line in text.splitlines()]
     names, parents, offsets, channels = [], [], [], []
     stack: list[int] = []

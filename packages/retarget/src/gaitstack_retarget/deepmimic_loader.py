@@ -18,6 +18,7 @@ import numpy as np
 from gaitstack import GaitstackError
 from scipy.spatial.transform import Rotation
 
+from gaitstack_retarget.clip_text import read_clip_text
 from gaitstack_retarget.motion_clip import MotionClip, Skeleton, rotation_to_wxyz, wxyz_to_rotation
 
 _FRAME_ROW = re.compile(r"^[\s\[]*\[\s*[-+.\dNnIi]")  # a line that opens a frame: "[0.0333, ..." (NaN, Infinity too)
@@ -35,7 +36,7 @@ def _conjugate(q_wxyz: np.ndarray, c: np.ndarray) -> np.ndarray:
 
 def load_character(path: Path) -> tuple[Skeleton, list[str]]:
     try:
-        joints = json.loads(Path(path).read_text())["Skeleton"]["Joints"]
+        joints = json.loads(read_clip_text(path))["Skeleton"]["Joints"]
     except (FileNotFoundError, KeyError, json.JSONDecodeError) as exc:
         raise GaitstackError(
             f"cannot read a DeepMimic character: {type(exc).__name__}: {exc}", where=str(path)
@@ -116,7 +117,7 @@ def load_deepmimic(motion_path: str | Path, character_path: str | Path | None = 
     if not motion_path.is_file():
         raise GaitstackError(f"motion file '{motion_path}' does not exist", where="clip")
     skeleton, types = load_character(character_path)
-    text = motion_path.read_text()
+    text = read_clip_text(motion_path)
     frames = _frames(text, motion_path)
     widths = {"none": 0, "spherical": 4, "revolute": 1, "fixed": 0}
     expected = 1 + 7 + sum(widths[t] for t in types[1:])
