@@ -15,6 +15,7 @@ FIRST_PARTY: dict[str, dict[str, str]] = {
         "ctrnn-oscillator": "gaitstack-evo",
         "rhex-clock": "gaitstack-evo",
         "primitive": "gaitstack-primitives",
+        "scheduled": "gaitstack-scheduler",
     },
     "tasks": {
         "evolve-gait": "gaitstack-evo",

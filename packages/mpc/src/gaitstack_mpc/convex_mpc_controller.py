@@ -146,6 +146,7 @@ class ConvexMPC(Controller):
         self.solver = SOLVERS[self.p.formulation](self.p.horizon, n, self.weights, eps=self.p.osqp_eps)
         self.gait = GaitGenerator(self.gait_table, state.t)
         self.height = self.p.body_height or robot.nominal_base_height
+        self.step_height = self.p.step_height
         self.torque_limits = robot.torque_limits
         self.inertia = self.dyn.centroidal_inertia(state)  # at the starting (stand) pose
         # nominal foot positions in the base frame at the stand pose: the "hips" of the foothold heuristic
@@ -250,6 +251,32 @@ class ConvexMPC(Controller):
         self.solve_times.append(time.perf_counter() - start)
 
     # -- control --------------------------------------------------------------------------------
+    def takeover(self, previous: Controller, context: ControlContext, state: RobotState) -> None:
+        """Continue the walk ``previous`` (another convex-mpc, already reset) was running, in this
+        controller's gait and settings: the gait generator, ground estimate, position and heading
+        references, forces and swing bookkeeping carry over, and this gait is requested (it takes
+        over at the end of the running cycle, as any gait switch). A gait scheduler calls it to change
+        gaits mid-walk without the jolt of a fresh reset."""
+        if not isinstance(previous, ConvexMPC):
+            self.reset(context, state)
+            return
+        for name in (
+            "gait",
+            "ground",
+            "ref_xy",
+            "ref_yaw",
+            "forces",
+            "liftoff",
+            "footholds",
+            "prev_state",
+            "tick",
+            "_t0",
+        ):
+            setattr(self, name, getattr(previous, name))
+        self.ref_xy, self.liftoff, self.footholds = self.ref_xy.copy(), self.liftoff.copy(), self.footholds.copy()
+        self._schedule = []
+        self.gait.request_gait(self.gait_table)
+
     def request_gait(self, name_or_table: str | GaitTable) -> None:
         table = load_gait(name_or_table) if isinstance(name_or_table, str) else name_or_table
         self.gait.request_gait(table)
@@ -302,7 +329,7 @@ class ConvexMPC(Controller):
             )
             target[2] = self.ground.height(target[0], target[1]) + self.ground.site_above_ground
             self.footholds[i] = target
-            p_ref, v_ref, a_ref = swing_point(self.liftoff[i], target, self.p.step_height, s, t_swing)
+            p_ref, v_ref, a_ref = swing_point(self.liftoff[i], target, self.step_height, s, t_swing)
             force = kp * (p_ref - state.foot_pos[i]) + kd * (v_ref - self.dyn.foot_vel[i])
             tau_leg = jac.T @ force
             if self.p.feedforward:

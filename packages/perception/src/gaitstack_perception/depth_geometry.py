@@ -252,7 +252,8 @@ class DepthGeometry:
         run = _first_run(low, p.passage_bins)
         if run is not None:
             lows = clear[low & np.isfinite(clear)]
-            margin = float(np.clip((p.passage_clearance - np.median(lows)) / 0.3, 0, 1)) if len(lows) else 0.5
+            scale = 0.15 * p.passage_clearance  # 26 cm for a humanoid's 1.75 m, 7 cm for a1's 0.45 m
+            margin = float(np.clip((p.passage_clearance - np.median(lows)) / scale, 0, 1)) if len(lows) else 0.5
             return (
                 "passage",
                 0.5 + 0.5 * margin,

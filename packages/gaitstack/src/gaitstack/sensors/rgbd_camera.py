@@ -3,7 +3,8 @@
 The camera is added to the mount body in the MjSpec: at ``mount_position`` [m] in the body frame,
 looking along the body's +x axis pitched down by ``pitch`` [deg] (MuJoCo cameras look along their
 -z axis with +y up). Readings: ``rgb`` (H, W, 3) uint8, ``depth`` (H, W) float32 [m] and ``labels``
-(H, W) int32 geom ids, plus ``t`` [s].
+(H, W) int32 geom ids, plus ``t`` [s] and the nominal mount for a perceptor: ``camera_height`` [m]
+above the ground under the robot's base, ``pitch_deg`` and ``fov_y_deg``.
 
 Noise (the profile, or the explicit ``depth_noise`` / ``dropout`` / ``tilt_deg`` values):
 - depth noise: ``d' = d (1 + sigma n)``, n ~ N(0, 1) per pixel (range-proportional, as stereo and
@@ -68,6 +69,7 @@ class RGBDCamera(Sensor):
         self.camera_name = "gaitstack_rgbd"
         self.tilt = (0.0, 0.0)  # (pitch, roll) offsets of this run [deg]
         self._renderer: OffscreenRGBD | None = None
+        self._camera_id = -1
         self._rng = np.random.default_rng(0)
 
     def attach(self, spec: mujoco.MjSpec, robot: RobotDescription, rng: np.random.Generator) -> None:
@@ -98,6 +100,7 @@ class RGBDCamera(Sensor):
         camera_id = mujoco.mj_name2id(world.model, mujoco.mjtObj.mjOBJ_CAMERA, self.camera_name)
         if camera_id < 0:
             raise GaitstackError("the camera was not attached before the world compiled", where="sensors")
+        self._camera_id = camera_id
         if self._renderer is None:
             self._renderer = OffscreenRGBD(world.model, camera_id, self.params.width, self.params.height)
 
@@ -105,7 +108,18 @@ class RGBDCamera(Sensor):
         assert self._renderer is not None, "reset() first"
         frame = self._renderer.render(data)
         depth = noisy_depth(frame["depth"], self.depth_noise, self.dropout, self._rng)
-        return {"rgb": frame["rgb"], "depth": depth, "labels": frame["labels"], "t": np.array(data.time)}
+        base = data.xpos[world.indices.base_body]
+        eye = data.cam_xpos[self._camera_id]
+        return {
+            "rgb": frame["rgb"],
+            "depth": depth,
+            "labels": frame["labels"],
+            "t": np.array(data.time),
+            # the nominal mount, as the robot's kinematics know it (the tilt error stays unknown)
+            "camera_height": np.array(eye[2] - world.ground_height(float(base[0]), float(base[1]))),
+            "pitch_deg": np.array(self.params.pitch),
+            "fov_y_deg": np.array(self.params.fov_y),
+        }
 
     def close(self) -> None:
         if self._renderer is not None:
