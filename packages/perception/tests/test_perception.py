@@ -206,6 +206,7 @@ WEIGHTS = __import__("pathlib").Path(__file__).resolve().parents[3] / "results" 
 
 
 @pytest.mark.skipif(not (SHIPPED / "segmenter.onnx").is_file(), reason="no segmenter model shipped yet")
+@pytest.mark.skipif(__import__("importlib").util.find_spec("torch") is None, reason="needs torch (the 'train' extra)")
 def test_the_shipped_segmenter_onnx_equals_torch():
     """The packaged ONNX file against the torch net rebuilt from the committed weights (results/)."""
     if not (WEIGHTS / "segmenter.safetensors").is_file():
@@ -243,6 +244,9 @@ def test_instances_from_logits_cut_along_borders():
 
 
 @needs_gl
+@pytest.mark.skipif(
+    __import__("importlib").util.find_spec("torch") is None, reason="training needs the 'train' extra (torch)"
+)
 def test_a_tiny_segmenter_trains_and_exports(tmp_path):
     """Rendering here, training in a child process (torch's compiler stack must load before EGL)."""
     import subprocess

@@ -33,6 +33,7 @@ FIRST_PARTY: dict[str, dict[str, str]] = {
     "optimizers": {name: "gaitstack-evo" for name in ("cma-es", "ga", "nelder-mead", "random-search")},
     "perceptors": {"depth-geometry": "gaitstack-perception", "segmenter": "gaitstack-perception"},
     "schedulers": {"gait-scheduler": "gaitstack-scheduler"},
+    "sensors": {"lidar-2d": "gaitstack-localization"},
 }
 """kind -> {component name -> distribution}; reward terms are many and come with gaitstack-rewards."""
 

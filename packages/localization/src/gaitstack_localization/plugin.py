@@ -1,0 +1,17 @@
+"""Registers the ``lidar-2d`` sensor."""
+
+from __future__ import annotations
+
+import gaitstack
+
+from gaitstack_localization.lidar_2d import Lidar2D, Lidar2DParams
+
+
+@gaitstack.hookimpl
+def gaitstack_sensors():
+    yield gaitstack.SensorSpec(
+        "lidar-2d",
+        "Planar laser scanner (mj_multiRay), Hokuyo-like defaults, noise and dropouts",
+        Lidar2D,
+        Lidar2DParams,
+    )
