@@ -1,0 +1,261 @@
+"""``amcl``: Monte Carlo localisation on an occupancy grid, the algorithms of ROS AMCL, vectorised.
+
+After Thrun, Burgard and Fox, *Probabilistic Robotics* (2005), as ROS AMCL implements them; the
+parameters are named as nav2's ``amcl`` names them, with its defaults.
+
+- Motion: ``sample_motion_model_odometry`` (table 5.6). An odometry step (x, y, theta) -> (x', y',
+  theta') is read as ``d_rot1 = atan2(dy, dx) - theta``, ``d_trans = hypot(dx, dy)``, ``d_rot2 = dtheta
+  - d_rot1``; each particle draws ``rot1 ~ N(d_rot1, alpha1 d_rot1^2 + alpha2 d_trans^2)``, ``trans ~
+  N(d_trans, alpha3 d_trans^2 + alpha4 (d_rot1^2 + d_rot2^2))``, ``rot2 ~ N(d_rot2, alpha1 d_rot2^2 +
+  alpha2 d_trans^2)`` (variances), as AMCL does, with the rotations taken the short way round.
+- Measurement: the likelihood field (table 6.3): for each of ``max_beams`` beams spread over the scan,
+  the end point in the map, its distance d to the nearest occupied cell (precomputed, capped at
+  ``laser_likelihood_max_dist``), ``pz = z_hit exp(-d^2 / (2 sigma_hit^2)) + z_rand / range_max``, and
+  AMCL's combination ``p = 1 + sum(pz^3)`` per particle (its ad-hoc cube that keeps many beams from
+  over-sharpening the weights). Beams without a return are skipped.
+- Updates only after the odometry moved ``update_min_d`` [m] or ``update_min_a`` [rad].
+- Resampling: low-variance (table 4.4) every ``resample_interval`` updates, the particle count chosen by
+  KLD sampling (Fox 2003) on a 0.5 m x 0.5 m x 10 deg histogram: ``n = (k - 1) / (2 pf_err) (1 - 2 /
+  (9 (k - 1)) + sqrt(2 / (9 (k - 1))) z)^3`` with z the upper ``pf_z`` quantile, clipped to
+  [``min_particles``, ``max_particles``]; with ``recovery_alpha_slow`` / ``recovery_alpha_fast`` > 0 a
+  share ``max(0, 1 - w_fast / w_slow)`` of particles is drawn uniformly over the free space
+  (kidnapped-robot recovery).
+- Estimate: the weighted mean position and circular mean heading of the particles.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from gaitstack import GaitstackError, Params
+from pydantic import Field, model_validator
+from scipy.stats import norm
+
+
+class AMCLParams(Params):
+    min_particles: int = Field(500, ge=1, description="fewest particles (KLD lower bound)")
+    max_particles: int = Field(2000, ge=1, description="most particles (KLD upper bound)")
+    alpha1: float = Field(0.2, ge=0, description="rotation noise from rotation [-]")
+    alpha2: float = Field(0.2, ge=0, description="rotation noise from translation [rad^2/m^2]")
+    alpha3: float = Field(0.2, ge=0, description="translation noise from translation [-]")
+    alpha4: float = Field(0.2, ge=0, description="translation noise from rotation [m^2/rad^2]")
+    laser_likelihood_max_dist: float = Field(2.0, gt=0, description="distance-field cap [m]")
+    laser_max_range: float = Field(100.0, gt=0, description="beams beyond this are ignored [m]")
+    max_beams: int = Field(60, ge=1, description="beams used per update, spread over the scan")
+    sigma_hit: float = Field(0.2, gt=0, description="measurement noise [m]")
+    z_hit: float = Field(0.5, ge=0, le=1, description="weight of the hit model [-]")
+    z_rand: float = Field(0.5, ge=0, le=1, description="weight of the random-measurement model [-]")
+    pf_err: float = Field(0.05, gt=0, lt=1, description="KLD error bound [-]")
+    pf_z: float = Field(0.99, gt=0.5, lt=1, description="KLD confidence [-]")
+    recovery_alpha_fast: float = Field(0.0, ge=0, le=1, description="fast average of the weights (0: no recovery)")
+    recovery_alpha_slow: float = Field(0.0, ge=0, le=1, description="slow average of the weights (0: no recovery)")
+    resample_interval: int = Field(1, ge=1, description="updates between resamplings")
+    update_min_d: float = Field(0.25, ge=0, description="travel before an update [m]")
+    update_min_a: float = Field(0.2, ge=0, description="rotation before an update [rad]")
+    initial_pose: tuple[float, float, float] | None = Field(None, description="(x, y, yaw) start; None: global")
+    initial_cov: tuple[float, float, float] = Field(
+        (0.25, 0.25, 0.0685), description="start variances x, y [m^2], yaw [rad^2]"
+    )
+    seed: int = Field(0, ge=0, description="RNG seed of the filter")
+
+    @model_validator(mode="after")
+    def _bounds(self) -> AMCLParams:
+        if self.min_particles > self.max_particles:
+            raise ValueError(
+                f"min_particles ({self.min_particles}) must not exceed max_particles ({self.max_particles})"
+            )
+        return self
+
+
+@dataclass(frozen=True)
+class LikelihoodField:
+    """Distance [m] from each cell centre to the nearest occupied one, capped; the grid's geometry."""
+
+    distance: np.ndarray  # (rows, cols), row 0 at y = origin
+    resolution: float
+    origin: tuple[float, float]
+    free: np.ndarray  # (k, 2) world (x, y) of free cells, for uniform draws
+
+    @classmethod
+    def from_occupancy(cls, occupied: np.ndarray, free: np.ndarray, resolution: float, origin, max_dist: float):
+        from scipy.ndimage import distance_transform_edt
+
+        if not occupied.any():
+            distance = np.full(occupied.shape, max_dist)
+        else:
+            distance = np.minimum(distance_transform_edt(~occupied) * resolution, max_dist)
+        rows, cols = np.nonzero(free)
+        centres = np.column_stack([origin[0] + (cols + 0.5) * resolution, origin[1] + (rows + 0.5) * resolution])
+        return cls(distance, resolution, (float(origin[0]), float(origin[1])), centres)
+
+    def lookup(self, x: np.ndarray, y: np.ndarray, outside: float) -> np.ndarray:
+        col = np.floor((x - self.origin[0]) / self.resolution).astype(np.int64)
+        row = np.floor((y - self.origin[1]) / self.resolution).astype(np.int64)
+        rows, cols = self.distance.shape
+        inside = (row >= 0) & (row < rows) & (col >= 0) & (col < cols)
+        out = np.full(x.shape, outside)
+        out[inside] = self.distance[row[inside], col[inside]]
+        return out
+
+
+def sample_motion_odometry(
+    particles: np.ndarray, before: np.ndarray, after: np.ndarray, alphas: tuple[float, float, float, float], rng
+) -> np.ndarray:
+    """Particles (n, 3) moved by the odometry step ``before -> after`` (3,) with noise (table 5.6)."""
+    a1, a2, a3, a4 = alphas
+    dx, dy = after[0] - before[0], after[1] - before[1]
+    trans = math.hypot(dx, dy)
+    rot1 = _wrap(math.atan2(dy, dx) - before[2]) if trans > 0.01 else 0.0
+    rot2 = _wrap(after[2] - before[2] - rot1)
+    # AMCL: take the rotations the short way (a step backwards is not a half turn)
+    rot1_noise = min(abs(_wrap(rot1)), abs(_wrap(rot1 - math.pi)))
+    rot2_noise = min(abs(_wrap(rot2)), abs(_wrap(rot2 - math.pi)))
+    n = len(particles)
+    r1 = rot1 - rng.normal(0, math.sqrt(a1 * rot1_noise**2 + a2 * trans**2), n)
+    t = trans - rng.normal(0, math.sqrt(a3 * trans**2 + a4 * (rot1_noise**2 + rot2_noise**2)), n)
+    r2 = rot2 - rng.normal(0, math.sqrt(a1 * rot2_noise**2 + a2 * trans**2), n)
+    out = particles.copy()
+    out[:, 0] += t * np.cos(out[:, 2] + r1)
+    out[:, 1] += t * np.sin(out[:, 2] + r1)
+    out[:, 2] = _wrap(out[:, 2] + r1 + r2)
+    return out
+
+
+def likelihood_field_weights(
+    particles: np.ndarray,
+    ranges: np.ndarray,
+    angles: np.ndarray,
+    field: LikelihoodField,
+    p: AMCLParams,
+    range_max: float,
+) -> np.ndarray:
+    """AMCL's likelihood-field factor ``1 + sum(pz^3)`` (n,) of a scan for every particle (n, 3)."""
+    valid = np.isfinite(ranges) & (ranges < min(p.laser_max_range, range_max))
+    idx = np.flatnonzero(valid)
+    if len(idx) == 0:
+        return np.ones(len(particles))
+    step = max(len(idx) // p.max_beams, 1)
+    idx = idx[::step][: p.max_beams]
+    r, a = ranges[idx].astype(float), angles[idx].astype(float)
+    theta = particles[:, 2:3] + a[None, :]  # (n, m)
+    ex = particles[:, 0:1] + r[None, :] * np.cos(theta)
+    ey = particles[:, 1:2] + r[None, :] * np.sin(theta)
+    d = field.lookup(ex, ey, outside=p.laser_likelihood_max_dist)
+    pz = p.z_hit * np.exp(-(d**2) / (2 * p.sigma_hit**2)) + p.z_rand / range_max
+    return 1.0 + (pz**3).sum(axis=1)
+
+
+def kld_particle_count(k_bins: int, p: AMCLParams) -> int:
+    """KLD-sampling's particle count for ``k_bins`` occupied histogram bins, clipped to the bounds."""
+    if k_bins <= 1:
+        return p.min_particles
+    z = norm.ppf(p.pf_z)
+    k = k_bins - 1
+    b = 2.0 / (9.0 * k)
+    n = math.ceil(k / (2 * p.pf_err) * (1 - b + math.sqrt(b) * z) ** 3)
+    return int(min(max(n, p.min_particles), p.max_particles))
+
+
+def low_variance_resample(weights: np.ndarray, count: int, rng) -> np.ndarray:
+    """Indices (count,) drawn by one random offset and equal steps through the cumulative weights."""
+    cumulative = np.cumsum(weights / weights.sum())
+    cumulative[-1] = 1.0
+    u = (rng.random() + np.arange(count)) / count
+    return np.searchsorted(cumulative, u, side="right").clip(0, len(weights) - 1)
+
+
+class AMCL:
+    """The filter: ``reset(field)``, ``update(odometry_pose, ranges, angles, range_max)``, ``estimate()``."""
+
+    def __init__(self, params: AMCLParams | None = None) -> None:
+        self.p = params or AMCLParams()
+        self.rng = np.random.default_rng(self.p.seed)
+        self.field: LikelihoodField | None = None
+
+    def reset(self, field: LikelihoodField, pose: tuple[float, float, float] | None = None) -> None:
+        self.field = field
+        pose = pose if pose is not None else self.p.initial_pose
+        n = self.p.max_particles
+        if pose is None:  # global localisation: uniform over the free cells and headings
+            if len(field.free) == 0:
+                raise GaitstackError("the map has no free cell to spread particles over", where="localizer")
+            cells = field.free[self.rng.integers(len(field.free), size=n)]
+            jitter = self.rng.uniform(-0.5, 0.5, size=(n, 2)) * field.resolution
+            self.particles = np.column_stack([cells + jitter, self.rng.uniform(-math.pi, math.pi, n)])
+        else:
+            cov = np.sqrt(np.asarray(self.p.initial_cov))
+            self.particles = np.asarray(pose, float) + self.rng.standard_normal((n, 3)) * cov
+            self.particles[:, 2] = _wrap(self.particles[:, 2])
+        self.weights = np.full(n, 1.0 / n)
+        self._last_odom: np.ndarray | None = None
+        self._updates = 0
+        self._w_slow = self._w_fast = 0.0
+
+    def update(self, odometry: np.ndarray, ranges: np.ndarray, angles: np.ndarray, range_max: float) -> bool:
+        """Fold in one odometry pose and scan; returns whether the filter updated (enough motion)."""
+        if self.field is None:
+            raise GaitstackError("reset() the localiser with a map first", where="localizer")
+        odometry = np.asarray(odometry, float)
+        if self._last_odom is None:
+            self._last_odom = odometry
+            return False
+        moved = math.hypot(*(odometry[:2] - self._last_odom[:2]))
+        turned = abs(_wrap(odometry[2] - self._last_odom[2]))
+        if moved < self.p.update_min_d and turned < self.p.update_min_a:
+            return False
+        p = self.p
+        self.particles = sample_motion_odometry(
+            self.particles, self._last_odom, odometry, (p.alpha1, p.alpha2, p.alpha3, p.alpha4), self.rng
+        )
+        self._last_odom = odometry
+        likelihood = likelihood_field_weights(self.particles, ranges, angles, self.field, p, range_max)
+        self.weights = self.weights * likelihood
+        total = self.weights.sum()
+        w_avg = total / len(self.weights)
+        self.weights = self.weights / total if total > 0 else np.full(len(self.weights), 1.0 / len(self.weights))
+        if p.recovery_alpha_slow > 0 and p.recovery_alpha_fast > 0:
+            self._w_slow = w_avg if self._w_slow == 0 else self._w_slow + p.recovery_alpha_slow * (w_avg - self._w_slow)
+            self._w_fast = w_avg if self._w_fast == 0 else self._w_fast + p.recovery_alpha_fast * (w_avg - self._w_fast)
+        self._updates += 1
+        if self._updates % p.resample_interval == 0:
+            self._resample()
+        return True
+
+    def _resample(self) -> None:
+        p = self.p
+        bins = np.column_stack(
+            [
+                np.floor(self.particles[:, 0] / 0.5),
+                np.floor(self.particles[:, 1] / 0.5),
+                np.floor(self.particles[:, 2] / math.radians(10)),
+            ]
+        )
+        k = len(np.unique(bins, axis=0))
+        count = kld_particle_count(k, p)
+        idx = low_variance_resample(self.weights, count, self.rng)
+        particles = self.particles[idx]
+        if self._w_slow > 0 and self.field is not None and len(self.field.free):
+            inject = self.rng.random(count) < max(0.0, 1.0 - self._w_fast / self._w_slow)
+            m = int(inject.sum())
+            if m:
+                cells = self.field.free[self.rng.integers(len(self.field.free), size=m)]
+                particles[inject] = np.column_stack([cells, self.rng.uniform(-math.pi, math.pi, m)])
+        self.particles = particles
+        self.weights = np.full(count, 1.0 / count)
+
+    def estimate(self) -> np.ndarray:
+        """(x, y, yaw): the weighted mean position and circular mean heading."""
+        w = self.weights / self.weights.sum()
+        x, y = float(w @ self.particles[:, 0]), float(w @ self.particles[:, 1])
+        yaw = math.atan2(float(w @ np.sin(self.particles[:, 2])), float(w @ np.cos(self.particles[:, 2])))
+        return np.array([x, y, yaw])
+
+
+def _wrap(angle):
+    return (
+        (np.asarray(angle) + np.pi) % (2 * np.pi) - np.pi
+        if isinstance(angle, np.ndarray)
+        else (angle + math.pi) % (2 * math.pi) - math.pi
+    )
