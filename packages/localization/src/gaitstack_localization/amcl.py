@@ -26,7 +26,7 @@ parameters are named as nav2's ``amcl`` names them, with its defaults.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from gaitstack import GaitstackError, Params
@@ -77,6 +77,7 @@ class LikelihoodField:
     resolution: float
     origin: tuple[float, float]
     free: np.ndarray  # (k, 2) world (x, y) of free cells, for uniform draws
+    _tables: dict = field(default_factory=dict, compare=False, repr=False)
 
     @classmethod
     def from_occupancy(cls, occupied: np.ndarray, free: np.ndarray, resolution: float, origin, max_dist: float):
@@ -89,6 +90,17 @@ class LikelihoodField:
         rows, cols = np.nonzero(free)
         centres = np.column_stack([origin[0] + (cols + 0.5) * resolution, origin[1] + (rows + 0.5) * resolution])
         return cls(distance, resolution, (float(origin[0]), float(origin[1])), centres)
+
+    def pz_cubed(self, sigma: float, z_hit: float, z_rand: float, range_max: float, max_dist: float) -> np.ndarray:
+        """(rows * cols + 1,) float32 ``pz^3`` per cell (last entry: outside the map, at ``max_dist``),
+        cached for the last parameters."""
+        key = (sigma, z_hit, z_rand, range_max, max_dist)
+        cached = self._tables.get(key)
+        if cached is None:
+            d = np.append(self.distance.ravel(), max_dist)
+            pz = z_hit * np.exp(-(d**2) / (2 * sigma**2)) + z_rand / range_max
+            cached = self._tables[key] = (pz**3).astype(np.float32)
+        return cached
 
     def lookup(self, x: np.ndarray, y: np.ndarray, outside: float) -> np.ndarray:
         col = np.floor((x - self.origin[0]) / self.resolution).astype(np.int64)
@@ -131,20 +143,33 @@ def likelihood_field_weights(
     p: AMCLParams,
     range_max: float,
 ) -> np.ndarray:
-    """AMCL's likelihood-field factor ``1 + sum(pz^3)`` (n,) of a scan for every particle (n, 3)."""
+    """AMCL's likelihood-field factor ``1 + sum(pz^3)`` (n,) of a scan for every particle (n, 3).
+
+    Vectorised for speed (the filter's innermost loop, particles x beams): the beam end points in the
+    robot frame are rotated by each particle's heading (``cos`` / ``sin`` of n headings, not of n x m
+    angles), and ``pz^3`` is tabulated per map cell once for the parameters, so each end point costs
+    one index computation and one look-up.
+    """
     valid = np.isfinite(ranges) & (ranges < min(p.laser_max_range, range_max))
     idx = np.flatnonzero(valid)
     if len(idx) == 0:
         return np.ones(len(particles))
     step = max(len(idx) // p.max_beams, 1)
     idx = idx[::step][: p.max_beams]
-    r, a = ranges[idx].astype(float), angles[idx].astype(float)
-    theta = particles[:, 2:3] + a[None, :]  # (n, m)
-    ex = particles[:, 0:1] + r[None, :] * np.cos(theta)
-    ey = particles[:, 1:2] + r[None, :] * np.sin(theta)
-    d = field.lookup(ex, ey, outside=p.laser_likelihood_max_dist)
-    pz = p.z_hit * np.exp(-(d**2) / (2 * p.sigma_hit**2)) + p.z_rand / range_max
-    return 1.0 + (pz**3).sum(axis=1)
+    r, a = ranges[idx].astype(np.float64), angles[idx].astype(np.float64)
+    bx, by = (r * np.cos(a)).astype(np.float32), (r * np.sin(a)).astype(np.float32)  # (m,) robot frame
+    c = np.cos(particles[:, 2]).astype(np.float32)[:, None]
+    s = np.sin(particles[:, 2]).astype(np.float32)[:, None]
+    inv = np.float32(1.0 / field.resolution)
+    col = ((particles[:, 0:1] - field.origin[0]).astype(np.float32) + c * bx - s * by) * inv
+    row = ((particles[:, 1:2] - field.origin[1]).astype(np.float32) + s * bx + c * by) * inv
+    table = field.pz_cubed(p.sigma_hit, p.z_hit, p.z_rand, range_max, p.laser_likelihood_max_dist)
+    rows, cols = field.distance.shape
+    ci = np.floor(col).astype(np.int32)
+    ri = np.floor(row).astype(np.int32)
+    # outside the map: the padding cell (index rows * cols) holds the capped-distance value
+    flat = np.where((ri >= 0) & (ri < rows) & (ci >= 0) & (ci < cols), ri * cols + ci, rows * cols)
+    return 1.0 + table[flat].sum(axis=1, dtype=np.float64)
 
 
 def kld_particle_count(k_bins: int, p: AMCLParams) -> int:
