@@ -39,7 +39,7 @@ def main() -> None:
         odom = np.zeros(3)
         amcl.update(odom, ranges, angles, 30.0)
         times = []
-        for k in range(200):
+        for _ in range(200):
             odom = odom + np.array([0.05, 0.0, 0.01])
             start = time.perf_counter()
             amcl.update(odom, ranges, angles, 30.0)
