@@ -1,7 +1,7 @@
 """Perception per frame on one thread: rendering a labelled warehouse frame and each backend.
 
 Frames: 10 held-out scenes x 3 poses (terrain classes in turn) at each size, heavy noise; every
-backend sees the same frames; medians and 90th percentiles over the frames, one thread for OpenCV
+backend sees the same frames (the segmenter timed alone, without its depth-geometry fusion); medians and 90th percentiles over the frames, one thread for OpenCV
 and BLAS (``pin_threads``), which is how the perceptors run by default.
 
     uv run python tools/bench/bench_perception.py [--scenes 10]
@@ -33,11 +33,16 @@ def main() -> None:
 
     pin_threads(1)
     print(f"{platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, one thread")
-    print("| size | render RGB + depth + labels [ms] | depth-geometry [ms] median / p90 | frames |")
-    print("|---|---|---|---|")
+    from gaitstack_perception.segmenter import MODELS, Segmenter, SegmenterParams
+
+    segmenter = Segmenter(SegmenterParams(fuse_geometry=False)) if (MODELS / "segmenter.onnx").is_file() else None
+    print(
+        "| size | render RGB + depth + labels [ms] | depth-geometry [ms] median / p90 | segmenter net + instances [ms] median / p90 | frames |"
+    )
+    print("|---|---|---|---|---|")
     heavy = NOISE_PROFILES["heavy"]
     for size in ((160, 120), (320, 240)):
-        render_t, dg_t = [], []
+        render_t, dg_t, seg_t = [], [], []
         perceptor = DepthGeometry()
         for k in range(args.scenes):
             rng = np.random.default_rng(HELD_OUT_SEED + k)
@@ -53,10 +58,16 @@ def main() -> None:
                 t0 = time.perf_counter()
                 perceptor.perceive({"depth": depth}, camera)
                 dg_t.append(time.perf_counter() - t0)
+                if segmenter is not None:
+                    t0 = time.perf_counter()
+                    segmenter.perceive({"rgb": frame.rgb, "depth": depth})
+                    seg_t.append(time.perf_counter() - t0)
             renderer.close()
         r, d = np.array(render_t) * 1e3, np.array(dg_t) * 1e3
+        g = np.array(seg_t) * 1e3 if seg_t else None
+        seg = f"{np.median(g):.1f} / {np.percentile(g, 90):.1f}" if g is not None else "no model"
         print(
-            f"| {size[0]}x{size[1]} | {np.median(r):.1f} | {np.median(d):.1f} / {np.percentile(d, 90):.1f} | {len(d)} |",
+            f"| {size[0]}x{size[1]} | {np.median(r):.1f} | {np.median(d):.1f} / {np.percentile(d, 90):.1f} | {seg} | {len(d)} |",
             flush=True,
         )
 
