@@ -144,7 +144,9 @@ def add_perception_commands(app: typer.Typer) -> None:
 
     @group.command("train")
     def train(
-        data: Annotated[Path, typer.Option("--data", help="training data set (gaitstack perception dataset)")],
+        data: Annotated[
+            list[Path], typer.Option("--data", help="training data set (gaitstack perception dataset); repeat to pool")
+        ],
         out: Annotated[Path, typer.Option("--out", help="folder for segmenter.onnx, .json and .safetensors")],
         epochs: Annotated[int, typer.Option("--epochs", min=1, help="passes over the data")] = 12,
         batch: Annotated[int, typer.Option("--batch", min=1, help="images per step")] = 16,

@@ -72,7 +72,7 @@ def instance_borders(instances: np.ndarray) -> np.ndarray:
 
 
 def train_segmenter(
-    data: Path,
+    data: Path | list[Path],
     out: Path,
     *,
     epochs: int = 12,
@@ -83,7 +83,7 @@ def train_segmenter(
     seed: int = 0,
     progress: Callable[[int, int, float], None] | None = None,
 ) -> dict:
-    """Train on ``data`` (a COCO folder), write ``out/segmenter.onnx``, ``segmenter.json`` and the
+    """Train on ``data`` (a COCO folder, or several: their frames pooled), write ``out/segmenter.onnx``, ``segmenter.json`` and the
     weights ``segmenter.safetensors``; returns the training record."""
     import torch
     from safetensors.torch import save_file
@@ -93,7 +93,9 @@ def train_segmenter(
     torch.set_num_threads(1)
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
-    x, sem, bnd = load_training_arrays(data)
+    folders = [data] if isinstance(data, Path) else list(data)
+    parts = [load_training_arrays(folder) for folder in folders]
+    x, sem, bnd = (np.concatenate([part[k] for part in parts]) for k in range(3))
     n = len(x)
     counts = np.bincount(sem.ravel(), minlength=1 + len(OBJECT_CLASSES)).astype(np.float64) + 1.0
     weights = (np.median(counts) / counts) ** 0.5
@@ -139,7 +141,7 @@ def train_segmenter(
         "width": width,
         "parameters": int(sum(p.numel() for p in net.parameters())),
         "train_frames": int(n),
-        "data": str(data),
+        "data": [str(folder) for folder in folders],
         "epochs": epochs,
         "batch": batch,
         "lr": lr,
