@@ -83,18 +83,15 @@ class Stack:
         which loads their files (policies, maps) and checks them against the robot. ``gaitstack
         validate`` calls it, so that it refuses what ``run`` would."""
         from gaitstack.controller import ControlContext
-        from gaitstack.sim.state_reader import StateReader
+        from gaitstack.sim.run_loop import start_components
 
         run = self.manifest.run
-        data = self.world.make_data()
-        state = StateReader(self.world).read(data)
         context = ControlContext(self.world.robot, self.world, run.physics_dt, run.control_dt, self.manifest.model.seed)
-        for sensor_id, sensor in self.sensors:
-            sensor.reset(self.world)
-            context.sensors[sensor_id] = sensor.read(self.world, data)
-            sensor.close()
-        self.controller.reset(context, state)
-        self.task.reset(context, state)
+        try:
+            start_components(self.world, self.controller, self.task, context, self.world.make_data(), self.sensors)
+        finally:
+            for _, sensor in self.sensors:
+                sensor.close()
 
     def run(
         self,

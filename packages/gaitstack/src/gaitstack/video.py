@@ -12,15 +12,10 @@ from gaitstack.errors import GaitstackError
 
 def gl_available() -> tuple[bool, str]:
     """Whether an offscreen GL context can be made here, and why not."""
-    try:
-        model = mujoco.MjModel.from_xml_string(
-            "<mujoco><worldbody><geom size='1 1 .1' type='plane'/></worldbody></mujoco>"
-        )
-        with mujoco.Renderer(model, 32, 32) as renderer:
-            renderer.render()
-        return True, ""
-    except Exception as exc:  # any GL failure means: no video here
-        return False, f"{type(exc).__name__}: {exc}"
+    from gaitstack.sensors.offscreen_rgbd import gl_context_error
+
+    reason = gl_context_error()
+    return reason is None, reason or ""
 
 
 def _overlay(frame: np.ndarray, text: str) -> np.ndarray:

@@ -102,15 +102,6 @@ class LikelihoodField:
             cached = self._tables[key] = (pz**3).astype(np.float32)
         return cached
 
-    def lookup(self, x: np.ndarray, y: np.ndarray, outside: float) -> np.ndarray:
-        col = np.floor((x - self.origin[0]) / self.resolution).astype(np.int64)
-        row = np.floor((y - self.origin[1]) / self.resolution).astype(np.int64)
-        rows, cols = self.distance.shape
-        inside = (row >= 0) & (row < rows) & (col >= 0) & (col < cols)
-        out = np.full(x.shape, outside)
-        out[inside] = self.distance[row[inside], col[inside]]
-        return out
-
 
 def sample_motion_odometry(
     particles: np.ndarray, before: np.ndarray, after: np.ndarray, alphas: tuple[float, float, float, float], rng

@@ -24,6 +24,12 @@ class CameraModel:
     pitch_deg: float  # downward
     forward: float = 0.0  # [m] ahead of the heading frame's origin
 
+    @classmethod
+    def from_reading(cls, reading: dict) -> CameraModel:
+        """The nominal camera of an ``rgbd-camera`` reading (its image size and the mount it carries)."""
+        h, w = reading["depth"].shape
+        return cls(w, h, float(reading["fov_y_deg"]), float(reading["camera_height"]), float(reading["pitch_deg"]))
+
     @property
     def fy(self) -> float:
         return 0.5 * self.height_px / math.tan(math.radians(self.fov_y_deg) / 2)
@@ -59,3 +65,14 @@ class CameraModel:
         points[..., 0] += self.forward
         points[..., 2] += self.height
         return points
+
+
+def upward_facing(points: np.ndarray, max_tilt_deg: float = 35.0, unknown: bool = False) -> np.ndarray:
+    """(H, W) bool: pixels whose surface faces up (normal within ``max_tilt_deg`` of vertical), from
+    the cross product of the points' (H, W, 3) [m] image-axis differences. On a clean render this tells
+    a stair's tread from its riser. ``unknown``: what a pixel without a normal (NaN) counts as."""
+    dv, du = np.gradient(points, axis=(0, 1))
+    normal = np.cross(du, dv)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cos = np.abs(normal[..., 2]) / np.linalg.norm(normal, axis=-1)
+    return np.nan_to_num(cos, nan=1.0 if unknown else 0.0) > math.cos(math.radians(max_tilt_deg))

@@ -37,7 +37,7 @@ import numpy as np
 from gaitstack import InstanceMask, Params, TerrainEstimate
 from pydantic import Field
 
-from gaitstack_perception.camera_model import CameraModel
+from gaitstack_perception.camera_model import CameraModel, upward_facing
 
 
 class DepthGeometryParams(Params):
@@ -393,18 +393,15 @@ class DepthGeometry:
 
 def _upward_pixels(points: np.ndarray, max_tilt_deg: float) -> np.ndarray:
     """(H, W) bool: pixels whose surface normal, from 5 x 5 box-averaged points (noise averaged out,
-    dropouts skipped), lies within ``max_tilt_deg`` of vertical."""
+    dropouts skipped), lies within ``max_tilt_deg`` of vertical (NaN-free smoothing, then
+    ``camera_model.upward_facing``)."""
     valid = np.isfinite(points[..., 0]).astype(np.float32)
     filled = np.nan_to_num(points, nan=0.0).astype(np.float32)
     weight = cv2.blur(valid, (5, 5))
     smooth = (
         np.stack([cv2.blur(filled[..., k], (5, 5)) for k in range(3)], axis=-1) / np.maximum(weight, 1e-6)[..., None]
     )
-    dv, du = np.gradient(smooth, axis=(0, 1))
-    normal = np.cross(du, dv)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        cos = np.abs(normal[..., 2]) / np.linalg.norm(normal, axis=-1)
-    return np.nan_to_num(cos, nan=1.0) > math.cos(math.radians(max_tilt_deg))
+    return upward_facing(smooth, max_tilt_deg, unknown=True)
 
 
 def _running_nanmedian(values: np.ndarray, window: int) -> np.ndarray:

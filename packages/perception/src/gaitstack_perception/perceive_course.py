@@ -135,9 +135,8 @@ class PerceiveCourse(Job):
             mujoco.mj_forward(world.model, data)
             reading = camera.read(world, data)
             eye = data.cam_xpos[camera_id]
-            # the perceptor is told the nominal mount; the camera's own tilt error (noise profile) stays unknown
-            model = CameraModel(p.width, p.height, p.fov_y, float(eye[2] - ground), p.pitch)
-            estimate = perceptor.perceive(reading, model)
+            # the nominal mount the reading carries; the camera's own tilt error (noise profile) stays unknown
+            estimate = perceptor.perceive(reading, CameraModel.from_reading(reading))
             true_class, true_boundary = truth_at(features, float(eye[0]), p.view_range)
             rows.append(
                 {

@@ -78,43 +78,35 @@ def add_perception_commands(app: typer.Typer) -> None:
         from gaitstack_perception.threads import pin_threads
 
         pin_threads()
+        from gaitstack_perception.segmenter import MODELS, Segmenter
+
         rows = dict(PUBLISHED)
         notes = {name: "their real images" for name in PUBLISHED}
         terrain = {}
-        with Progress(console=console, transient=True) as bar:
-            for noise in ("none", "heavy"):
-                task = bar.add_task(f"depth-geometry, noise {noise}", total=scenes * 2)
-                scores, ap = evaluate_backend(
-                    DepthGeometry(),
-                    scenes,
-                    noise=noise,
-                    size=_size(size),
-                    classes=("floor", "slope", "steps"),
-                    progress=lambda k, n, t=task: bar.update(t, completed=k),
-                )
-                name = f"depth-geometry ({'clean' if noise == 'none' else 'heavy noise'})"
-                rows[name] = ap
-                notes[name] = "no object classes: floor, slope, steps only (mAP over those three)"
-                terrain[name] = scores.summary()
-        from gaitstack_perception.segmenter import MODELS, Segmenter
-
+        geometry_note = "no object classes: floor, slope, steps only (mAP over those three)"
+        backends = [("depth-geometry", DepthGeometry, ("floor", "slope", "steps"), geometry_note)]
         if (MODELS / "segmenter.onnx").is_file():
-            with Progress(console=console, transient=True) as bar:
-                for noise in ("none", "heavy"):
-                    task = bar.add_task(f"segmenter, noise {noise}", total=scenes * 2)
-                    scores, ap = evaluate_backend(
-                        Segmenter(),
-                        scenes,
-                        noise=noise,
-                        size=_size(size),
-                        progress=lambda k, n, t=task: bar.update(t, completed=k),
-                    )
-                    name = f"segmenter ({'clean' if noise == 'none' else 'heavy noise'})"
-                    rows[name] = ap
-                    notes[name] = "instances of all six classes; terrain fields from depth-geometry"
+            note = "instances of all six classes; terrain fields from depth-geometry"
+            backends.append(("segmenter", Segmenter, None, note))
         else:
             rows["segmenter"] = {}
             notes["segmenter"] = "no model file: train one (gaitstack perception train)"
+        with Progress(console=console, transient=True) as bar:
+            for backend, make, classes, note in backends:
+                for noise in ("none", "heavy"):
+                    task = bar.add_task(f"{backend}, noise {noise}", total=scenes * 2)
+                    scores, ap = evaluate_backend(
+                        make(),
+                        scenes,
+                        noise=noise,
+                        size=_size(size),
+                        classes=classes,
+                        progress=lambda k, n, t=task: bar.update(t, completed=k),
+                    )
+                    name = f"{backend} ({'clean' if noise == 'none' else 'heavy noise'})"
+                    rows[name], notes[name] = ap, note
+                    if backend == "depth-geometry":  # the segmenter's terrain fields are depth-geometry's
+                        terrain[name] = scores.summary()
         table = markdown_table(rows, notes)
         from rich.markup import escape
 

@@ -9,7 +9,7 @@ import mujoco
 import numpy as np
 from gaitstack import OffscreenRGBD, camera_quaternion
 
-from gaitstack_perception.camera_model import CameraModel
+from gaitstack_perception.camera_model import CameraModel, upward_facing
 from gaitstack_perception.scene_classes import OBJECT_CLASSES, WALKABLE_CLASSES, parse_geom_name
 
 
@@ -37,18 +37,6 @@ class LabelledFrame:
     instances: np.ndarray
     walkable: np.ndarray
     pose: CameraPose
-
-
-def upward_facing(points: np.ndarray, max_tilt_deg: float = 35.0) -> np.ndarray:
-    """(H, W) bool: pixels whose surface faces up (normal within ``max_tilt_deg`` of vertical), from
-    the cross product of the back-projected points' image-axis differences (H, W, 3) [m]. On a clean
-    render this tells a stair's tread from its riser; depth edges count as not up."""
-    dv, du = np.gradient(points, axis=(0, 1))
-    normal = np.cross(du, dv)
-    norm = np.linalg.norm(normal, axis=-1)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        cos = np.abs(normal[..., 2]) / norm
-    return np.nan_to_num(cos, nan=0.0) > math.cos(math.radians(max_tilt_deg))
 
 
 class SceneRenderer:

@@ -57,17 +57,12 @@ def load_training_arrays(folder: Path) -> tuple[np.ndarray, np.ndarray, np.ndarr
 def instance_borders(instances: np.ndarray) -> np.ndarray:
     """(H, W) uint8: object pixels with a 4-neighbour of another instance (background included)."""
     out = np.zeros(instances.shape, bool)
-    for axis in (0, 1):
-        for shift in (1, -1):
-            other = np.roll(instances, shift, axis)
-            edge = (other != instances) & (instances > 0)
-            if shift == 1:
-                edge[(slice(0, 1) if axis == 0 else slice(None)), (slice(0, 1) if axis == 1 else slice(None))] = False
-            else:
-                edge[
-                    (slice(-1, None) if axis == 0 else slice(None)), (slice(-1, None) if axis == 1 else slice(None))
-                ] = False
-            out |= edge
+    down = instances[1:] != instances[:-1]  # pixel pairs stacked vertically that differ
+    out[1:] |= down & (instances[1:] > 0)
+    out[:-1] |= down & (instances[:-1] > 0)
+    right = instances[:, 1:] != instances[:, :-1]  # side by side
+    out[:, 1:] |= right & (instances[:, 1:] > 0)
+    out[:, :-1] |= right & (instances[:, :-1] > 0)
     return out.astype(np.uint8)
 
 

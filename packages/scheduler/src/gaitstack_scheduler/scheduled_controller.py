@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 from gaitstack import ControlContext, Controller, JointCommand, Params, RobotState, VelocityCommand, component_ref
+from gaitstack_perception.camera_model import CameraModel
 from pydantic import Field, model_validator
 
 from gaitstack_scheduler.heading import ground_heading
@@ -73,14 +74,6 @@ class Scheduled(Controller):
         self._last_frame_t = -math.inf
         self.log: list[dict[str, Any]] = []
 
-    def _camera(self, reading: dict):
-        from gaitstack_perception.camera_model import CameraModel
-
-        h, w = reading["depth"].shape
-        return CameraModel(
-            w, h, float(reading["fov_y_deg"]), float(reading["camera_height"]), float(reading["pitch_deg"])
-        )
-
     def compute(self, state: RobotState, command: VelocityCommand) -> JointCommand:
         reading = self.context.sensors.get(self.p.sensor)
         if reading is None:
@@ -94,7 +87,7 @@ class Scheduled(Controller):
             )
         if float(reading["t"]) > self._last_frame_t:
             self._last_frame_t = float(reading["t"])
-            self.estimate = self.perceptor.perceive(reading, self._camera(reading))
+            self.estimate = self.perceptor.perceive(reading, CameraModel.from_reading(reading))
             gait = self.scheduler.update(self.estimate, state.t)
             self.log.append(
                 {

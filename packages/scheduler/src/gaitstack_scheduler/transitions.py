@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
@@ -53,6 +54,7 @@ class JointTrajectory:
     v0: np.ndarray | None = None
     a0: np.ndarray | None = None
 
+    @cached_property
     def coefficients(self) -> np.ndarray:
         """(6, n) quintic coefficients in s = t / T (row k multiplies s^k)."""
         T = self.duration
@@ -74,7 +76,7 @@ class JointTrajectory:
             q = self.q0 + (self.q1 - self.q0) * s
             v = (self.q1 - self.q0) / T if 0.0 <= t < T else np.zeros_like(self.q0)
             return q, v, np.zeros_like(self.q0)
-        c = self.coefficients()
+        c = self.coefficients  # solved once per trajectory, not per sample
         powers = np.array([s**k for k in range(6)])
         dpowers = np.array([k * s ** max(k - 1, 0) for k in range(6)])
         ddpowers = np.array([k * (k - 1) * s ** max(k - 2, 0) for k in range(6)])

@@ -2,9 +2,9 @@
 
 ``mujoco.Renderer`` renders colour, depth or segmentation, one per call and one mode at a time; a
 camera sensor wants all three of the same instant. This class drives MuJoCo's public rendering API
-(``mjv_updateScene``, ``mjr_render``, ``mjr_readPixels``) directly: the colour pass returns RGB and the
-depth buffer together, the segmentation pass (``mjRND_SEGMENT | mjRND_IDCOLOR``) returns per-pixel
-geom ids and the depth buffer together, and one scene update serves both.
+(``mjv_updateScene``, ``mjr_render``, ``mjr_readPixels``) directly: one scene update serves a colour
+pass (RGB) and a segmentation pass (``mjRND_SEGMENT | mjRND_IDCOLOR``) that returns per-pixel geom
+ids and the depth buffer together.
 
 Depth: MuJoCo renders with reversed Z, so the buffer value ``b`` maps to metric z-depth
 ``d = D / (b + C)`` with ``C = -0.5 c - 0.5``, ``D = -0.5 d0`` from the OpenGL frustum terms
@@ -46,12 +46,17 @@ class OffscreenRGBD:
                 where="sensors.params.width/height",
                 fix="Lower the resolution, or raise <visual><global offwidth offheight> in the MJCF",
             )
-        reason = gl_context_error()
-        if reason is not None:
-            raise GaitstackError(reason, where="sensors", fix="Run where MuJoCo can render offscreen (MUJOCO_GL=egl)")
         self.model, self.width, self.height = model, width, height
-        self._gl: mujoco.GLContext | None = mujoco.GLContext(width, height)
-        self._gl.make_current()
+        try:
+            self._gl: mujoco.GLContext | None = mujoco.GLContext(width, height)
+            self._gl.make_current()
+        except Exception as exc:  # no EGL / OSMesa / display
+            self._gl = None
+            raise GaitstackError(
+                f"no offscreen GL context ({type(exc).__name__}: {exc})",
+                where="sensors",
+                fix="Run where MuJoCo can render offscreen (MUJOCO_GL=egl, Debian's libegl1)",
+            ) from None
         self._scene = mujoco.MjvScene(model, maxgeom=20_000)
         self._context = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150)
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self._context)

@@ -17,7 +17,6 @@ RGB and labels are exact.
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING, Any, Literal
 
 import mujoco
@@ -128,12 +127,6 @@ class RGBDCamera(Sensor):
 
     def metrics(self) -> dict[str, Any]:
         return {"tilt_deg": list(self.tilt), "depth_noise": self.depth_noise, "dropout": self.dropout}
-
-    def intrinsics(self) -> tuple[float, float, float, float]:
-        """(fx, fy, cx, cy) [px] of the pinhole model: ``u = cx + fx x / z``, ``v = cy - fy y / z``."""
-        p = self.params
-        fy = 0.5 * p.height / math.tan(math.radians(p.fov_y) / 2)
-        return fy, fy, (p.width - 1) / 2, (p.height - 1) / 2
 
 
 def noisy_depth(depth: np.ndarray, depth_noise: float, dropout: float, rng: np.random.Generator) -> np.ndarray:

@@ -104,10 +104,10 @@ def run_loop(
 ) -> LoopResult:
     """Run ``task`` with ``controller`` on ``world`` for at most ``task.duration`` seconds.
 
-        ``on_tick(k, n_ticks, data)`` is called after each tick's physics steps (progress, video).
-        ``data``: the start state (default ``world.make_data()``). ``seed``: the manifest's, handed to the
-        components through :meth:`ControlContext.rng`. ``tick_info``, if given, holds this tick's ``command``
-    when ``on_tick`` is called (for overlays).
+    ``on_tick(k, n_ticks, data)`` is called after each tick's physics steps (progress, video).
+    ``data``: the start state (default ``world.make_data()``). ``seed``: the manifest's, handed to the
+    components through :meth:`ControlContext.rng`. ``tick_info``, if given, holds this tick's ``command``
+    when ``on_tick`` is called (for overlays). ``sensors``: (id, sensor) pairs read at their rates.
     """
     nstep = steps_per_tick(physics_dt, control_dt)
     model = world.model
@@ -127,13 +127,7 @@ def run_loop(
     n_ticks = max(int(math.ceil(ticks - 1e-9)), 1)
     recorder = Recorder(n_ticks + 1, world.robot.joint_names, world.robot.foot_names, len(world.terrains))
     sensors = sensors or []
-    for _, sensor in sensors:
-        sensor.reset(world)
-    schedule = SensorSchedule(sensors)
-    schedule.read(world, data, context)  # the first reading exists before the first reset
-    state = reader.read(data)
-    controller.reset(context, state)
-    task.reset(context, state)
+    schedule = start_components(world, controller, task, context, data, sensors, reader)
     fell = False
     pushed = False
     diverged: str | None = None
@@ -181,6 +175,28 @@ def run_loop(
         diverged,
         schedule.log,
     )
+
+
+def start_components(
+    world: World,
+    controller: Controller,
+    task: Task,
+    context: ControlContext,
+    data: mujoco.MjData,
+    sensors: list[tuple[str, Sensor]],
+    reader: StateReader | None = None,
+) -> SensorSchedule:
+    """What a run does before its first step (and ``gaitstack validate`` with it): the sensors reset
+    and read once (so the first reading exists before the components' reset), then the controller and
+    the task reset on the start state. Returns the sensors' schedule."""
+    for _, sensor in sensors:
+        sensor.reset(world)
+    schedule = SensorSchedule(sensors)
+    schedule.read(world, data, context)
+    state = (reader or StateReader(world)).read(data)
+    controller.reset(context, state)
+    task.reset(context, state)
+    return schedule
 
 
 class SensorSchedule:
