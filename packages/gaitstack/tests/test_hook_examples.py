@@ -76,6 +76,17 @@ def test_hook_docstring_example_runs_as_written(kind, register_plugin, tmp_path)
 
             estimate = component.perceive({"depth": np.full((30, 40), 0.3, dtype=np.float32)})
             assert isinstance(estimate, gaitstack.TerrainEstimate) and estimate.label == "wall"
+        if kind == "localizers":
+            import numpy as np
+
+            state = types.SimpleNamespace(
+                t=0.0, base_pos=np.zeros(3), base_lin_vel=np.array([0.5, 0.0, 0.0]), rpy=np.zeros(3)
+            )
+            grid = gaitstack.GridMap(np.zeros((4, 4), bool), np.ones((4, 4), bool), 0.5, (0.0, 0.0))
+            component.reset(None, state, grid)
+            state.t = 2.0
+            component.update(state, {})
+            assert np.allclose(component.estimate(), [1.0, 0.0, 0.0])
         if kind in expected:
             assert isinstance(component, expected[kind])
         if kind == "reward_terms":

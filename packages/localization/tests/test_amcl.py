@@ -16,17 +16,8 @@ from gaitstack_localization.amcl import (
     low_variance_resample,
     sample_motion_odometry,
 )
-
-
-def room(size=40, resolution=0.25, seed=0):
-    """A walled square room (size x size cells) with a few pillars; (occupied, free) bool grids."""
-    occupied = np.zeros((size, size), bool)
-    occupied[[0, -1], :] = occupied[:, [0, -1]] = True
-    rng = np.random.default_rng(seed)
-    for _ in range(6):
-        r, c = rng.integers(5, size - 7, 2)
-        occupied[r : r + 2, c : c + 2] = True
-    return occupied, ~occupied, resolution
+from gaitstack_localization.grid_scan import grid_scan
+from gaitstack_localization.grid_scan import walled_room as room
 
 
 def test_the_measurement_model_against_a_hand_computed_likelihood():
@@ -69,18 +60,7 @@ def test_low_variance_resampling_keeps_the_weights_distribution():
 
 
 def cast(occupied, resolution, pose, angles, range_max=10.0):
-    """Ranges (m,) from ``pose`` over the grid by ray marching (the simulated scan of the test)."""
-    steps = np.arange(0.0, range_max, resolution / 4)
-    out = np.full(len(angles), np.inf)
-    for k, a in enumerate(angles):
-        xs = pose[0] + steps * math.cos(pose[2] + a)
-        ys = pose[1] + steps * math.sin(pose[2] + a)
-        col, row = (xs / resolution).astype(int), (ys / resolution).astype(int)
-        inside = (row >= 0) & (row < occupied.shape[0]) & (col >= 0) & (col < occupied.shape[1])
-        hit = np.flatnonzero(~inside | occupied[row.clip(0, occupied.shape[0] - 1), col.clip(0, occupied.shape[1] - 1)])
-        if len(hit):
-            out[k] = steps[hit[0]]
-    return out
+    return grid_scan(occupied, resolution, pose, angles, range_max)
 
 
 @pytest.mark.parametrize("global_start", [False, True])

@@ -106,3 +106,48 @@ def test_plan_cli_writes_path_and_picture(tmp_path, capsys):
         main(["plan", str(room(tmp_path)), "--start", "4.0,2.5", "--goal", "6.5,2.5", "--out", str(tmp_path / "x")])
         == 2
     )
+
+
+def furnished_room(tmp_path):
+    """The room with four 0.3 m pillars off the route (a bare rectangle with one block leaves the
+    laser little to fix the position along the long walls by)."""
+    img = np.full((50, 80), 254, dtype=np.uint8)
+    img[[0, -1], :] = 0
+    img[:, [0, -1]] = 0
+    img[15:35, 32:48] = 0
+    for x, y in ((0.8, 4.2), (2.5, 0.8), (5.5, 0.8), (7.2, 1.0)):  # image row = (5 - y) / 0.1
+        r, c = int((5.0 - y) / 0.1), int(x / 0.1)
+        img[r - 1 : r + 2, c - 1 : c + 2] = 0
+    return write_map(tmp_path, img, name="furnished", resolution=0.1)
+
+
+@pytest.mark.slow
+def test_a1_reaches_the_goal_on_the_amcl_estimate(tmp_path):
+    pytest.importorskip("gaitstack_localization", reason="the amcl localiser comes with gaitstack-localization")
+    text = manifest(furnished_room(tmp_path)).replace(
+        "duration = 40.0 }",
+        'duration = 40.0, localizer = { name = "amcl", params = { sensor = "lidar", update_min_d = 0.1, '
+        "alpha1 = 0.05, alpha2 = 0.05, alpha3 = 0.05, alpha4 = 0.05 } } }",  # odometry good to a few per cent
+    )
+    text += '[[sensors]]\nname = "lidar-2d"\nid = "lidar"\nparams = { rate_hz = 10.0, mount_position = [0.15, 0.0, 0.08] }\n'
+    result = api.run(api.loads_manifest(text.replace("wall_height = 0.4", "wall_height = 0.6")), out=tmp_path / "run")
+    m = result.metrics
+    assert m["success"] and not m["touched_wall"], m
+    loc = m["localization"]
+    assert loc["filter_updates"] >= 10
+    # from nav2's initial spread (0.5 m 1-sigma about the start) the filter settles within 3 m, then tracks
+    assert loc["converged_after_m"] is not None and loc["converged_after_m"] <= 3.0, loc
+    assert loc["tracking_position_error_median_m"] <= 0.10 and loc["tracking_yaw_error_median_rad"] <= 0.05, loc
+    assert (tmp_path / "run" / "localization.png").is_file()
+
+
+def test_a_rotated_map_is_refused_for_localisation():
+    from gaitstack_planner_rrt.navigate_task import grid_map_of
+    from gaitstack_planner_rrt.occupancy_grid import OccupancyGrid
+
+    grid = OccupancyGrid(np.zeros((4, 4), np.int8), 0.1, (0.0, 0.0, 0.3), "rotated.yaml")
+    with pytest.raises(GaitstackError, match="rotated .* axis-aligned"):
+        grid_map_of(grid)
+    flat = grid_map_of(OccupancyGrid(np.array([[0, 100], [-1, 0]], np.int8), 0.1, (1.0, 2.0, 0.0)))
+    assert flat.occupied.tolist() == [[False, True], [False, False]]
+    assert flat.free.tolist() == [[True, False], [False, True]] and flat.origin == (1.0, 2.0)

@@ -121,3 +121,30 @@ def test_the_scheduler_is_registered():
     spec = gaitstack.get_registry().get("schedulers", "gait-scheduler")
     scheduler = spec.factory(spec.params())
     assert scheduler.update(see("flat", distance=math.inf), 0.0) == "walk"
+
+
+def test_switches_are_judged_against_the_course():
+    from gaitstack_scheduler.course_judge import allowed_gaits, judge_switches
+
+    course = [(2.5, 4.0, "slope"), (5.0, 6.5, "slope"), (8.0, 9.0, "stairs"), (12.2, 12.8, "passage")]
+    assert allowed_gaits(0.0, course) == ("walk", "run")
+    assert allowed_gaits(1.6, course) == ("slope",)  # 0.9 m before the ramp
+    assert allowed_gaits(4.4, course) == ("slope",)  # on the plateau between the two ramps
+    assert allowed_gaits(13.05, course) == ("crouch",)  # the rear still under the bar
+    switches = [
+        (5.0, 2.1, "slope"),  # 0.4 m before the ramp: right
+        (20.0, 6.9, "walk"),  # after the ramp down, 1.1 m before the steps: right
+        (22.0, 7.7, "slope"),  # nothing of the kind near: false
+        (23.0, 7.75, "stairs"),  # 0.25 m before the steps: right
+        (40.0, 12.4, "crouch"),  # already under the bar: late, so the passage is missed
+    ]
+    verdict = judge_switches(switches, course, final_x=14.0)
+    assert [s.correct for s in verdict["switches"]] == [True, True, False, True, True]
+    assert verdict["false_switches"] == 1
+    met = {(f["class"], f["start"]): f for f in verdict["features"]}
+    assert met[("slope", 2.5)]["gait"] == "slope" and abs(met[("slope", 2.5)]["before_m"] - 0.4) < 1e-9
+    assert met[("slope", 5.0)]["gait"] == "slope"  # kept from the first ramp
+    assert abs(met[("stairs", 8.0)]["before_m"] - 0.25) < 1e-9
+    assert met[("passage", 12.2)]["gait"] == "stairs" and verdict["missed"] == 1
+    short = judge_switches(switches[:1], course, final_x=3.0)  # fell on the ramp
+    assert [f["reached"] for f in short["features"]] == [True, False, False, False] and short["missed"] == 0

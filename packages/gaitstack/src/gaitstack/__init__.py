@@ -25,6 +25,7 @@ from gaitstack.specs import (
     ControllerSpec,
     FollowerSpec,
     GaitSpec,
+    LocalizerSpec,
     NoParams,
     OptimizerSpec,
     Params,
@@ -69,6 +70,7 @@ _LAZY = {
     "camera_quaternion": "gaitstack.sensors.rgbd_camera",
     "noisy_depth": "gaitstack.sensors.rgbd_camera",
     "NOISE_PROFILES": "gaitstack.sensors.rgbd_camera",
+    "GridMap": "gaitstack.types",
     "InstanceMask": "gaitstack.types",
     "RunResult": "gaitstack.stack",
     # core types
@@ -143,6 +145,7 @@ if TYPE_CHECKING:  # the lazy names, for type checkers and editors
     from gaitstack.stack import RunResult, Stack
     from gaitstack.task import Task
     from gaitstack.types import (
+        GridMap,
         InstanceMask,
         JointCommand,
         Path,
@@ -167,6 +170,7 @@ __all__ = sorted(
         "NoParams",
         "OptimizerSpec",
         "Params",
+        "LocalizerSpec",
         "PerceptorSpec",
         "PlannerSpec",
         "RegistryError",

@@ -237,7 +237,7 @@ def components(
         str | None,
         typer.Argument(
             help="robots, terrains, controllers, tasks, gaits, planners, followers, "
-            "retargeters, reward_terms, reward_machines, optimizers, sensors, perceptors or schedulers"
+            "retargeters, reward_terms, reward_machines, optimizers, sensors, perceptors, schedulers or localizers"
         ),
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="machine-readable output")] = False,

@@ -34,6 +34,7 @@ FIRST_PARTY: dict[str, dict[str, str]] = {
     "perceptors": {"depth-geometry": "gaitstack-perception", "segmenter": "gaitstack-perception"},
     "schedulers": {"gait-scheduler": "gaitstack-scheduler"},
     "sensors": {"lidar-2d": "gaitstack-localization"},
+    "localizers": {"amcl": "gaitstack-localization"},
 }
 """kind -> {component name -> distribution}; reward terms are many and come with gaitstack-rewards."""
 

@@ -21,6 +21,7 @@ from gaitstack.specs import (
     ControllerSpec,
     FollowerSpec,
     GaitSpec,
+    LocalizerSpec,
     OptimizerSpec,
     PerceptorSpec,
     PlannerSpec,
@@ -330,6 +331,42 @@ def gaitstack_schedulers() -> Iterable[SchedulerSpec]:
         @gaitstack.hookimpl
         def gaitstack_schedulers():
             yield gaitstack.SchedulerSpec("stairs-only", "Stairs when seen, walk otherwise", factory=lambda p: StairsOnly())
+    """
+
+
+@hookspec
+def gaitstack_localizers() -> Iterable[LocalizerSpec]:
+    """Register localisers: the robot's pose (x, y, yaw) on a :class:`gaitstack.GridMap` from its own
+    sensors (``sensors``: the latest reading of each, by id) and the robot state's odometry. A task
+    such as ``navigate`` calls ``reset(context, state, grid_map)`` once, ``update(state, sensors)``
+    every control tick and acts on ``estimate()``.
+
+    Example plugin::
+
+        import numpy as np
+
+        import gaitstack
+
+
+        class DeadReckoning:
+            \"\"\"Integrates the base velocity from where the robot started (no sensor used).\"\"\"
+
+            def reset(self, context, state, grid_map):
+                self.pose = np.array([*state.base_pos[:2], state.rpy[2]])
+                self.t = state.t
+
+            def update(self, state, sensors):
+                dt, self.t = state.t - self.t, state.t
+                self.pose[:2] += dt * state.base_lin_vel[:2]
+                self.pose[2] = state.rpy[2]
+
+            def estimate(self):
+                return self.pose.copy()
+
+
+        @gaitstack.hookimpl
+        def gaitstack_localizers():
+            yield gaitstack.LocalizerSpec("dead-reckoning", "Integrated base velocity", factory=lambda p: DeadReckoning())
     """
 
 

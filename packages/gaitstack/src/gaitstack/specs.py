@@ -155,6 +155,15 @@ class SchedulerSpec(ComponentSpec):
 
 
 @dataclass(frozen=True)
+class LocalizerSpec(ComponentSpec):
+    """A localiser: ``factory(params)`` returns an object with ``reset(context, state, grid_map)``,
+    ``update(state, sensors)`` and ``estimate() -> (x, y, yaw)``: the robot's pose on a
+    :class:`gaitstack.GridMap` from its own sensors and odometry (see gaitstack-localization)."""
+
+    kind: ClassVar[str] = "localizer"
+
+
+@dataclass(frozen=True)
 class RobotSpec:
     """A robot folder: ``<folder>/<name>.xml`` (MJCF), ``robot.toml`` and ``README.md``."""
 
@@ -187,5 +196,6 @@ SPEC_TYPES: dict[str, Any] = {
     "sensors": SensorSpec,
     "perceptors": PerceptorSpec,
     "schedulers": SchedulerSpec,
+    "localizers": LocalizerSpec,
 }
 """Registration hook suffix (``gaitstack_<kind>``) -> record type it yields."""

@@ -149,6 +149,24 @@ class TerrainEstimate:
 
 
 @dataclass(frozen=True)
+class GridMap:
+    """A 2D occupancy map for localisation: which cells are walls and which are known free.
+
+    Attributes
+    ----------
+    occupied: (rows, cols) bool, row 0 at the smallest y (``nav_msgs/OccupancyGrid``'s order)
+    free: (rows, cols) bool, cells known to be free (neither occupied nor unknown)
+    resolution: cell side [m]
+    origin: world (x, y) of the lower-left corner of cell (0, 0) [m] (axis-aligned maps)
+    """
+
+    occupied: np.ndarray
+    free: np.ndarray
+    resolution: float
+    origin: tuple[float, float]
+
+
+@dataclass(frozen=True)
 class InstanceMask:
     """One object a perceptor found in an image: its class, score and pixel mask (H, W) bool."""
 

@@ -10,8 +10,9 @@ applied to the rest, from the sensor's RNG stream. Defaults are a Hokuyo UTM-30L
 0.25 deg, 0.1-30 m, 40 Hz (here 20 Hz), 1 cm noise.
 
 Reading: ``ranges`` (n,) float32 [m] (inf: no return), ``angles`` (n,) [rad] in the mount frame,
-``t`` [s], and ``pose`` (4,): the mount's world x, y, yaw [rad] and z — ground truth for scoring a
-localiser, never for the localiser itself.
+``t`` [s], ``range_max`` [m], ``mount`` (3,): the scanner's x, y [m] and yaw [rad] in the robot's base frame (where a
+localiser puts the beams' origin), and ``pose`` (4,): the mount's world x, y, yaw [rad] and z —
+ground truth for scoring a localiser, never for the localiser itself.
 """
 
 from __future__ import annotations
@@ -81,6 +82,7 @@ class Lidar2D(Sensor):
         model = world.model
         self._site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, self.site_name)
         self._body = int(model.site_bodyid[self._site])
+        self._base = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, world.robot.config.base_body)
         self._robot_geom = np.zeros(model.ngeom, dtype=bool)
         self._robot_geom[world.indices.robot_geoms] = True
         n = len(self.angles)
@@ -118,10 +120,15 @@ class Lidar2D(Sensor):
         if self.p.dropout > 0:
             ranges[self._rng.random(len(ranges)) < self.p.dropout] = np.inf
         yaw = math.atan2(rot[1, 0], rot[0, 0])
+        base_rot = data.xmat[self._base].reshape(3, 3)
+        rel = base_rot.T @ (origin - data.xpos[self._base])
+        mount_yaw = math.remainder(yaw - math.atan2(base_rot[1, 0], base_rot[0, 0]), 2 * math.pi)
         return {
             "ranges": ranges.astype(np.float32),
             "angles": self.angles.astype(np.float32),
             "t": np.array(data.time),
+            "mount": np.array([rel[0], rel[1], mount_yaw]),
+            "range_max": np.array(self.p.range_max),
             "pose": np.array([origin[0], origin[1], yaw, origin[2]]),
         }
 

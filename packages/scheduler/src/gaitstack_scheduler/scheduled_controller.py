@@ -6,7 +6,10 @@ Each control tick: when the camera sensor (``sensor``, an ``rgbd-camera`` in the
 on a change the new gait's controller takes over: ``takeover(previous, context, state)`` when it
 has one (convex-mpc carries its gait generator, references and ground estimate across), else a
 fresh ``reset``. Every estimate, switch and the running gait are recorded (``signals``: drawn on the
-timeline plot ``schedule.png`` in the run folder; the switch list is in metrics.json).
+timeline plot ``schedule.png`` in the run folder; the switch list is in metrics.json). Where the
+world has terrain features (slope, stairs, overhead bar), every switch is judged against them
+(``course_judge``): metrics.json gains ``false_switches``, ``missed_terrains`` and, per feature, the
+gait it was met in and how far before it the switch came (``before_m``).
 
 The gait set names a registered controller per gait; it must hold every gait the scheduler's
 ``terrain_gaits`` can ask for, checked when the manifest is validated.
@@ -23,6 +26,7 @@ from gaitstack import ControlContext, Controller, JointCommand, Params, RobotSta
 from gaitstack_perception.camera_model import CameraModel
 from pydantic import Field, model_validator
 
+from gaitstack_scheduler.course_judge import judge_switches
 from gaitstack_scheduler.heading import ground_heading
 
 ControllerRef = component_ref("controllers")
@@ -73,6 +77,7 @@ class Scheduled(Controller):
         self.estimate = None
         self._last_frame_t = -math.inf
         self.log: list[dict[str, Any]] = []
+        self._final_x = -math.inf
 
     def compute(self, state: RobotState, command: VelocityCommand) -> JointCommand:
         reading = self.context.sensors.get(self.p.sensor)
@@ -92,6 +97,7 @@ class Scheduled(Controller):
             self.log.append(
                 {
                     "t": state.t,
+                    "x": float(state.base_pos[0]),
                     "terrain": self.estimate.label,
                     "confidence": self.estimate.confidence,
                     "boundary": self.estimate.boundary_distance,
@@ -105,6 +111,7 @@ class Scheduled(Controller):
                 else:
                     nxt.reset(self.context, state)
                 self.gait = gait
+        self._final_x = max(self._final_x, float(state.base_pos[0]))
         if self.p.steer and self.estimate is not None and self.estimate.passable_points is not None:
             yaw = ground_heading(self.estimate.passable_points)
             command = VelocityCommand(command.vx, command.vy, command.yaw_rate + self.p.steer_gain * yaw)
@@ -123,11 +130,44 @@ class Scheduled(Controller):
         return out
 
     def metrics(self) -> dict[str, Any]:
+        x_at = {r["t"]: r["x"] for r in self.log}
         switches = [
-            {"t": s.t, "from": s.from_gait, "to": s.to_gait, "terrain": s.terrain, "boundary_m": s.boundary_distance}
+            {
+                "t": s.t,
+                "x": x_at.get(s.t),
+                "from": s.from_gait,
+                "to": s.to_gait,
+                "terrain": s.terrain,
+                "boundary_m": s.boundary_distance,
+            }
             for s in getattr(self.scheduler, "switches", [])
         ]
-        return {"gaits": list(self.p.gaits), "switches": switches, "frames": len(self.log), "final_gait": self.gait}
+        out: dict[str, Any] = {
+            "gaits": list(self.p.gaits),
+            "switches": switches,
+            "frames": len(self.log),
+            "final_gait": self.gait,
+        }
+        from gaitstack_perception.perceive_course import course_truth
+
+        features = course_truth([(name, terrain.params) for name, terrain in self.context.world.terrains])
+        if features and all(s["x"] is not None for s in switches):
+            gaits = getattr(getattr(self.scheduler, "params", None), "terrain_gaits", None)
+            verdict = judge_switches(
+                [(s["t"], s["x"], s["to"]) for s in switches],
+                features,
+                start_gait=self.p.start_gait,
+                final_x=self._final_x,
+                terrain_gaits=gaits,
+            )
+            for record, judged in zip(switches, verdict["switches"], strict=True):
+                record["correct"] = judged.correct
+            out.update(
+                false_switches=verdict["false_switches"],
+                missed_terrains=verdict["missed"],
+                terrains=verdict["features"],
+            )
+        return out
 
     def write_plots(self, recording, run_dir: Path) -> dict[str, Path]:
         if not self.log:
