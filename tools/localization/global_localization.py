@@ -47,7 +47,7 @@ def route_poses(grid, start, goal, step=0.1) -> np.ndarray:
     return np.array(poses)
 
 
-def run(map_name: str, seeds: int, max_particles: int, data: Path) -> list[float | None]:
+def run(map_name: str, seeds: int, max_particles: int, data: Path, extra: dict | None = None) -> list[float | None]:
     from gaitstack import GridMap
     from gaitstack_localization.amcl_localizer import AMCLLocalizer, AMCLLocalizerParams
     from gaitstack_localization.grid_scan import grid_scan
@@ -67,7 +67,9 @@ def run(map_name: str, seeds: int, max_particles: int, data: Path) -> list[float
     out = []
     for seed in range(seeds):
         rng = np.random.default_rng(100 + seed)
-        params = AMCLLocalizerParams(global_localization=True, max_particles=max_particles, sensor="lidar")
+        params = AMCLLocalizerParams(
+            global_localization=True, max_particles=max_particles, sensor="lidar", **(extra or {})
+        )
         localizer = AMCLLocalizer(params)
         context = types.SimpleNamespace(rng=lambda stream, s=seed: np.random.default_rng(s))
         state = lambda k: types.SimpleNamespace(  # noqa: E731
@@ -117,6 +119,8 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--max-particles", type=int, nargs="+", default=[2000, 5000])
     parser.add_argument("--out", type=Path, default=Path("results/localization"))
+    parser.add_argument("--maps", nargs="+", default=list(ROUTES), choices=list(ROUTES))
+    parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE", help="an amcl parameter (repeat)")
     args = parser.parse_args()
     data = data_dir()
     results = {}
@@ -124,9 +128,10 @@ def main() -> None:
         "| map | max particles | converged within 5 m | travel to converge [m] median / max | not converged |",
         "|---|---|---|---|---|",
     ]
-    for name in ROUTES:
+    extra = {k: json.loads(v) for k, v in (item.split("=", 1) for item in args.param)}
+    for name in args.maps:
         for n in args.max_particles:
-            travel = run(name, args.seeds, n, data)
+            travel = run(name, args.seeds, n, data, extra)
             done = [t for t in travel if t is not None]
             results[f"{name}/{n}"] = travel
             lines.append(

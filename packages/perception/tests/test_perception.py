@@ -217,7 +217,7 @@ def test_the_shipped_segmenter_onnx_equals_torch():
     from safetensors.torch import load_file
 
     meta = json.loads((SHIPPED / "segmenter.json").read_text())
-    net = SegmenterNet(len(meta["classes"]), meta["width"])
+    net = SegmenterNet(len(meta["classes"]), meta["width"], meta.get("instance_heads", False))
     net.load_state_dict(load_file(str(WEIGHTS / "segmenter.safetensors")))
     net.eval()
     x = np.random.default_rng(0).uniform(-0.5, 1.0, size=(1, 5, 120, 160)).astype(np.float32)
@@ -243,6 +243,49 @@ def test_instances_from_logits_cut_along_borders():
     assert all(i.score > 0.99 for i in found)
 
 
+def test_object_pixels_are_grouped_by_the_centre_they_vote_for():
+    """A shelf seen in two pieces (a box between) is one instance; two touching shelves are two."""
+    from gaitstack_perception.segmenter import instances_from_logits
+    from gaitstack_perception.segmenter_net import OFFSET_SCALE_PX
+
+    h, w = 40, 80
+    semantic = np.full((7, h, w), -5.0, dtype=np.float32)
+    semantic[0] = 5.0
+    semantic[4, 5:30, 5:20] = 10.0  # shelf A, left piece
+    semantic[4, 5:30, 30:45] = 10.0  # shelf A, right piece (columns 20-29: a box in front)
+    semantic[4, 5:30, 45:75] = 10.0  # shelf B, touching A's right piece
+    boundary = np.full((h, w), -5.0, dtype=np.float32)  # no border predicted anywhere
+    center = np.zeros((h, w), np.float32)
+    offset = np.zeros((2, h, w), np.float32)
+    yy, xx = np.mgrid[0:h, 0:w].astype(np.float32)
+    for (x0, x1), (cx, cy) in (((5, 45), (25.0, 17.0)), ((45, 75), (60.0, 17.0))):
+        center[int(cy), int(cx)] = 1.0
+        offset[0, 5:30, x0:x1] = (cx - xx[5:30, x0:x1]) / OFFSET_SCALE_PX
+        offset[1, 5:30, x0:x1] = (cy - yy[5:30, x0:x1]) / OFFSET_SCALE_PX
+    found = instances_from_logits(semantic, boundary, center=center, offset=offset)
+    assert [i.label for i in found] == ["shelf", "shelf"]
+    assert sorted(int(i.mask.sum()) for i in found) == [25 * 30, 25 * 30]
+    left = next(i for i in found if i.mask[10, 10])
+    assert left.mask[10, 35] and not left.mask[10, 50]  # both pieces of A, none of B
+    # without the centre heads (an older model) the same pixels are connected regions
+    plain = instances_from_logits(semantic, boundary)
+    assert sorted(int(i.mask.sum()) for i in plain) == [25 * 15, 25 * 45]
+
+
+def test_centre_targets_point_at_each_instance_centroid():
+    from gaitstack_perception.segmenter_net import OFFSET_SCALE_PX
+    from gaitstack_perception.segmenter_training import center_targets
+
+    a = np.zeros((20, 30), bool)
+    a[2:6, 2:8] = True  # centroid (x 4.5, y 3.5)
+    heat, off = center_targets([a], a.shape)
+    assert heat.max() <= 1.0 and np.unravel_index(heat.argmax(), heat.shape) in {(3, 4), (3, 5), (4, 4), (4, 5)}
+    votes_x = np.arange(30)[None, :] + OFFSET_SCALE_PX * off[0]
+    votes_y = np.arange(20)[:, None] + OFFSET_SCALE_PX * off[1]
+    assert np.allclose(votes_x[a], 4.5) and np.allclose(votes_y[a], 3.5)
+    assert not off[:, ~a].any()
+
+
 @needs_gl
 @pytest.mark.skipif(
     __import__("importlib").util.find_spec("torch") is None, reason="training needs the 'train' extra (torch)"
@@ -258,7 +301,7 @@ def test_a_tiny_segmenter_trains_and_exports(tmp_path):
     code = (
         "import sys, json; from pathlib import Path; "
         "from gaitstack_perception.segmenter_training import train_segmenter; "
-        "r = train_segmenter(Path(sys.argv[1]), Path(sys.argv[2]), epochs=3, batch=4, width=8); "
+        "r = train_segmenter(Path(sys.argv[1]), Path(sys.argv[2]), epochs=3, batch=4, width=8, instance_heads=True); "
         "print(json.dumps({'first': r['history'][0]['loss'], 'last': r['history'][-1]['loss'], 'err': r['onnx_vs_torch_max_abs']}))"
     )
     out = subprocess.run(

@@ -148,3 +148,18 @@ def test_switches_are_judged_against_the_course():
     assert met[("passage", 12.2)]["gait"] == "stairs" and verdict["missed"] == 1
     short = judge_switches(switches[:1], course, final_x=3.0)  # fell on the ramp
     assert [f["reached"] for f in short["features"]] == [True, False, False, False] and short["missed"] == 0
+
+
+def test_terrain_ahead_only_keeps_a_terrain_gait_against_a_misread_of_the_terrain_underfoot():
+    def run(**options):
+        scheduler = GaitScheduler(GaitSchedulerParams(switch_distance=0.5, **options))
+        t, gaits = 0.0, []
+        for label, boundary in [("stairs", 0.3)] * 8 + [("slope", -0.4)] * 8 + [("slope", 0.3)] * 8:
+            t += 0.1  # stairs ahead; on them a "slope" read that starts behind the robot; then a ramp ahead
+            gaits.append(scheduler.update(TerrainEstimate(label=label, confidence=0.95, boundary_distance=boundary), t))
+        return gaits
+
+    method, ahead = run(), run(ahead_only=("slope",))
+    assert method[15] == "slope"  # the method's rule takes the misread for a ramp
+    assert ahead[15] == "stairs"  # the misread alone never switches ...
+    assert ahead[-1] == "slope"  # ... a ramp that starts ahead does

@@ -92,14 +92,16 @@ class LikelihoodField:
         return cls(distance, resolution, (float(origin[0]), float(origin[1])), centres)
 
     def pz_cubed(self, sigma: float, z_hit: float, z_rand: float, range_max: float, max_dist: float) -> np.ndarray:
-        """(rows * cols + 1,) float32 ``pz^3`` per cell (last entry: outside the map, at ``max_dist``),
-        cached for the last parameters."""
+        """((rows + 2) * (cols + 2),) float32 ``pz^3`` per cell of the grid padded by one cell on every
+        side (the padding: outside the map, at ``max_dist``), cached for the last parameters."""
         key = (sigma, z_hit, z_rand, range_max, max_dist)
         cached = self._tables.get(key)
         if cached is None:
-            d = np.append(self.distance.ravel(), max_dist)
+            rows, cols = self.distance.shape
+            d = np.full((rows + 2, cols + 2), max_dist)
+            d[1:-1, 1:-1] = self.distance
             pz = z_hit * np.exp(-(d**2) / (2 * sigma**2)) + z_rand / range_max
-            cached = self._tables[key] = (pz**3).astype(np.float32)
+            cached = self._tables[key] = (pz**3).astype(np.float32).ravel()
         return cached
 
 
@@ -136,10 +138,12 @@ def likelihood_field_weights(
 ) -> np.ndarray:
     """AMCL's likelihood-field factor ``1 + sum(pz^3)`` (n,) of a scan for every particle (n, 3).
 
-    Vectorised for speed (the filter's innermost loop, particles x beams): the beam end points in the
-    robot frame are rotated by each particle's heading (``cos`` / ``sin`` of n headings, not of n x m
-    angles), and ``pz^3`` is tabulated per map cell once for the parameters, so each end point costs
-    one index computation and one look-up.
+    Vectorised for speed (the filter's innermost loop, particles x beams): the end points of all
+    beams from all particles, in cells of the padded grid, are two float32 matrix products,
+    ``[u, v] = [x / res + 1, cos, -sin] @ [1; bx; by]`` and ``[y / res + 1, sin, cos] @ [...]`` with
+    (bx, by) the beam's end in the robot frame [cells]; clipped into the padding (off the map reads
+    the capped distance), truncated to cell indices (non-negative, so truncation is floor), and one
+    gather from ``pz^3`` tabulated per cell once for the parameters.
     """
     valid = np.isfinite(ranges) & (ranges < min(p.laser_max_range, range_max))
     idx = np.flatnonzero(valid)
@@ -148,19 +152,23 @@ def likelihood_field_weights(
     step = max(len(idx) // p.max_beams, 1)
     idx = idx[::step][: p.max_beams]
     r, a = ranges[idx].astype(np.float64), angles[idx].astype(np.float64)
-    bx, by = (r * np.cos(a)).astype(np.float32), (r * np.sin(a)).astype(np.float32)  # (m,) robot frame
-    c = np.cos(particles[:, 2]).astype(np.float32)[:, None]
-    s = np.sin(particles[:, 2]).astype(np.float32)[:, None]
-    inv = np.float32(1.0 / field.resolution)
-    col = ((particles[:, 0:1] - field.origin[0]).astype(np.float32) + c * bx - s * by) * inv
-    row = ((particles[:, 1:2] - field.origin[1]).astype(np.float32) + s * bx + c * by) * inv
-    table = field.pz_cubed(p.sigma_hit, p.z_hit, p.z_rand, range_max, p.laser_likelihood_max_dist)
+    inv = 1.0 / field.resolution
+    beams = np.empty((3, len(idx)), np.float32)
+    beams[0], beams[1], beams[2] = 1.0, r * np.cos(a) * inv, r * np.sin(a) * inv
+    n = len(particles)
+    c, s = np.cos(particles[:, 2]), np.sin(particles[:, 2])
+    along_u = np.empty((n, 3), np.float32)
+    along_u[:, 0], along_u[:, 1], along_u[:, 2] = (particles[:, 0] - field.origin[0]) * inv + 1.0, c, -s
+    along_v = np.empty((n, 3), np.float32)
+    along_v[:, 0], along_v[:, 1], along_v[:, 2] = (particles[:, 1] - field.origin[1]) * inv + 1.0, s, c
     rows, cols = field.distance.shape
-    ci = np.floor(col).astype(np.int32)
-    ri = np.floor(row).astype(np.int32)
-    # outside the map: the padding cell (index rows * cols) holds the capped-distance value
-    flat = np.where((ri >= 0) & (ri < rows) & (ci >= 0) & (ci < cols), ri * cols + ci, rows * cols)
-    return 1.0 + table[flat].sum(axis=1, dtype=np.float64)
+    u = np.clip(along_u @ beams, 0.0, cols + 1.0)  # (n, m) columns of the padded grid
+    v = np.clip(along_v @ beams, 0.0, rows + 1.0)
+    flat = v.astype(np.int32)
+    flat *= cols + 2
+    flat += u.astype(np.int32)
+    table = field.pz_cubed(p.sigma_hit, p.z_hit, p.z_rand, range_max, p.laser_likelihood_max_dist)
+    return 1.0 + table.take(flat).sum(axis=1, dtype=np.float64)
 
 
 def kld_particle_count(k_bins: int, p: AMCLParams) -> int:
@@ -241,14 +249,11 @@ class AMCL:
 
     def _resample(self) -> None:
         p = self.p
-        bins = np.column_stack(
-            [
-                np.floor(self.particles[:, 0] / 0.5),
-                np.floor(self.particles[:, 1] / 0.5),
-                np.floor(self.particles[:, 2] / math.radians(10)),
-            ]
-        )
-        k = len(np.unique(bins, axis=0))
+        # KLD histogram: 0.5 m x 0.5 m x 10 deg bins, counted by one integer key per particle
+        bx = np.floor(self.particles[:, 0] / 0.5).astype(np.int64)
+        by = np.floor(self.particles[:, 1] / 0.5).astype(np.int64)
+        bt = np.floor(self.particles[:, 2] / math.radians(10)).astype(np.int64)
+        k = len(np.unique((bx << 42) + (by << 21) + bt))
         count = kld_particle_count(k, p)
         idx = low_variance_resample(self.weights, count, self.rng)
         particles = self.particles[idx]

@@ -144,6 +144,18 @@ def add_perception_commands(app: typer.Typer) -> None:
         batch: Annotated[int, typer.Option("--batch", min=1, help="images per step")] = 16,
         lr: Annotated[float, typer.Option("--lr", min=1e-6, max=1.0, help="peak learning rate (one-cycle)")] = 3e-3,
         width: Annotated[int, typer.Option("--width", min=4, max=64, help="channels of the first level")] = 16,
+        instance_heads: Annotated[
+            bool,
+            typer.Option(
+                "--instance-heads",
+                help="also learn centre heat map and offsets, to group shelves, hydrants and exit signs by "
+                "centre votes (experimental: not better than connected components yet)",
+            ),
+        ] = False,
+        init: Annotated[
+            Path | None,
+            typer.Option("--init", help="start from another training's weights (its folder or .safetensors)"),
+        ] = None,
     ) -> None:
         """Train the segmenter (torch, one thread) and export it to ONNX (checked against torch)."""
         # torch's compiler stack must load before any GL context exists in the process (importing it
@@ -163,6 +175,8 @@ def add_perception_commands(app: typer.Typer) -> None:
                 batch=batch,
                 lr=lr,
                 width=width,
+                init=init,
+                instance_heads=instance_heads,
                 progress=lambda k, n, loss: bar.update(task, total=n, completed=k, description=f"loss {loss:.3f}"),
             )
         console.print(

@@ -10,6 +10,11 @@ from __future__ import annotations
 OBJECT_CLASSES: tuple[str, ...] = ("floor", "slope", "steps", "shelf", "hydrant", "exit")
 """COCO category ids are 1 + the index here."""
 
+THING_CLASSES: tuple[str, ...] = ("shelf", "hydrant", "exit")
+"""Countable objects (COCO's "things"): their instances are grouped by votes for a centre, since one
+of them may be seen in several pieces; the rest of OBJECT_CLASSES are surfaces, cut into connected
+regions."""
+
 BACKGROUND_CLASSES: tuple[str, ...] = ("wall", "box", "smoke", "flame", "debris")
 """Geoms that are labelled but belong to no category (background for COCO)."""
 

@@ -1,10 +1,19 @@
 """``segmenter``: instance masks of the six object classes from RGB-D, by a small trained network.
 
 The network (``segmenter_net.SegmenterNet``) runs from its ONNX file with onnxruntime (one thread);
-torch is needed only to train it (``gaitstack perception train``). Its semantic and boundary outputs
-become instances here: each class's pixels minus the instance borders, cut into connected components
-(OpenCV), each grown back one pixel into its class, kept from ``min_area`` pixels, scored by its mean
-class probability.
+torch is needed only to train it (``gaitstack perception train``). Its outputs become instances here
+(``instances_from_logits``):
+
+- surfaces (floor, slope, steps): each class's pixels minus the instance borders, cut into connected
+  components (OpenCV), each grown back one pixel into its class;
+- countable objects (``THING_CLASSES``), when the model has the centre and offset heads: the centre
+  heat map's local maxima (``center_window`` px, above ``center_threshold``) are the instances, and
+  each pixel of the class joins the centre nearest to the one it votes for (pixel + offset), so that a
+  shelf seen in pieces around the boxes on it is one instance and two touching shelves are two
+  (Panoptic-DeepLab's grouping, Cheng et al., CVPR 2020). Models without those heads (the first
+  trainings) use connected components for every class.
+
+Instances are kept from ``min_area`` pixels and scored by their mean class probability.
 
 The terrain fields (class, boundary distance, passable region) come from the ``depth-geometry``
 perceptor on the same depth image (``fuse_geometry``): the network names objects, geometry measures
@@ -23,7 +32,7 @@ import numpy as np
 from gaitstack import GaitstackError, InstanceMask, Params, TerrainEstimate
 from pydantic import Field
 
-from gaitstack_perception.scene_classes import OBJECT_CLASSES
+from gaitstack_perception.scene_classes import OBJECT_CLASSES, THING_CLASSES
 
 MODELS = Path(__file__).resolve().parent / "models"
 DEPTH_SCALE = math.log1p(10.0)
@@ -44,35 +53,76 @@ def encode_input(rgb: np.ndarray, depth: np.ndarray) -> np.ndarray:
 
 
 def instances_from_logits(
-    semantic: np.ndarray, boundary: np.ndarray, min_area: int = 20, classes: tuple[str, ...] = OBJECT_CLASSES
+    semantic: np.ndarray,
+    boundary: np.ndarray,
+    min_area: int = 20,
+    classes: tuple[str, ...] = OBJECT_CLASSES,
+    center: np.ndarray | None = None,
+    offset: np.ndarray | None = None,
+    center_threshold: float = 0.1,
+    center_window: int = 5,
 ) -> list[InstanceMask]:
-    """Instance masks from (1 + C, H, W) semantic and (H, W) boundary logits."""
+    """Instance masks from (1 + C, H, W) semantic and (H, W) boundary logits, and where given the
+    (H, W) centre heat map and (2, H, W) offsets [``OFFSET_SCALE_PX``] that group countable objects."""
     z = semantic - semantic.max(axis=0, keepdims=True)
     prob = np.exp(z)
     prob /= prob.sum(axis=0, keepdims=True)
     label = prob.argmax(axis=0)
     border = boundary > 0.0
+    peaks = _center_peaks(center, center_threshold, center_window) if center is not None else None
     out = []
     kernel = np.ones((3, 3), np.uint8)
     for c, name in enumerate(classes, start=1):
         of_class = label == c
         if of_class.sum() < min_area:
             continue
-        count, parts, stats, _ = cv2.connectedComponentsWithStats((of_class & ~border).astype(np.uint8), connectivity=4)
-        for k in range(1, count):
-            if stats[k, cv2.CC_STAT_AREA] < min_area // 2:
-                continue
-            mask = cv2.dilate((parts == k).astype(np.uint8), kernel) > 0
-            mask &= of_class
-            if mask.sum() < min_area:
-                continue
-            out.append(InstanceMask(name, float(prob[c][mask].mean()), mask))
+        if peaks is not None and offset is not None and name in THING_CLASSES and len(peaks):
+            masks = _grouped_by_centre(of_class, offset, peaks)
+        else:
+            count, parts, stats, _ = cv2.connectedComponentsWithStats(
+                (of_class & ~border).astype(np.uint8), connectivity=4
+            )
+            masks = [
+                (cv2.dilate((parts == k).astype(np.uint8), kernel) > 0) & of_class
+                for k in range(1, count)
+                if stats[k, cv2.CC_STAT_AREA] >= min_area // 2
+            ]
+        for mask in masks:
+            if mask.sum() >= min_area:
+                out.append(InstanceMask(name, float(prob[c][mask].mean()), mask))
     return out
+
+
+def _center_peaks(center: np.ndarray, threshold: float, window: int) -> np.ndarray:
+    """(K, 2) (x, y) pixel positions of the heat map's local maxima above ``threshold``."""
+    local_max = cv2.dilate(center.astype(np.float32), np.ones((window, window), np.uint8))
+    ys, xs = np.nonzero((center >= local_max) & (center > threshold))
+    return np.stack([xs, ys], axis=1).astype(np.float32)
+
+
+def _grouped_by_centre(of_class: np.ndarray, offset: np.ndarray, peaks: np.ndarray) -> list[np.ndarray]:
+    """The class's pixels split by the centre each votes for: (H, W) bool masks, one per centre used."""
+    from gaitstack_perception.segmenter_net import OFFSET_SCALE_PX
+
+    ys, xs = np.nonzero(of_class)
+    votes = np.stack([xs + OFFSET_SCALE_PX * offset[0, ys, xs], ys + OFFSET_SCALE_PX * offset[1, ys, xs]], axis=1)
+    nearest = ((votes[:, None, :] - peaks[None, :, :]) ** 2).sum(axis=2).argmin(axis=1)
+    masks = []
+    for k in np.unique(nearest):
+        mask = np.zeros(of_class.shape, bool)
+        chosen = nearest == k
+        mask[ys[chosen], xs[chosen]] = True
+        masks.append(mask)
+    return masks
 
 
 class SegmenterParams(Params):
     model: str = Field("", description="ONNX model file; default the packaged models/segmenter.onnx")
     min_area: int = Field(20, ge=1, description="smallest instance kept [px]")
+    center_threshold: float = Field(
+        0.1, gt=0.0, lt=1.0, description="a centre heat-map peak above this is an object instance"
+    )
+    center_window: int = Field(5, ge=3, description="side of the window a centre peak is the maximum of [px]")
     fuse_geometry: bool = Field(True, description="terrain class, boundary and passable region from depth-geometry")
 
 
@@ -103,15 +153,33 @@ class Segmenter:
 
             self._geometry = DepthGeometry()
 
-    def logits(self, rgb: np.ndarray, depth: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        semantic, boundary = self.session.run(None, {"rgbd": encode_input(rgb, depth)})
-        return semantic[0], boundary[0, 0]
+    def logits(self, rgb: np.ndarray, depth: np.ndarray) -> dict[str, np.ndarray]:
+        """The network's outputs for one frame: semantic (1 + C, H, W), boundary (H, W) and, for models
+        that have them, center (H, W) and offset (2, H, W)."""
+        outputs = self.session.run(None, {"rgbd": encode_input(rgb, depth)})
+        names = [o.name for o in self.session.get_outputs()]
+        found = {name: value[0] for name, value in zip(names, outputs, strict=True)}
+        found["boundary"] = found["boundary"][0]
+        if "center" in found:
+            found["center"] = found["center"][0]
+        return found
 
     def perceive(self, reading: dict[str, np.ndarray], camera=None) -> TerrainEstimate:
         if "rgb" not in reading:
             raise GaitstackError("the segmenter needs an RGB image in the reading", where="perceptor")
-        semantic, boundary = self.logits(reading["rgb"], reading["depth"])
-        instances = tuple(instances_from_logits(semantic, boundary, self.p.min_area, tuple(self.meta["classes"])))
+        out = self.logits(reading["rgb"], reading["depth"])
+        instances = tuple(
+            instances_from_logits(
+                out["semantic"],
+                out["boundary"],
+                self.p.min_area,
+                tuple(self.meta["classes"]),
+                out.get("center"),
+                out.get("offset"),
+                self.p.center_threshold,
+                self.p.center_window,
+            )
+        )
         if self._geometry is not None and camera is not None:
             base = self._geometry.perceive(reading, camera)
             return TerrainEstimate(

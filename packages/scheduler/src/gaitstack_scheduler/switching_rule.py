@@ -5,10 +5,12 @@ The method's rule: for a non-flat terrain, switch to its gait when the estimate'
 frames, and the distance to its boundary ``x < switch_distance`` (1 m); otherwise keep the current
 gait. On flat ground with nothing else seen, walk (or run when ``explore``).
 
-Two options beyond it, both off by default (the method's rule): ``leave_frames`` — a terrain gait is
+Three options beyond it, all off by default (the method's rule): ``leave_frames`` — a terrain gait is
 left for the flat gait only after flat ground was seen that many consecutive frames (hysteresis:
-one stray flat frame on a staircase does not end the stair gait), and ``min_dwell`` [s] — no switch
-within that time of the last one.
+one stray flat frame on a staircase does not end the stair gait); ``min_dwell`` [s] — no switch
+within that time of the last one; ``ahead_only`` — terrain classes switched to from another terrain
+gait only when their boundary lies ahead (a "slope" that starts behind a robot on a staircase is the
+staircase it stands on, misread).
 """
 
 from __future__ import annotations
@@ -31,6 +33,12 @@ class GaitSchedulerParams(Params):
         0, ge=0, description="hysteresis: flat frames in a row before leaving a terrain gait (0: off)"
     )
     min_dwell: float = Field(0.0, ge=0, description="no switch within this long of the last one [s] (0: off)")
+    ahead_only: tuple[str, ...] = Field(
+        (),
+        description="terrain classes switched to from another terrain gait only when they start ahead "
+        "(boundary > 0): on a terrain, such a detection that starts behind the robot is the terrain it "
+        "stands on, misread (e.g. 'slope' for a camera that reads descending steps as a ramp)",
+    )
     terrain_gaits: dict[str, str] = Field(
         default_factory=lambda: dict(TERRAIN_GAITS), description="gait name for each terrain class"
     )
@@ -80,7 +88,9 @@ class GaitScheduler:
         self._flat_streak = self._flat_streak + 1 if label == "flat" else 0
         target = self.gait
         if label != "flat":
-            if confident and self._streak > p.min_frames and estimate.boundary_distance < p.switch_distance:
+            on_terrain = self.gait not in (self._flat_gait, p.terrain_gaits["flat"])
+            ahead = estimate.boundary_distance > 0 or not (label in p.ahead_only and on_terrain)
+            if confident and self._streak > p.min_frames and estimate.boundary_distance < p.switch_distance and ahead:
                 target = p.terrain_gaits[label]
         elif self.gait in (p.terrain_gaits[c] for c in ("slope", "stairs", "passage")):
             if p.leave_frames == 0 or self._flat_streak >= p.leave_frames:
