@@ -48,3 +48,7 @@ def test_a1_switches_to_the_ramp_gait_before_the_ramp(tmp_path):
     switches = m["controller"]["switches"]
     assert switches and switches[0]["to"] == "slope" and 0.0 < switches[0]["boundary_m"] < 0.5
     assert (tmp_path / "run" / "schedule.png").is_file()
+    # judged against the course: the ramp met in its gait, switched to before the robot reached it
+    assert switches[0]["correct"] and m["controller"]["false_switches"] == 0
+    ramp = m["controller"]["terrains"][0]
+    assert ramp["class"] == "slope" and ramp["gait"] == "slope" and 0.0 < ramp["before_m"] < 1.0
