@@ -103,3 +103,20 @@ def test_a_missing_scanner_is_named():
     state.t = 0.1
     with pytest.raises(gaitstack.GaitstackError, match="no reading from sensor 'laser'"):
         localizer.update(state, {"lidar": {}})
+
+
+def test_returns_from_the_floor_of_a_pitched_scanner_are_dropped():
+    from gaitstack_localization.amcl_localizer import drop_ground_returns
+
+    h, pitch = 0.4, math.radians(2.0)  # nose down 2 deg: straight ahead meets the floor 11.5 m away
+    state = types.SimpleNamespace(base_pos=np.array([0.0, 0.0, 0.3]), rpy=np.array([0.0, pitch, 0.0]))
+    reading = {
+        "ranges": np.array([5.0, 11.4, 11.4, 11.4]),
+        "angles": np.array([0.0, 0.0, math.pi / 2, math.pi]),
+        "mount_z": np.array(0.1),
+    }
+    kept = drop_ground_returns(reading, state, 0.1)
+    assert h / math.sin(pitch) == pytest.approx(11.46, abs=0.01)
+    assert kept[0] == 5.0  # a wall nearer than the floor stays
+    assert np.isinf(kept[1])  # ahead, at the floor's distance: the floor
+    assert kept[2] == 11.4 and kept[3] == 11.4  # sideways the beam stays level; behind it rises

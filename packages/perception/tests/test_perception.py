@@ -328,3 +328,45 @@ def test_a_missing_segmenter_model_is_named(tmp_path):
 
     with pytest.raises(gaitstack.GaitstackError, match="segmenter model .* does not exist"):
         Segmenter(SegmenterParams(model=str(tmp_path / "none.onnx")))
+
+
+def a1_descent(shadows: bool):
+    """The corridor ground a1's camera (0.4 m up) sees of 5 cm steps going down from 0.6 m ahead, 25 cm
+    treads: (ground, clearance, seen) on 3 cm cells; with ``shadows`` the floor just past each edge is
+    out of sight (h d / H long), as a real camera sees it, without them the descent is seen whole."""
+    cell, nx, ny = 0.03, 83, 66
+    xs = (np.arange(nx) + 0.5) * cell
+    steps = np.clip(np.floor((xs - 0.6) / 0.25) + 1, 0, 4)
+    ground = np.repeat((-0.05 * steps)[:, None], ny, axis=1)
+    seen = np.ones((nx, ny), bool)
+    if shadows:
+        for k in range(4):
+            edge = 0.6 + 0.25 * k
+            seen[(xs > edge) & (xs < edge + 0.05 * edge / 0.4)] = False
+    return ground, np.full((nx, ny), np.inf), seen
+
+
+def test_a_descent_whose_step_edges_hide_the_floor_beyond_them_is_stairs():
+    from gaitstack_perception.depth_geometry import DepthGeometry, DepthGeometryParams
+
+    a1 = dict(
+        cell=0.03,
+        range_x=2.5,
+        half_width=1.0,
+        corridor_half_width=0.15,
+        rise_threshold=0.025,
+        jump_threshold=0.02,
+        flat_tolerance=0.008,
+        riser_length=0.12,
+        rise_window=0.8,
+        max_step=0.08,
+    )
+    plain = DepthGeometry(DepthGeometryParams(**a1))
+    assert plain._classify(*a1_descent(shadows=True))[0] == "slope"  # the misread the option is for
+    told = DepthGeometry(DepthGeometryParams(**a1, hidden_drops=2))
+    label, confidence, boundary, _, step, _ = told._classify(*a1_descent(shadows=True))
+    assert label == "stairs" and confidence >= 0.9
+    assert abs(boundary - 0.6) < 0.05 and abs(step - 0.05) < 0.02
+    ground, _, seen = a1_descent(shadows=False)  # seen whole: no edge hides anything
+    xs = (np.arange(len(ground)) + 0.5) * 0.03
+    assert told._hidden_drops(xs, np.where(seen, ground, np.nan)[:, 0]) == []

@@ -10,6 +10,12 @@ mount into the base frame (the reading's ``mount``), so the filter estimates the
 (AMCL's map -> odom correction applied to the newest odometry), so a follower acting on it moves
 smoothly between filter updates.
 
+Ground returns: a planar scanner on a trotting robot tilts by a degree or two, and from 0.4 m up a
+beam pitched down 1 deg meets the floor 23 m away — a return a map of walls cannot explain. With
+``ground_filter`` each beam's ray is tilted by the base's roll and pitch (the IMU's, from the robot
+state) from the scanner's height (base height + ``mount_z``); a return within ``ground_margin`` of
+where that ray meets the floor is dropped (laser_filters' ground removal, done on the scan plane).
+
 Start: the robot's true start pose with ``initial_cov`` (a user's "2D pose estimate"), or
 ``initial_pose``, or with ``global_localization`` particles spread uniformly over the free cells.
 A ``kidnap`` event moves every particle by ``offset`` (dx, dy [m], dyaw [rad], in the map frame)
@@ -43,6 +49,8 @@ class AMCLLocalizerParams(AMCLParams):
     odometry: OdometryParams = Field(default_factory=OdometryParams, description="odometry drift model")
     global_localization: bool = Field(False, description="start from particles spread over the whole map")
     kidnap: Kidnap | None = Field(None, description="move the belief away at one moment (recovery test)")
+    ground_filter: bool = Field(True, description="drop returns where the tilted beam meets the floor")
+    ground_margin: float = Field(0.1, ge=0, description="a return this share of the floor distance or nearer to it [-]")
     converged_spread: float = Field(
         0.3, gt=0, description="the filter counts as converged when its particles' position 1-sigma is below [m]"
     )
@@ -100,7 +108,10 @@ class AMCLLocalizer:
         if t <= self._last_scan_t:
             return
         self._last_scan_t = t
-        ranges, angles = base_frame_beams(reading)
+        ranges = np.asarray(reading["ranges"], np.float64)
+        if p.ground_filter:
+            ranges = drop_ground_returns(reading, state, p.ground_margin)
+        ranges, angles = base_frame_beams({**reading, "ranges": ranges})
         if self.filter.update(self._odom, ranges, angles, float(reading.get("range_max", 30.0))):
             estimate = self.filter.estimate()
             self._at_update = (estimate, self._odom.copy())
@@ -155,6 +166,25 @@ class AMCLLocalizer:
             "particles_max": max(counts) if counts else None,
             "kidnapped_at_s": self.p.kidnap.t if self.p.kidnap is not None and self._kidnapped else None,
         }
+
+
+def drop_ground_returns(reading: dict[str, np.ndarray], state: RobotState, margin: float) -> np.ndarray:
+    """The scan's ranges with returns from the floor set to ``inf``: beam k's unit direction in the
+    scanner's plane, rotated by the base's roll and pitch, descends at ``-dz`` per metre from the
+    scanner's height h (base height + ``mount_z``) and meets the floor at ``h / -dz``; a return within
+    ``margin`` of that distance is the floor's."""
+    ranges = np.asarray(reading["ranges"], np.float64).copy()
+    angles = np.asarray(reading["angles"], np.float64)
+    roll, pitch = float(state.rpy[0]), float(state.rpy[1])
+    height = float(state.base_pos[2]) + float(reading.get("mount_z", 0.0))
+    myaw = float(reading.get("mount", (0.0, 0.0, 0.0))[2])
+    a = angles + myaw
+    # world-frame z of the body-frame unit vector (cos a, sin a, 0) under R = Rz(yaw) Ry(pitch) Rx(roll)
+    dz = -np.sin(pitch) * np.cos(a) + np.cos(pitch) * np.sin(roll) * np.sin(a)
+    with np.errstate(divide="ignore"):
+        floor = np.where(dz < -1e-6, height / -dz, np.inf)
+    ranges[np.isfinite(ranges) & (ranges >= (1.0 - margin) * floor)] = np.inf
+    return ranges
 
 
 def base_frame_beams(reading: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:

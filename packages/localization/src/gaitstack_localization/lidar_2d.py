@@ -11,7 +11,7 @@ applied to the rest, from the sensor's RNG stream. Defaults are a Hokuyo UTM-30L
 
 Reading: ``ranges`` (n,) float32 [m] (inf: no return), ``angles`` (n,) [rad] in the mount frame,
 ``t`` [s], ``range_max`` [m], ``mount`` (3,): the scanner's x, y [m] and yaw [rad] in the robot's base frame (where a
-localiser puts the beams' origin), and ``pose`` (4,): the mount's world x, y, yaw [rad] and z —
+localiser puts the beams' origin), ``mount_z`` [m] its height in that frame, and ``pose`` (4,): the mount's world x, y, yaw [rad] and z —
 ground truth for scoring a localiser, never for the localiser itself.
 """
 
@@ -128,6 +128,7 @@ class Lidar2D(Sensor):
             "angles": self.angles.astype(np.float32),
             "t": np.array(data.time),
             "mount": np.array([rel[0], rel[1], mount_yaw]),
+            "mount_z": np.array(rel[2]),
             "range_max": np.array(self.p.range_max),
             "pose": np.array([origin[0], origin[1], yaw, origin[2]]),
         }

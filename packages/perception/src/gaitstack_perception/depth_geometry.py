@@ -72,6 +72,13 @@ class DepthGeometryParams(Params):
         0.5, gt=0, lt=1, description="below this share of the rise made outside sharp risers, it is stairs"
     )
     riser_length: float = Field(0.3, gt=0, description="longest x extent of one riser event [m] (under a tread)")
+    hidden_drops: int = Field(
+        0,
+        ge=0,
+        description="a descent with this many step edges whose foot is hidden from view is stairs, not a "
+        "ramp (0: off; for cameras low over small steps, which see a staircase down as a ramp)",
+    )
+    hidden_drop_range: float = Field(1.5, gt=0, description="how far ahead hidden step edges are looked for [m]")
     max_step: float = Field(0.22, gt=0, description="largest step between passable cells [m]")
     max_roughness: float = Field(0.10, gt=0, description="largest height range within a passable cell [m]")
     max_incline_deg: float = Field(25.0, gt=0, lt=90, description="steepest passable incline [deg]")
@@ -235,6 +242,7 @@ class DepthGeometry:
             profile = np.nanmedian(g, axis=1) if np.isfinite(g).any() else np.full(len(g), np.nan)
             clear = np.nanmin(np.where(seen[:, band], clearance[:, band], np.nan), axis=1)
         xs = (np.arange(len(profile)) + 0.5) * p.cell
+        raw = profile  # unsmoothed: its unseen bins are the shadows behind step edges
         edges = _running_nanmedian(profile, 3)  # keeps 25-35 cm stair treads' edges for the jump test
         profile = _running_nanmedian(profile, 5)  # 25 cm: depth noise out, for rises and ramp lines
         known = np.isfinite(profile)
@@ -272,6 +280,12 @@ class DepthGeometry:
             rise = self._rise(px, -prof, -prof_edges)
             if rise is not None:
                 rise = (rise[0], rise[1], rise[2], -rise[3], rise[4])
+                hidden = self._hidden_drops(xs, raw) if rise[0] == "slope" and p.hidden_drops else []
+                if (
+                    p.hidden_drops and len(hidden) >= p.hidden_drops
+                ):  # a ramp down is seen whole this near; a step's riser is not
+                    drops = [d for _, d in hidden]
+                    rise = ("stairs", min(0.5 + 0.25 * len(hidden), 1.0), hidden[0][0], 0.0, float(np.median(drops)))
         if rise is None:
             margin = float(np.clip(1 - np.nanmax(np.abs(prof)) / p.rise_threshold, 0, 1))
             return "flat", 0.5 + 0.5 * margin, math.inf, 0.0, 0.0, math.inf
@@ -335,6 +349,18 @@ class DepthGeometry:
         boundary = float(-b / k) if k > 1e-3 else float(px[first])
         confidence = 0.5 + 0.5 * float(np.clip((flatness - p.stairs_flatness) / 0.4, 0, 1))
         return "slope", confidence, boundary, angle, 0.0
+
+    def _hidden_drops(self, xs: np.ndarray, raw: np.ndarray) -> list[tuple[float, float]]:
+        """(x [m], drop [m]) of step edges going down: a seen bin, then bins not seen (the floor in the
+        edge's shadow, out of the camera's sight), then ground lower by more than ``jump_threshold``,
+        within ``hidden_drop_range`` m. A ramp down that near is seen whole: its profile has no such gaps."""
+        p = self.p
+        seen = np.flatnonzero(np.isfinite(raw) & (xs <= p.hidden_drop_range))
+        out = []
+        for i, j in zip(seen[:-1], seen[1:], strict=True):
+            if j - i >= 2 and raw[i] - raw[j] > p.jump_threshold:
+                out.append((float(xs[i] + p.cell / 2), float(raw[i] - raw[j])))
+        return out
 
     def _free_width(self, clearance: np.ndarray, seen: np.ndarray) -> np.ndarray:
         """(nx,) free width [m] around the heading axis per x bin: the run of cells about y = 0 without
