@@ -245,8 +245,7 @@ def test_instances_from_logits_cut_along_borders():
 
 def test_object_pixels_are_grouped_by_the_centre_they_vote_for():
     """A shelf seen in two pieces (a box between) is one instance; two touching shelves are two."""
-    from gaitstack_perception.segmenter import instances_from_logits
-    from gaitstack_perception.segmenter_net import OFFSET_SCALE_PX
+    from gaitstack_perception.segmenter import OFFSET_SCALE_PX, instances_from_logits
 
     h, w = 40, 80
     semantic = np.full((7, h, w), -5.0, dtype=np.float32)
@@ -273,7 +272,7 @@ def test_object_pixels_are_grouped_by_the_centre_they_vote_for():
 
 
 def test_centre_targets_point_at_each_instance_centroid():
-    from gaitstack_perception.segmenter_net import OFFSET_SCALE_PX
+    from gaitstack_perception.segmenter import OFFSET_SCALE_PX
     from gaitstack_perception.segmenter_training import center_targets
 
     a = np.zeros((20, 30), bool)

@@ -36,6 +36,10 @@ from gaitstack_perception.scene_classes import OBJECT_CLASSES, THING_CLASSES
 
 MODELS = Path(__file__).resolve().parent / "models"
 DEPTH_SCALE = math.log1p(10.0)
+CENTER_SIGMA_PX = 2.5
+"""Spread of the centre heat map's Gaussians [px at the training resolution] (instance heads)."""
+OFFSET_SCALE_PX = 16.0
+"""Instance-head offsets are regressed in units of this many pixels."""
 
 
 def encode_input(rgb: np.ndarray, depth: np.ndarray) -> np.ndarray:
@@ -102,8 +106,6 @@ def _center_peaks(center: np.ndarray, threshold: float, window: int) -> np.ndarr
 
 def _grouped_by_centre(of_class: np.ndarray, offset: np.ndarray, peaks: np.ndarray) -> list[np.ndarray]:
     """The class's pixels split by the centre each votes for: (H, W) bool masks, one per centre used."""
-    from gaitstack_perception.segmenter_net import OFFSET_SCALE_PX
-
     ys, xs = np.nonzero(of_class)
     votes = np.stack([xs + OFFSET_SCALE_PX * offset[0, ys, xs], ys + OFFSET_SCALE_PX * offset[1, ys, xs]], axis=1)
     nearest = ((votes[:, None, :] - peaks[None, :, :]) ** 2).sum(axis=2).argmin(axis=1)

@@ -8,8 +8,8 @@ bilinear upsampling and skip concatenation; two 1x1 heads:
 - ``semantic`` (B, 1 + C, H, W): background and the C object classes;
 - ``boundary`` (B, 1, H, W): the logit that a pixel lies on the border between two instances;
 - with ``instance_heads``: ``center`` (B, 1, H, W), a heat map of the object instances' centres (a
-  Gaussian of ``CENTER_SIGMA_PX`` around each centroid, regressed), and ``offset`` (B, 2, H, W), on
-  object pixels (centroid - pixel) / ``OFFSET_SCALE_PX`` in (x, y).
+  Gaussian of ``segmenter.CENTER_SIGMA_PX`` around each centroid, regressed), and ``offset`` (B, 2, H, W), on
+  object pixels (centroid - pixel) / ``segmenter.OFFSET_SCALE_PX`` in (x, y).
 
 Instances are the connected components of each class's pixels with the boundary removed, grown back
 over the boundary; with the instance heads, the countable objects (shelf, hydrant, exit: one shelf is
@@ -25,10 +25,6 @@ import torch
 from torch import nn
 
 INPUT_CHANNELS = 5
-CENTER_SIGMA_PX = 2.5
-"""Spread of the centre heat map's Gaussians [px at the training resolution]."""
-OFFSET_SCALE_PX = 16.0
-"""Offsets are regressed in units of this many pixels."""
 
 
 def _block(c_in: int, c_out: int) -> nn.Sequential:

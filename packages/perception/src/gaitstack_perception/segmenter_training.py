@@ -77,7 +77,7 @@ def center_targets(masks: list[np.ndarray], shape: tuple[int, ...]) -> tuple[np.
     """(center (H, W), offset (2, H, W)) targets of instance masks (H, W) bool: a Gaussian around each
     centroid, the maximum where two overlap; on each instance's pixels its (centroid - pixel) in
     ``OFFSET_SCALE_PX`` units, (x, y)."""
-    from gaitstack_perception.segmenter_net import CENTER_SIGMA_PX, OFFSET_SCALE_PX
+    from gaitstack_perception.segmenter import CENTER_SIGMA_PX, OFFSET_SCALE_PX
 
     h, w = shape[:2]
     yy, xx = np.mgrid[0:h, 0:w].astype(np.float32)
