@@ -21,6 +21,13 @@ def _settled_from(ok: np.ndarray) -> int | None:
     return int(bad[-1] + 1) if len(bad) else 0
 
 
+def track_errors(track: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(position error [m], absolute yaw error [rad]) per row of a track."""
+    error = np.hypot(track[:, 1] - track[:, 4], track[:, 2] - track[:, 5])
+    yaw_error = np.abs(np.remainder(track[:, 3] - track[:, 6] + np.pi, 2 * np.pi) - np.pi)
+    return error, yaw_error
+
+
 def track_metrics(track: np.ndarray, converged_error: float, kidnap_t: float | None = None) -> dict[str, Any]:
     """Error statistics and convergence travel of a track (see the module).
 
@@ -31,8 +38,7 @@ def track_metrics(track: np.ndarray, converged_error: float, kidnap_t: float | N
     if len(track) == 0:
         return {"samples": 0}
     t = track[:, 0]
-    error = np.hypot(track[:, 1] - track[:, 4], track[:, 2] - track[:, 5])
-    yaw_error = np.abs(np.remainder(track[:, 3] - track[:, 6] + np.pi, 2 * np.pi) - np.pi)
+    error, yaw_error = track_errors(track)
     travel = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(track[:, 1]), np.diff(track[:, 2])))])
     ok = error <= converged_error
     before = t < kidnap_t if kidnap_t is not None else np.ones(len(t), bool)
@@ -70,17 +76,14 @@ def plot_localization(grid, track: np.ndarray, snapshots: list[dict], path: Path
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from gaitstack_planner_rrt.plan_plot import crop_to_known, draw_map
+
     g = grid.grid
-    rows, cols = g.shape
     w, h = g.size_m
-    ox, oy = g.origin[:2]
-    image = np.full((rows, cols, 3), 1.0)
-    image[g.data < 0] = (0.75, 0.75, 0.75)
-    image[g.data >= 50] = (0.1, 0.1, 0.1)
     fig, (ax, ax_err) = plt.subplots(
         2, 1, figsize=(8, 8 * h / max(w, 1e-9) + 2.5), gridspec_kw={"height_ratios": [3, 1]}
     )
-    ax.imshow(image, origin="lower", extent=(ox, ox + w, oy, oy + h), interpolation="nearest")
+    draw_map(ax, grid)
     if snapshots:
         t_end = max(track[-1, 0], 1e-9)
         cmap = plt.get_cmap("viridis")
@@ -91,18 +94,12 @@ def plot_localization(grid, track: np.ndarray, snapshots: list[dict], path: Path
     ax.plot(track[:, 4], track[:, 5], color="tab:blue", lw=1.0, ls="--", label="estimate")
     if goal is not None:
         ax.plot(*goal, "*", color="tab:red", ms=14, label="goal")
-    known = np.argwhere(g.data >= 0)
-    if len(known):
-        lo = g.grid_to_world(known.min(axis=0)[::-1].astype(float)) - 0.5
-        hi = g.grid_to_world(known.max(axis=0)[::-1].astype(float) + 1) + 0.5
-        ax.set_xlim(lo[0], hi[0])
-        ax.set_ylim(lo[1], hi[1])
+    crop_to_known(ax, g)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title("localisation: particle clouds (colour: time), true path, estimate")
     ax.legend(loc="upper right", fontsize=8)
-    error = np.hypot(track[:, 1] - track[:, 4], track[:, 2] - track[:, 5])
-    yaw_error = np.abs(np.remainder(track[:, 3] - track[:, 6] + np.pi, 2 * np.pi) - np.pi)
+    error, yaw_error = track_errors(track)
     ax_err.plot(track[:, 0], error, color="tab:blue", label="position error [m]")
     ax_err.plot(track[:, 0], yaw_error, color="tab:orange", label="yaw error [rad]")
     ax_err.set_xlabel("time [s]")

@@ -149,10 +149,13 @@ class Navigate(Task):
                 self._v if self.reached_at is None else 0.0, 0.0, self._w if self.reached_at is None else 0.0
             )
         self._next_step = state.t + self.follower.params.period
-        pose = self._pose(state)
+        truth = np.array([state.base_pos[0], state.base_pos[1], state.rpy[2]])
+        pose = truth
         if self.localizer is not None:
-            estimate = self.localizer.estimate()
-            self.track.append((state.t, state.base_pos[0], state.base_pos[1], state.rpy[2], *estimate))
+            estimate = np.asarray(self.localizer.estimate(), float)
+            self.track.append((state.t, *truth, *estimate))
+            if self.params.drive_on == "estimate":
+                pose = estimate
         start = time.perf_counter()
         step = self.follower.step(self.grid, pose, self._v, self._w, self.path.points)
         self.follower_times.append(time.perf_counter() - start)
@@ -215,11 +218,11 @@ class Navigate(Task):
     def _localization_metrics(self) -> dict[str, Any]:
         from gaitstack_planner_rrt.localization_track import track_metrics
 
-        kidnap = getattr(getattr(self.localizer, "p", None), "kidnap", None)
+        own = getattr(self.localizer, "metrics", dict)()
         found = track_metrics(
-            np.array(self.track).reshape(-1, 7), self.params.converged_error, kidnap.t if kidnap is not None else None
+            np.array(self.track).reshape(-1, 7), self.params.converged_error, own.get("kidnapped_at_s")
         )
-        found.update(getattr(self.localizer, "metrics", dict)())
+        found.update(own)
         return found
 
     def write_plots(self, recording: Any, run_dir: Path) -> dict[str, Path]:

@@ -26,15 +26,9 @@ def plot_plan(
     title: str = "",
 ) -> Path:
     g = grid.grid
-    rows, cols = g.shape
     w, h = g.size_m
-    ox, oy = g.origin[:2]
-    image = np.full((rows, cols, 3), 1.0)
-    image[grid.blocked] = (0.85, 0.85, 0.92)  # inflated margin
-    image[g.data < 0] = (0.75, 0.75, 0.75)  # unknown
-    image[g.data >= 50] = (0.1, 0.1, 0.1)  # occupied
     fig, ax = plt.subplots(figsize=(8, 8 * h / max(w, 1e-9) if w > 0 else 8))
-    ax.imshow(image, origin="lower", extent=(ox, ox + w, oy, oy + h), interpolation="nearest")
+    draw_map(ax, grid, margin=True)
     if result is not None:
         if len(result.edges):
             seg = g.grid_to_world(result.edges.reshape(-1, 2)).reshape(-1, 2, 2)
@@ -51,12 +45,7 @@ def plot_plan(
         ax.plot(*start, "o", color="tab:blue", ms=8, label="start")
     if goal is not None:
         ax.plot(*goal, "*", color="tab:red", ms=14, label="goal")
-    known = np.argwhere(g.data >= 0)  # crop to the known part of the map, with a margin
-    if len(known):
-        lo = g.grid_to_world(known.min(axis=0)[::-1].astype(float)) - 0.5
-        hi = g.grid_to_world(known.max(axis=0)[::-1].astype(float) + 1) + 0.5
-        ax.set_xlim(lo[0], hi[0])
-        ax.set_ylim(lo[1], hi[1])
+    crop_to_known(ax, g)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title(title or "plan")
@@ -65,3 +54,28 @@ def plot_plan(
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def draw_map(ax, grid: InflatedGrid, margin: bool = False) -> None:
+    """The occupancy map on ``ax`` in world coordinates: occupied black, unknown grey, and with
+    ``margin`` the inflated margin pale blue."""
+    g = grid.grid
+    rows, cols = g.shape
+    w, h = g.size_m
+    ox, oy = g.origin[:2]
+    image = np.full((rows, cols, 3), 1.0)
+    if margin:
+        image[grid.blocked] = (0.85, 0.85, 0.92)
+    image[g.data < 0] = (0.75, 0.75, 0.75)
+    image[g.data >= 50] = (0.1, 0.1, 0.1)
+    ax.imshow(image, origin="lower", extent=(ox, ox + w, oy, oy + h), interpolation="nearest")
+
+
+def crop_to_known(ax, g) -> None:
+    """Limit ``ax`` to the known part of the map, with a 0.5 m margin."""
+    known = np.argwhere(g.data >= 0)
+    if len(known):
+        lo = g.grid_to_world(known.min(axis=0)[::-1].astype(float)) - 0.5
+        hi = g.grid_to_world(known.max(axis=0)[::-1].astype(float) + 1) + 0.5
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
