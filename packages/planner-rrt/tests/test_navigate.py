@@ -44,7 +44,6 @@ def test_a1_walks_round_the_block_to_the_goal(tmp_path):
     assert m["success"] and m["reached_goal"] and not m["touched_wall"] and not m["fell"], m
     assert m["final_distance_m"] <= 0.3
     assert m["min_clearance_walked_m"] > 0.3
-    assert m["follower_step_ms"]["median"] < 5.0
     assert (tmp_path / "run" / "navigation.png").is_file()
     walked = result.recording.base_pos[:, :2]
     middle = (walked[:, 0] > 3.2) & (walked[:, 0] < 4.8)

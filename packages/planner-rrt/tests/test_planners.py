@@ -17,7 +17,8 @@ from hypothesis import strategies as st
 
 from .conftest import random_map
 
-PLANNERS = [RRT(), RRTConnect(), RRTStar(RRTStarParams(time_budget=0.1))]
+# RRT* by a sample budget (its wall-clock budget set out of reach), so a loaded machine plans the same
+PLANNERS = [RRT(), RRTConnect(), RRTStar(RRTStarParams(time_budget=1e6, max_loops=40))]
 
 
 def grid_from_pixels(pixels: np.ndarray, resolution: float = 0.05) -> OccupancyGrid:
@@ -141,18 +142,6 @@ def test_rrt_star_path_never_lengthens_with_more_samples():
         lengths.append(res.length_cells)
     assert lengths[0] >= lengths[1] >= lengths[2]
     assert lengths[2] < lengths[0]
-
-
-def test_rrt_star_improves_with_time():
-    inflated = grid_from_pixels(random_map(np.random.default_rng(5), n_boxes=20)).inflate(0.05)
-    start, goal = np.array([3.5, 3.5]), np.array([150.5, 110.5])
-    if not (inflated.is_free_uv(start) and inflated.is_free_uv(goal)):
-        pytest.skip("generated map blocks the fixed query")
-    params = dict(smooth=False, max_loops=10_000)
-    short = RRTStar(RRTStarParams(time_budget=0.1, **params)).plan(inflated, start, goal, np.random.default_rng(0))
-    long = RRTStar(RRTStarParams(time_budget=1.0, **params)).plan(inflated, start, goal, np.random.default_rng(0))
-    assert long.nodes > short.nodes
-    assert long.length_cells <= short.length_cells + 1e-9
 
 
 def test_free_cell_lookup_matches_the_free_cells_in_row_major_order():

@@ -174,7 +174,9 @@ def test_ik_targets_on_walk_with_foot_lock():
     assert m["rms_keypoint_error_m"]["feet"] <= 0.01
     assert m["rms_keypoint_error_m"]["hands"] <= 0.02
     assert m["rms_keypoint_error_m"]["pelvis"] <= 0.005
-    assert m["time_per_frame_s"] <= 0.005
+    assert (
+        m["ik_iterations_mean"] <= 20
+    )  # converges well inside the 30-iteration cap; time: tools/bench/bench_retarget.py
     locked = retarget(real_clip("walk"), ROBOT, "ik", foot_lock=True).metrics
     assert locked["stance_sliding_m_per_s"] <= 0.10 and locked["stance_hovering_m"] <= 0.010
 
