@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Every published package is built as a wheel (uv build --all-packages) and checked (twine check);
 # then each, installed from the wheels with only its declared dependencies, the workspace packages it
-# needs and its `test` extra, into a fresh venv outside the workspace, runs its own tests: the command
-# its README gives. The matrix is derived from the workspace (tools/ci/package_matrix.py).
+# needs and its `test` extra, into a fresh venv outside the workspace, runs its own fast tests (its
+# README's command, without the slow marker). The matrix is derived from the workspace (tools/ci/package_matrix.py).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 work="$(mktemp -d)"
@@ -23,5 +23,8 @@ for row in "${matrix[@]}"; do
   uv venv -q --python 3.11 "$venv" 2>/dev/null || uv venv -q "$venv"
   # shellcheck disable=SC2086
   VIRTUAL_ENV="$venv" uv pip install -q --python "$venv/bin/python" $wheels
-  "$venv/bin/python" -m pytest -q -p no:cacheprovider "$pkg/tests"
+  # the fast tests: they check what the install changes (declared dependencies, entry points, package
+  # data); the slow scenarios ran above on the same code in the workspace, and running them twice
+  # doubled the CI's time
+  "$venv/bin/python" -m pytest -q -p no:cacheprovider -m "not slow" "$pkg/tests"
 done
