@@ -116,6 +116,34 @@ def test_ik_reaches_the_robots_own_keypoints():
         assert (q[kin.q_index] >= kin.limits[:, 0] - 1e-12).all() and (q[kin.q_index] <= kin.limits[:, 1] + 1e-12).all()
 
 
+def test_ik_keeps_the_foot_boxes_above_the_floor():
+    """A seed with the left foot raised and pitched toe-down, its ankle target where it is: the toe
+    goes 2+ cm into the floor the right foot stands on without a floor; with the floor the IK rotates the foot up instead of
+    missing the ankle target (within 2 mm of the floor, the keypoints still met)."""
+    from gaitstack_retarget.keypoint_ik import Floor
+    from gaitstack_retarget.sole_corners import sole_corners
+
+    kin = RobotKinematics(ROBOT)
+    names = list(MAPPING.spec.keypoints)
+    ik = KeypointIK(kin, names, MAPPING.spec.scale.feet, names[0])
+    joints = np.zeros(ROBOT.n_joints)
+    joints[ROBOT.joint_names.index("L_hip_pitch")] = -0.4
+    joints[ROBOT.joint_names.index("L_knee")] = 0.4
+    joints[ROBOT.joint_names.index("L_ankle_pitch")] = 0.5  # toe down
+    seed = kin.configuration(np.array([0.0, 0.0, 0.9]), np.array([1.0, 0, 0, 0]), joints)
+    targets = kin.frame_positions(seed, [kin.frame_id(n) for n in names])
+    corners = sole_corners(ROBOT, ["L_foot", "R_foot"])
+    points = [(kin.frame_id(f), c[c[:, 2] == c[:, 2].min()]) for f, c in corners.items()]
+    floor_z = float(kin.trajectory_points(seed[None], points)[0, 1, :, 2].min())  # the right foot stands on it
+    floor = Floor(floor_z, 0.0, 0.0, tuple(points))
+    free, _ = ik.solve(seed, targets, np.eye(3))
+    held, _ = ik.solve(seed, targets, np.eye(3), floor=floor)
+    assert kin.trajectory_points(free[None], points)[0, 0, :, 2].min() < floor_z - 0.02
+    assert kin.trajectory_points(held[None], points)[0, :, :, 2].min() > floor_z - 0.002
+    reached = kin.frame_positions(held, [kin.frame_id(n) for n in names])
+    assert np.abs(reached - targets).max() < 3e-3
+
+
 def test_pinocchio_and_mujoco_agree_on_the_keypoints():
     kin = RobotKinematics(ROBOT)
     model = mujoco.MjModel.from_xml_path(str(ROBOT.mjcf_path))
@@ -177,8 +205,9 @@ def test_ik_targets_on_walk_with_foot_lock():
     assert (
         m["ik_iterations_mean"] <= 20
     )  # converges well inside the 30-iteration cap; time: tools/bench/bench_retarget.py
+    assert m["floor_shift_m"] <= 0.005  # no foot-box corner left under the floor by more than 5 mm
     locked = retarget(real_clip("walk"), ROBOT, "ik", foot_lock=True).metrics
-    assert locked["stance_sliding_m_per_s"] <= 0.10 and locked["stance_hovering_m"] <= 0.010
+    assert locked["stance_sliding_m_per_s"] <= 0.10 and locked["stance_hovering_m"] <= 0.005
 
 
 @pytest.mark.slow

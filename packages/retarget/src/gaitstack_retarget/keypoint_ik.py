@@ -8,7 +8,19 @@ solutions), iterate
     q  <- clamp(integrate(q, dq), joint limits)
 
 with J the matching stack of world-aligned frame Jacobians. Joint limits are hard: every iterate is
-projected onto them (so the result never violates a limit). Pinocchio does the kinematics; the
+projected onto them (so the result never violates a limit). With a floor, each foot-box corner c_j
+(in its sole frame) adds a smooth one-sided residual on its depth below the floor
+``z_f(x) = z0 + g (x - x0)``:
+
+    r_j = R_sole c_j,  p_j = p_sole + r_j,  d_j = z_f(p_j,x) - p_j,z
+    e_j = w_f s softplus(d_j / s),   row: w_f sigmoid(d_j / s) (J_z + r_y J_wx - r_x J_wy - g (J_x + r_z J_wy - r_y J_wz))
+
+(the point Jacobian of ``p_j`` from the sole frame's linear and angular Jacobian rows; s the
+softness, 1 mm). It is ~d_j deep below, ~0 well above, and smooth in between: a hard active set
+(rows only for corners below) chatters, because a corner pushed up loses its row and the weak
+regularisation pulls the free ankle straight back in one Gauss-Newton step. The steps are limited
+(``max_step`` per coordinate, the step scaled down as a whole) for the same reason: a full
+Gauss-Newton step on a joint that only the regularisation holds jumps past the floor's reach. Pinocchio does the kinematics; the
 solver loop is a few lines of numpy since the problem is small (28 DoF, 5 keypoints).
 """
 
@@ -30,7 +42,24 @@ class IKWeights:
     regularization: float = 0.05
     damping: float = 1e-4
     iterations: int = 30
-    tolerance: float = 1e-5
+    tolerance: float = 1e-3  # [rad or m] step norm that ends the iterate (1e-5 took twice the iterations for 0.01 mm)
+    floor: float = 200.0  # weight of a foot-box corner below the floor
+    max_step: float = 0.1  # [rad or m] largest change of one coordinate per iterate
+    floor_softness: float = 0.001  # [m] length scale of the floor's one-sided penalty
+
+
+@dataclass(frozen=True)
+class Floor:
+    """The floor the feet must stay above: ``z(x) = z0 + grade (x - x0)`` [m], and the foot-box
+    corners (frame id, (c, 3) points in that frame [m]) that it holds up."""
+
+    z0: float
+    grade: float
+    x0: float
+    corners: tuple[tuple[int, np.ndarray], ...]
+
+    def height(self, x: np.ndarray) -> np.ndarray:
+        return self.z0 + self.grade * (x - self.x0)
 
 
 class KeypointIK:
@@ -58,12 +87,17 @@ class KeypointIK:
         targets: np.ndarray,
         root_rot: np.ndarray | None,
         foot_rot: dict[int, np.ndarray] | None = None,
+        floor: Floor | None = None,
+        start: np.ndarray | None = None,
     ) -> tuple[np.ndarray, int]:
         """Configuration matching ``targets`` (k, 3) [m] for the frames, seeded by ``q0``; returns it
         and the iterations used. ``root_rot`` (3, 3) targets the root frame's orientation;
-        ``foot_rot`` {frame id: (3, 3)} optional foot orientations (flat feet in stance)."""
+        ``foot_rot`` {frame id: (3, 3)} optional foot orientations (flat feet in stance); ``floor``
+        keeps the foot boxes' corners above it; ``start`` (nq,) is where the iterate begins (the
+        previous frame's solution: a warm start), q0 by default, which stays the regularisation's
+        target either way."""
         model, data, w = self.kin.model, self.kin.data, self.w
-        q = np.clip(q0.copy(), self._lo, self._hi)
+        q = np.clip((q0 if start is None else start).copy(), self._lo, self._hi)
         frame_ref = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
         joints_v = self.kin.v_index
         it = 0
@@ -81,12 +115,29 @@ class KeypointIK:
             for fid, rot in orientations:
                 rows.append(w.orientation * pin.getFrameJacobian(model, data, fid, frame_ref)[3:])
                 errs.append(w.orientation * pin.log3(rot @ data.oMf[fid].rotation.T))
+            if floor is not None:
+                for fid, corners in floor.corners:
+                    placement = data.oMf[fid]
+                    r = corners @ placement.rotation.T  # (c, 3) world offsets of the corners
+                    p = placement.translation + r
+                    x = (floor.height(p[:, 0]) - p[:, 2]) / w.floor_softness  # (c,) depth below, in softness units
+                    near = np.flatnonzero(x > -8.0)  # further above, the penalty and its slope are ~0
+                    if near.size == 0:
+                        continue
+                    jac6 = pin.getFrameJacobian(model, data, fid, frame_ref)
+                    rb = r[near]
+                    jz = jac6[2] + rb[:, 1:2] * jac6[3] - rb[:, 0:1] * jac6[4]
+                    jx = jac6[0] + rb[:, 2:3] * jac6[4] - rb[:, 1:2] * jac6[5]
+                    slope = 1.0 / (1.0 + np.exp(-x[near]))  # d softplus / d depth
+                    rows.append(w.floor * slope[:, None] * (jz - floor.grade * jx))
+                    errs.append(w.floor * w.floor_softness * np.logaddexp(0.0, x[near]))
             reg = np.zeros((len(joints_v), model.nv))
             reg[np.arange(len(joints_v)), joints_v] = w.regularization
             rows.append(reg)
             errs.append(w.regularization * (q0[self.kin.q_index] - q[self.kin.q_index]))
             jac, err = np.vstack(rows), np.concatenate(errs)
             dq = np.linalg.solve(jac.T @ jac + w.damping * np.eye(model.nv), jac.T @ err)
+            dq *= min(1.0, w.max_step / max(float(np.abs(dq).max()), 1e-12))  # a trust region
             q = np.clip(pin.integrate(model, q, dq), self._lo, self._hi)
             if np.linalg.norm(dq) < w.tolerance:
                 break

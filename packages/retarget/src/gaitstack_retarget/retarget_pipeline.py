@@ -23,9 +23,10 @@ from gaitstack import RobotDescription
 from scipy.spatial.transform import Rotation
 
 from gaitstack_retarget.joint_mapping import JointMapping, map_joints
-from gaitstack_retarget.keypoint_ik import KeypointIK
+from gaitstack_retarget.keypoint_ik import Floor, KeypointIK
 from gaitstack_retarget.motion_clip import MotionClip, wxyz_to_rotation
 from gaitstack_retarget.robot_kinematics import RobotKinematics
+from gaitstack_retarget.sole_corners import sole_corners
 
 Method = Literal["joint-map", "ik"]
 
@@ -99,6 +100,10 @@ def retarget(
         targets[..., 2] += grade * (targets[..., 0] - x0)  # (T, k) ground under each keypoint
         root_pos[:, 2] += grade * (root_pos[:, 0] - x0)
     seeds = np.array([kin.configuration(root_pos[t], clip.root_rot[t], q_map[t]) for t in range(clip.n_frames)])
+    corners = sole_corners(robot, list(spec.scale.soles))
+    sole_points = [
+        (kin.frame_id(f), corners[f][corners[f][:, 2] <= corners[f][:, 2].min() + 1e-9]) for f in spec.scale.soles
+    ]
     iterations = 0
     if method == "joint-map":
         qs = seeds
@@ -112,24 +117,30 @@ def retarget(
                     pinned = ik_targets[a:b, k].mean(axis=0)
                     pinned[2] = spec.scale.ankle_height + grade * (pinned[0] - root_pos[0, 0])
                     ik_targets[a:b, k] = pinned
-                    for t in range(a, b):  # flat foot, yaw of the pelvis
+                    incline = Rotation.from_euler("y", -np.arctan(grade))  # the sole along the ground
+                    for t in range(a, b):  # flat on the ground, yaw of the pelvis
                         yaw = wxyz_to_rotation(clip.root_rot[t]).as_euler("ZYX")[0][0]
-                        foot_rot[t][foot_ids[i]] = Rotation.from_euler("Z", yaw).as_matrix()
+                        foot_rot[t][foot_ids[i]] = (incline * Rotation.from_euler("z", yaw)).as_matrix()
             floor = spec.scale.ankle_height + grade * (ik_targets[:, feet_k, 0] - root_pos[0, 0])
             ik_targets[:, feet_k, 2] = np.maximum(ik_targets[:, feet_k, 2], floor)
         ik = KeypointIK(kin, list(names), spec.scale.feet, root_frame=names[0])
+        floor = Floor(0.0, grade, float(root_pos[0, 0]), tuple(sole_points))  # the targets' floor: z = 0 at x0
         qs = np.empty_like(seeds)
         for t in range(clip.n_frames):
             root_rot = wxyz_to_rotation(clip.root_rot[t]).as_matrix()[0]
-            qs[t], used = ik.solve(seeds[t], ik_targets[t], root_rot, foot_rot[t])
+            warm = None if t == 0 else np.concatenate([seeds[t, :7], qs[t - 1, 7:]])  # warm joints
+            qs[t], used = ik.solve(seeds[t], ik_targets[t], root_rot, foot_rot[t], floor, warm)
             iterations += used
     elapsed = time.perf_counter() - start
     sole_ids = [kin.frame_id(f) for f in spec.scale.soles]
     soles = kin.trajectory_positions(qs, sole_ids)
     x_start = qs[0, 0]
-    ground = (soles[..., 2] - grade * (soles[..., 0] - x_start)).min()  # the lowest sole onto the (inclined) ground
+    box = kin.trajectory_points(qs, sole_points)  # (T, 2, c, 3) the foot boxes' bottom corners
+    box_height = box[..., 2] - grade * (box[..., 0] - x_start)  # above the (inclined) ground
+    ground = box_height.min()  # the lowest corner onto the ground: no corner below it
     qs[:, 2] -= ground
     soles[..., 2] -= ground
+    lowest = box_height.min(axis=-1) - ground  # (T, 2) each foot's lowest corner above the ground [m]
     frame_ids = [kin.frame_id(n) for n in names]
     robot_kp = kin.trajectory_positions(qs, frame_ids)
     head = kin.trajectory_positions(qs, [kin.frame_id(spec.scale.head)])[:, 0]
@@ -167,7 +178,8 @@ def retarget(
         "clipped_share_joint_map": clipped_share,
         "rms_keypoint_error_m": rms,
         "stance_sliding_m_per_s": float(step[both].mean()) if both.any() else None,
-        "stance_hovering_m": float(np.abs(soles[..., 2][contact]).mean()) if contact.any() else None,
+        "floor_shift_m": float(-ground),  # the motion was raised this much so no foot-box corner is below the floor
+        "stance_hovering_m": float(lowest[contact].mean()) if contact.any() else None,  # lowest box corner
         "time_per_frame_s": elapsed / clip.n_frames,
         "ik_iterations_mean": iterations / clip.n_frames if method == "ik" else 0,
         "max_head_height_m": float(head[:, 2].max()),

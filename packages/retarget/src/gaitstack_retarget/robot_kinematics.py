@@ -49,3 +49,14 @@ class RobotKinematics:
     def trajectory_positions(self, qs: np.ndarray, frames: list[int]) -> np.ndarray:
         """(T, k, 3) world positions of frames along configurations (T, nq)."""
         return np.array([self.frame_positions(q, frames) for q in qs])
+
+    def trajectory_points(self, qs: np.ndarray, frame_points: list[tuple[int, np.ndarray]]) -> np.ndarray:
+        """(T, F, c, 3) world positions of points fixed in frames, (frame id, (c, 3) points in the
+        frame [m]) each, along configurations (T, nq)."""
+        out = np.empty((len(qs), len(frame_points), max(len(p) for _, p in frame_points), 3))
+        for t, q in enumerate(qs):
+            pin.framesForwardKinematics(self.model, self.data, q)
+            for i, (fid, points) in enumerate(frame_points):
+                placement = self.data.oMf[fid]
+                out[t, i, : len(points)] = placement.translation + points @ placement.rotation.T
+        return out
