@@ -56,8 +56,12 @@ def short_run_arguments(manifest: dict, out: Path) -> list[str]:
         ]
     else:  # evolve and tune: a handful of evaluations of short episodes
         args += ["--budget", "4", "--set", "task.params.executor.workers=1"]
-        if "episode" in task.get("params", {}):
+        params = task.get("params", {})
+        if "episode" in params:
             args += ["--set", "task.params.episode.duration=1.0"]
+        if "trial" in params:  # corridor trials: 1 m instead of 8, each scored once
+            args += ["--set", "task.params.trial.corridor_length=1.0", "--set", "task.params.trial.runup=0.5"]
+            args += ["--set", "task.params.repeats=1", "--set", "task.params.final_trials=1"]
     return args
 
 

@@ -57,3 +57,21 @@ def test_lint_rule_rejects_an_internal_import_in_a_plugin(line, banned):
     assert (out.returncode != 0) == banned, out.stdout
     if banned:
         assert "TID251" in out.stdout and "import the name from `gaitstack`" in out.stdout
+
+
+def test_loading_every_plugin_leaves_the_heavy_libraries_unimported():
+    """`gaitstack run` loads every plugin to add their commands; a module-level import of torch,
+    scipy.stats, matplotlib or Pinocchio in a plugin costs every command seconds of start-up
+    (scipy.stats in the AMCL module alone was 3 s). They belong inside the functions that use them."""
+    import subprocess
+    import sys
+
+    heavy = ["torch", "scipy.stats", "scipy.optimize", "matplotlib", "pinocchio", "stable_baselines3", "ray"]
+    code = (
+        "import sys; from gaitstack.plugin_manager import get_plugin_manager; "
+        "m = get_plugin_manager(); m.hook.gaitstack_cli.get_hookimpls(); "
+        "from gaitstack import get_registry; get_registry(); "
+        f"print(' '.join(h for h in {heavy!r} if h in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
+    assert out == [], f"imported while loading the plugins: {out}"

@@ -1,4 +1,5 @@
-"""The issue's tables: the four DeepMimic clips onto humanoid22, and outlier correction on spiked clips.
+"""The issue's tables: the four DeepMimic clips onto humanoid22 (also under Mixamo's joint names, which
+the retargeter knows only by their keypoint roles), and outlier correction on spiked clips.
 
     uv run python tools/retarget/retarget_report.py
 
@@ -9,12 +10,14 @@ over stance frames detected on the source (both frames of a pair in stance).
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import gaitstack
 import numpy as np
 from gaitstack.robot import RobotDescription
 from gaitstack_retarget.deepmimic_loader import load_deepmimic
+from gaitstack_retarget.motion_clip import Skeleton
 from gaitstack_retarget.preprocessing import clip_channels, detect_outliers, inject_spikes
 from gaitstack_retarget.retarget_pipeline import retarget
 from gaitstack_robots import robot_folder
@@ -24,6 +27,18 @@ CLIPS = {
     "jog": "humanoid3d_jog.txt",
     "run": "humanoid3d_run.txt",
     "crouched walk": "humanoid3d_stealthy_walk.txt",
+}
+MIXAMO = {"root": "Hips", "chest": "Spine", "neck": "Neck"} | {
+    f"{side}_{a}": f"mixamorig:{side.title()}{b}"
+    for side in ("left", "right")
+    for a, b in (
+        ("hip", "UpLeg"),
+        ("knee", "Leg"),
+        ("ankle", "Foot"),
+        ("shoulder", "Arm"),
+        ("elbow", "ForeArm"),
+        ("wrist", "Hand"),
+    )
 }
 SHARED = (gaitstack.data_dir() or Path("/nonexistent-GAITSTACK_DATA")) / "mocap" / "deepmimic"
 
@@ -35,20 +50,31 @@ def fmt(v, scale, digits=1):
 def main() -> None:
     robot = RobotDescription.from_folder(robot_folder("humanoid22"))
     print(
-        "| clip | method | foot lock | limit violations | clipped (joint map) | RMS feet / hands / pelvis [cm] | "
-        "stance sliding [cm/s] | stance hovering [mm] | time per frame [ms] | max head height [m] |"
+        "| clip | skeleton | method | foot lock | limit violations | clipped (joint map) | RMS feet / hands / pelvis [cm] | "
+        "stance sliding [cm/s] | stance hovering [mm] | floor shift [mm] | heading error [deg] | time per frame [ms] | "
+        "max head height [m] |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for label, file in CLIPS.items():
         clip = load_deepmimic(SHARED / file)
-        for method, lock in (("joint-map", False), ("ik", False), ("ik", True)):
-            m = retarget(clip, robot, method, foot_lock=lock).metrics
+        sk = clip.skeleton
+        mixamo = dataclasses.replace(
+            clip, skeleton=Skeleton(tuple(MIXAMO.get(n, n) for n in sk.names), sk.parents, sk.offsets)
+        )
+        for source, method, lock in (
+            (clip, "joint-map", False),
+            (clip, "ik", False),
+            (clip, "ik", True),
+            (mixamo, "ik", True),
+        ):
+            m = retarget(source, robot, method, foot_lock=lock).metrics
             e = m["rms_keypoint_error_m"]
             print(
-                f"| {label} | {method} | {'yes' if lock else 'no'} | {m['joint_limit_violations']} | "
+                f"| {label} | {m['source_skeleton']} | {method} | {'yes' if lock else 'no'} | {m['joint_limit_violations']} | "
                 f"{m['clipped_share_joint_map'] * 100:.1f} % | {e['feet'] * 100:.2f} / {e['hands'] * 100:.2f} / "
                 f"{e['pelvis'] * 100:.2f} | {fmt(m['stance_sliding_m_per_s'], 100)} | "
-                f"{fmt(m['stance_hovering_m'], 1000)} | {m['time_per_frame_s'] * 1e3:.2f} | "
+                f"{fmt(m['stance_hovering_m'], 1000)} | {m['floor_shift_m'] * 1e3:.1f} | "
+                f"{m['pelvis_heading_error_deg']:.1f} | {m['time_per_frame_s'] * 1e3:.2f} | "
                 f"{m['max_head_height_m']:.2f} |",
                 flush=True,
             )

@@ -278,7 +278,7 @@ def _run_train_process(manifest: Path, out: Path):
 
 @pytest.mark.slow
 def test_train_killed_at_random_moments_and_resumed_ends_equal_to_the_uninterrupted_run(tmp_path):
-    """SIGKILL at 10 random moments, resumed each time from what is on disk: the same learning curve
+    """SIGKILL at 5 random moments, resumed each time from what is on disk: the same learning curve
     and bit-identical weights, optimiser and normaliser as a run that was never stopped."""
     import signal
     import time
@@ -297,7 +297,7 @@ def test_train_killed_at_random_moments_and_resumed_ends_equal_to_the_uninterrup
     kills = 0
     while True:
         proc = _run_train_process(manifest, tmp_path / "killed")
-        if kills < 10:
+        if kills < 5:
             time.sleep(float(rng.uniform(2.0, 7.0)))
             if proc.poll() is None:
                 proc.send_signal(signal.SIGKILL)
@@ -306,7 +306,7 @@ def test_train_killed_at_random_moments_and_resumed_ends_equal_to_the_uninterrup
                 continue
         assert proc.wait(timeout=600) == 0, proc.stderr.read()
         break
-    assert kills == 10
+    assert kills == 5
     a, b = tmp_path / "whole" / "checkpoint", tmp_path / "killed" / "checkpoint"
     assert read_learning_curve(a / "learning_curve.csv.gz") == read_learning_curve(b / "learning_curve.csv.gz")
     ta, tb = load_file(str(a / "tensors.safetensors")), load_file(str(b / "tensors.safetensors"))

@@ -27,11 +27,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from statistics import NormalDist
 
 import numpy as np
 from gaitstack import GaitstackError, Params
 from pydantic import Field, model_validator
-from scipy.stats import norm
 
 
 class AMCLParams(Params):
@@ -175,7 +175,7 @@ def kld_particle_count(k_bins: int, p: AMCLParams) -> int:
     """KLD-sampling's particle count for ``k_bins`` occupied histogram bins, clipped to the bounds."""
     if k_bins <= 1:
         return p.min_particles
-    z = norm.ppf(p.pf_z)
+    z = NormalDist().inv_cdf(p.pf_z)  # the standard normal quantile (stdlib: scipy.stats costs 3 s of CLI start-up)
     k = k_bins - 1
     b = 2.0 / (9.0 * k)
     n = math.ceil(k / (2 * p.pf_err) * (1 - b + math.sqrt(b) * z) ** 3)

@@ -43,6 +43,7 @@ class MappingFile(BaseModel):
     keypoints: dict[str, str]
     groups: dict[str, list[str]]
     scale: ScaleEntry
+    guides: dict[str, float] = {}  # robot frame -> IK position weight (keypoints that guide a limb's bend)
 
 
 @dataclass(frozen=True)
@@ -81,9 +82,16 @@ class JointMapping:
             clip.skeleton.index(joint, where=f"{self.path}: keypoints.{frame}")
 
     def source_scale(self, clip: MotionClip) -> float:
-        """Robot leg length / source leg length (sum of the chain's offsets)."""
+        """Robot leg length / source leg length: the distances hip to knee to ankle between the
+        chain's joints in the first frame (the same as the offsets' lengths where each joint is the
+        next one's parent; right too where a skeleton puts twist joints between them)."""
         idx = [clip.skeleton.index(n) for n in self.spec.scale.source_leg]
-        length = sum(np.linalg.norm(clip.skeleton.offsets[i]) for i in idx[1:])
+        points = clip.keypoints[0, idx]
+        length = float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
+        if not length > 1e-6:
+            raise GaitstackError(
+                f"the source leg {self.spec.scale.source_leg} has no length", where=f"{self.path}: scale.source_leg"
+            )
         return self.spec.scale.robot_leg / length
 
 

@@ -70,12 +70,16 @@ class KeypointIK:
         foot_frames: list[str],
         root_frame: str,
         weights: IKWeights | None = None,
+        frame_weights: dict[str, float] | None = None,
     ) -> None:
+        """``frame_weights`` {frame: weight} replaces the position weight of those frames (guide
+        points such as knees and elbows, weighted below the end points they help to reach)."""
         self.kin = kin
         self.frames = [kin.frame_id(f) for f in frames]
         self.foot = {kin.frame_id(f) for f in foot_frames}
         self.root = kin.frame_id(root_frame)
         self.w = weights or IKWeights()
+        self.frame_weight = {kin.frame_id(f): w for f, w in (frame_weights or {}).items()}
         nq = kin.model.nq
         self._lo = np.full(nq, -np.inf)
         self._hi = np.full(nq, np.inf)
@@ -107,7 +111,7 @@ class KeypointIK:
             pin.computeJointJacobians(model, data, q)
             rows, errs = [], []
             for fid, target in zip(self.frames, targets):
-                weight = w.feet if fid in self.foot else w.position
+                weight = self.frame_weight.get(fid, w.feet if fid in self.foot else w.position)
                 rows.append(weight * pin.getFrameJacobian(model, data, fid, frame_ref)[:3])
                 errs.append(weight * (target - data.oMf[fid].translation))
             orientations = [(self.root, root_rot)] if root_rot is not None else []

@@ -8,6 +8,17 @@ from typing import Annotated
 import typer
 from gaitstack import GaitstackError
 
+REPORTED = (
+    "joint_limit_violations",
+    "rms_keypoint_error_m",
+    "floor_shift_m",
+    "stance_sliding_m_per_s",
+    "stance_hovering_m",
+    "pelvis_heading_error_deg",
+    "time_per_frame_s",
+)
+"""The figures every run prints (the retarget report's columns)."""
+
 
 def add_retarget_command(app: typer.Typer) -> None:
     @app.command("retarget")
@@ -22,6 +33,12 @@ def add_retarget_command(app: typer.Typer) -> None:
         crop: Annotated[str, typer.Option(help="'auto' (stationary ends), 'none' or START:END frames")] = "auto",
         video: Annotated[bool, typer.Option("--video/--no-video", help="kinematic playback MP4")] = False,
         slope: Annotated[float, typer.Option("--slope", help="derive the motion on an incline [deg] (ik)")] = 0.0,
+        mapping: Annotated[
+            Path | None,
+            typer.Option(
+                help="mapping TOML (as the robot's retarget/deepmimic.toml) instead of the recognised skeleton's"
+            ),
+        ] = None,
     ) -> None:
         """Retarget a human clip onto a robot; writes the .npz reference, a plot and optionally a video."""
         import json
@@ -50,6 +67,8 @@ def add_retarget_command(app: typer.Typer) -> None:
         if slope and method != "ik":
             raise GaitstackError("--slope needs --method ik", where="--slope")
         params = {"foot_lock": foot_lock, "slope_deg": slope} if method == "ik" else {}
+        if mapping is not None:
+            params["mapping"] = str(mapping)
         result = spec.factory(spec.params.model_validate(params)).retarget(source, robot_desc)
         result.metrics["outlier_mode"] = clean
         path = save_reference(result, robot, out)
@@ -63,10 +82,7 @@ def add_retarget_command(app: typer.Typer) -> None:
                 for j in robot_desc.joint_names
             ]
             render_playback(result, robot_desc.mjcf_path, out.with_suffix(".mp4"), qpos_adr, result.fps)
-        typer.echo(
-            json.dumps(
-                {k: result.metrics[k] for k in ("joint_limit_violations", "rms_keypoint_error_m", "time_per_frame_s")},
-                default=float,
-            )
-        )
+        m = result.metrics
+        typer.echo(f"skeleton: {m['source_skeleton']}")
+        typer.echo(json.dumps({k: m[k] for k in REPORTED if k in m}, default=float))
         typer.echo(f"reference: {path}; plot: {plot}")

@@ -14,7 +14,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Literal
 
@@ -22,10 +22,12 @@ import numpy as np
 from gaitstack import RobotDescription
 from scipy.spatial.transform import Rotation
 
-from gaitstack_retarget.joint_mapping import JointMapping, map_joints
+from gaitstack_retarget.joint_mapping import map_joints
 from gaitstack_retarget.keypoint_ik import Floor, KeypointIK
-from gaitstack_retarget.motion_clip import MotionClip, wxyz_to_rotation
+from gaitstack_retarget.motion_clip import MotionClip, rotation_to_wxyz, wxyz_to_rotation
+from gaitstack_retarget.pelvis_frame import heading, pelvis_rotation, with_heading
 from gaitstack_retarget.robot_kinematics import RobotKinematics
+from gaitstack_retarget.role_mapping import choose_mapping
 from gaitstack_retarget.sole_corners import sole_corners
 
 Method = Literal["joint-map", "ik"]
@@ -75,8 +77,19 @@ def retarget(
     stance feet are pinned onto the incline, and IK finds the joint angles (more knee and ankle uphill,
     less downhill). The result's ``root_ground`` (T,) is the ground height under the pelvis, so the
     reference's pelvis height can be read relative to the ground."""
-    mapping = JointMapping.from_file(mapping_path or robot.folder / "retarget" / "deepmimic.toml", robot)
+    mapping, recognised = choose_mapping(clip.skeleton, robot, method, mapping_path, where=clip.source or "clip")
     mapping.check_source(clip)
+    source_pelvis = None  # (T,) the pelvis frame read from the hips and neck, where the roles are known
+    if recognised is not None:
+        idx = {r: clip.skeleton.index(recognised.joint(r)) for r in ("left_hip", "right_hip", "neck")}
+        source_pelvis = pelvis_rotation(*(clip.keypoints[:, idx[r]] for r in ("left_hip", "right_hip", "neck")))
+    # the file's root rotation where the robot has a joint-space mapping for the skeleton (its
+    # conventions are the mapping's); else its tilt with the heading of the body's own pelvis frame
+    root_wxyz = clip.root_rot
+    if not mapping.spec.joints and source_pelvis is not None:
+        root_wxyz = rotation_to_wxyz(
+            with_heading(wxyz_to_rotation(clip.root_rot), heading(source_pelvis)), (clip.n_frames,)
+        )
     kin = RobotKinematics(robot)
     spec = mapping.spec
     start = time.perf_counter()
@@ -99,7 +112,7 @@ def retarget(
         x0 = root_pos[0, 0]
         targets[..., 2] += grade * (targets[..., 0] - x0)  # (T, k) ground under each keypoint
         root_pos[:, 2] += grade * (root_pos[:, 0] - x0)
-    seeds = np.array([kin.configuration(root_pos[t], clip.root_rot[t], q_map[t]) for t in range(clip.n_frames)])
+    seeds = np.array([kin.configuration(root_pos[t], root_wxyz[t], q_map[t]) for t in range(clip.n_frames)])
     corners = sole_corners(robot, list(spec.scale.soles))
     sole_points = [
         (kin.frame_id(f), corners[f][corners[f][:, 2] <= corners[f][:, 2].min() + 1e-9]) for f in spec.scale.soles
@@ -119,17 +132,24 @@ def retarget(
                     ik_targets[a:b, k] = pinned
                     incline = Rotation.from_euler("y", -np.arctan(grade))  # the sole along the ground
                     for t in range(a, b):  # flat on the ground, yaw of the pelvis
-                        yaw = wxyz_to_rotation(clip.root_rot[t]).as_euler("ZYX")[0][0]
+                        yaw = wxyz_to_rotation(root_wxyz[t]).as_euler("ZYX")[0][0]
                         foot_rot[t][foot_ids[i]] = (incline * Rotation.from_euler("z", yaw)).as_matrix()
             floor = spec.scale.ankle_height + grade * (ik_targets[:, feet_k, 0] - root_pos[0, 0])
             ik_targets[:, feet_k, 2] = np.maximum(ik_targets[:, feet_k, 2], floor)
-        ik = KeypointIK(kin, list(names), spec.scale.feet, root_frame=names[0])
+        ik = KeypointIK(kin, list(names), spec.scale.feet, root_frame=names[0], frame_weights=spec.guides)
         floor = Floor(0.0, grade, float(root_pos[0, 0]), tuple(sole_points))  # the targets' floor: z = 0 at x0
         qs = np.empty_like(seeds)
+        # Without a joint-space seed (a skeleton known only by its roles) the first frame starts from
+        # the robot's zero pose and is given ten times the iterations; every later frame starts from the
+        # previous solution, which is also its regularisation target (smoothness instead of the seed)
+        first = KeypointIK(kin, list(names), spec.scale.feet, root_frame=names[0], frame_weights=spec.guides)
+        if not spec.joints:
+            first.w = replace(first.w, iterations=10 * first.w.iterations)
         for t in range(clip.n_frames):
-            root_rot = wxyz_to_rotation(clip.root_rot[t]).as_matrix()[0]
+            root_rot = wxyz_to_rotation(root_wxyz[t]).as_matrix()[0]
             warm = None if t == 0 else np.concatenate([seeds[t, :7], qs[t - 1, 7:]])  # warm joints
-            qs[t], used = ik.solve(seeds[t], ik_targets[t], root_rot, foot_rot[t], floor, warm)
+            target_q = seeds[t] if spec.joints or warm is None else warm
+            qs[t], used = (first if t == 0 else ik).solve(target_q, ik_targets[t], root_rot, foot_rot[t], floor, warm)
             iterations += used
     elapsed = time.perf_counter() - start
     sole_ids = [kin.frame_id(f) for f in spec.scale.soles]
@@ -149,6 +169,10 @@ def retarget(
     root_out = np.array([p[0] for p in parts])
     quat_out = np.array([p[1] for p in parts])
     joints_out = np.array([p[2] for p in parts])
+    heading_error = None  # max |robot pelvis yaw - source pelvis yaw| over the clip [deg]
+    if source_pelvis is not None:
+        diff = heading(wxyz_to_rotation(quat_out)) - heading(source_pelvis)
+        heading_error = float(np.degrees(np.abs(np.angle(np.exp(1j * diff))).max()))
     violations = int(((joints_out < kin.limits[:, 0] - 1e-9) | (joints_out > kin.limits[:, 1] + 1e-9)).sum())
     rms = {
         g: float(
@@ -169,6 +193,8 @@ def retarget(
     both = contact[1:] & contact[:-1]
     metrics = {
         "method": method,
+        "source_skeleton": recognised.name if recognised else f"{mapping.spec.source_skeleton} ({mapping.path.name})",
+        "pelvis_heading_error_deg": heading_error,
         "slope_deg": float(slope_deg),
         "foot_lock": bool(foot_lock),
         "frames": clip.n_frames,

@@ -14,7 +14,11 @@ if TYPE_CHECKING:  # the pipeline (scipy, Pinocchio) loads on first use, not wit
 
 
 class JointMapParams(Params):
-    mapping: str | None = Field(None, description="mapping file; default <robot folder>/retarget/deepmimic.toml")
+    mapping: str | None = Field(
+        None,
+        description="mapping file; default: the robot's own for the recognised skeleton (<robot folder>/retarget/*.toml), "
+        "else (ik) the keypoint roles of <robot folder>/retarget/roles.toml",
+    )
 
 
 class IKParams(JointMapParams):
