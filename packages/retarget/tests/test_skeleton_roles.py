@@ -104,3 +104,65 @@ def test_joint_map_of_a_skeleton_without_a_joint_space_mapping_is_refused():
 
     with pytest.raises(GaitstackError, match="joint-space mapping for the 'humanik' skeleton.*--method ik"):
         choose_mapping(skeleton_of(list(KNOWN_SKELETONS["humanik"].values())), ROBOT, "joint-map", None)
+
+
+def deepmimic_walk():
+    from gaitstack_retarget.deepmimic_loader import load_deepmimic
+
+    path = SHARED / "humanoid3d_walk.txt"
+    if not path.is_file():
+        pytest.skip(f"DeepMimic clips absent at {SHARED}")
+    return load_deepmimic(path)
+
+
+MIXAMO_NAMES = {k: f"mixamorig:{v}" for k, v in HUMANIK.items()}
+CONVENTIONS = {  # exporter-like variants of one clip: names, rotation order, units, up axis, encoding
+    "mixamo-cm-y-zxy-latin1": dict(names=MIXAMO_NAMES, order="ZXY", units="cm", up_axis="y", encoding="latin-1"),
+    "humanik-m-z-xyz": dict(names=HUMANIK, order="XYZ", units="m", up_axis="z", encoding="utf-8"),
+    "humanik-inch-y-yxz": dict(names=HUMANIK, order="YXZ", units="inch", up_axis="y", encoding="utf-8"),
+    "deepmimic-mm-y-zyx": dict(names={}, order="ZYX", units="mm", up_axis="y", encoding="utf-8"),
+}
+
+
+@pytest.mark.parametrize("convention", list(CONVENTIONS))
+def test_bvh_exports_in_other_conventions_load_back_to_the_same_motion(convention, tmp_path):
+    """The walk written as BVH under other joint names, rotation orders, units and up axes (one with
+    a Latin-1 header comment and Windows line ends): the loader finds the units and the up axis
+    from the rest pose, and the joints land where the original's are (within 0.1 mm)."""
+    from gaitstack_retarget.bvh_writer import write_bvh
+    from gaitstack_retarget.clip_loading import load_clip
+
+    clip = deepmimic_walk()
+    kw = CONVENTIONS[convention]
+    path = write_bvh(clip, tmp_path / "walk.bvh", header_comment="# Exportiert für gaitstack", **kw)
+    if kw["encoding"] == "latin-1":
+        path.write_bytes(path.read_bytes().replace(b"\n", b"\r\n"))
+    back = load_clip(path)
+    order = [back.skeleton.names.index(kw["names"].get(n, n)) for n in clip.skeleton.names]  # written depth-first
+    assert len(back.skeleton.names) == len(clip.skeleton.names)
+    assert back.fps == pytest.approx(clip.fps)
+    assert np.abs(back.keypoints[:, order] - clip.keypoints).max() < 1e-4
+
+
+@pytest.mark.slow
+def test_a_mixamo_bvh_export_retargets_like_the_deepmimic_clip(tmp_path):
+    from gaitstack_retarget.bvh_writer import write_bvh
+    from gaitstack_retarget.clip_loading import load_clip
+    from gaitstack_retarget.retarget_pipeline import retarget
+
+    clip = deepmimic_walk()
+    path = write_bvh(clip, tmp_path / "walk.bvh", **{k: v for k, v in CONVENTIONS["mixamo-cm-y-zxy-latin1"].items()})
+    direct = retarget(clip, ROBOT, "ik", foot_lock=True)
+    exported = retarget(load_clip(path), ROBOT, "ik", foot_lock=True)
+    assert exported.metrics["source_skeleton"] == "humanik"
+    common = [exported.keypoint_names.index(n) for n in direct.keypoint_names]
+    assert np.abs(direct.robot_keypoints - exported.robot_keypoints[:, common]).max() < 0.03
+
+
+def test_resampling_keeps_the_motion_and_its_span():
+    clip = deepmimic_walk()
+    at_60 = clip.resample(2 * clip.fps)
+    assert at_60.n_frames == 2 * (clip.n_frames - 1) + 1
+    assert np.abs(at_60.keypoints[::2] - clip.keypoints).max() < 1e-9  # the original frames stay
+    between = 0.5 * (clip.keypoints[:-1] + clip.keypoints[1:])
+    assert np.abs(at_60.keypoints[1::2] - between).max() < 0.01  # in between: near the chord

@@ -3,8 +3,11 @@
 HIERARCHY: ``ROOT``/``JOINT`` blocks with ``OFFSET`` and ``CHANNELS``, ``End Site`` leaves (kept as
 ``<parent>_end`` joints). MOTION: ``Frames``, ``Frame Time`` [s], then one line of channel values
 per frame. Rotation channels (degrees) compose in the order listed: ``Zrotation Xrotation
-Yrotation`` is ``R = Rz Rx Ry`` (intrinsic). Units: ``units`` "m", "cm" or "inch" (default "cm", as
-most capture exports); up axis "y" (default) or "z" — a Y-up file is turned Z-up like every clip.
+Yrotation`` is ``R = Rz Rx Ry`` (intrinsic). Units: ``units`` "m", "cm", "mm" or "inch"; up axis
+"y" or "z" — a Y-up file is turned Z-up like every clip. Both "auto" by default: read from the rest
+pose of a recognised skeleton (``skeleton_roles``): the up axis is the one the neck is furthest
+above the ankles along, the unit the one that makes the leg (hip to knee to ankle) closest to a
+human's 0.85 m; a skeleton that is not recognised is read as centimetres, Y up (most exports).
 """
 
 from __future__ import annotations
@@ -19,14 +22,18 @@ from gaitstack_retarget.clip_text import read_clip_text
 from gaitstack_retarget.deepmimic_loader import Y_UP_TO_Z_UP, _conjugate
 from gaitstack_retarget.motion_clip import MotionClip, Skeleton, rotation_to_wxyz
 
-UNITS = {"m": 1.0, "cm": 0.01, "inch": 0.0254}
+UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001, "inch": 0.0254}
 CHANNEL_NAMES = {f"{axis}{kind}" for axis in "xyz" for kind in ("position", "rotation")}
 
 
-def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionClip:
+def load_bvh(path: str | Path, units: str = "auto", up_axis: str = "auto") -> MotionClip:
     path = Path(path)
-    if units not in UNITS:
-        raise GaitstackError(f"unknown units '{units}'", where="bvh units", choices=UNITS, got=units)
+    if units not in UNITS and units != "auto":
+        raise GaitstackError(f"unknown units '{units}'", where="bvh units", choices=[*UNITS, "auto"], got=units)
+    if up_axis not in ("y", "z", "auto"):
+        raise GaitstackError(
+            f"unknown up axis '{up_axis}'", where="bvh up_axis", choices=("y", "z", "auto"), got=up_axis
+        )
     if not path.is_file():
         raise GaitstackError(f"BVH file '{path}' does not exist", where="clip")
     text = read_clip_text(path)  # UTF-8, else Latin-1 (exporters write Latin-1 names and comments)
@@ -142,6 +149,10 @@ def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionC
     except ValueError:
         bad = next(k for k, r in enumerate(rows) if not all(_is_number(v) for v in r))
         raise GaitstackError(f"frame {bad} holds a value that is not a number", where=f"{path}:{i + 4 + bad}") from None
+    if "auto" in (units, up_axis):
+        found_units, found_up = rest_pose_conventions(names, parents, np.array(offsets), where=str(path))
+        units = found_units if units == "auto" else units
+        up_axis = found_up if up_axis == "auto" else up_axis
     scale = UNITS[units]
     t, j = len(data), len(names)
     local = np.zeros((t, j, 4))
@@ -172,11 +183,38 @@ def load_bvh(path: str | Path, units: str = "cm", up_axis: str = "y") -> MotionC
         root_pos = root_pos @ Y_UP_TO_Z_UP.T
         root_rot = _conjugate(root_rot, Y_UP_TO_Z_UP)
         local = _conjugate(local, Y_UP_TO_Z_UP)
-    elif up_axis != "z":
-        raise GaitstackError(f"unknown up axis '{up_axis}'", where="bvh up_axis", choices=("y", "z"), got=up_axis)
     return MotionClip(
         1.0 / frame_time, Skeleton(tuple(names), tuple(parents), offsets_m), root_pos, root_rot, local, source=str(path)
     )
+
+
+def rest_pose_conventions(
+    names: list[str], parents: list[int], offsets: np.ndarray, where: str = "clip"
+) -> tuple[str, str]:
+    """(units, up axis) of a hierarchy in file units and axes, from its rest pose (see the module
+    docstring); ("cm", "y") when the skeleton is not recognised."""
+    from gaitstack_retarget.skeleton_roles import recognise
+
+    try:
+        roles = recognise(Skeleton(tuple(names), tuple(parents), offsets)).roles
+    except GaitstackError:
+        return "cm", "y"
+    rest = np.zeros_like(offsets)
+    for k, parent in enumerate(parents):
+        rest[k] = offsets[k] + (rest[parent] if parent >= 0 else 0.0)
+    at = {role: rest[names.index(joint)] for role, joint in roles.items()}
+    up = at["neck"] - 0.5 * (at["left_ankle"] + at["right_ankle"])
+    axis = int(np.argmax(np.abs(up)))
+    if axis == 0 or up[axis] < 0:
+        raise GaitstackError(
+            f"the skeleton's rest pose stands along {'-' if up[axis] < 0 else '+'}{'xyz'[axis]} (neck above the "
+            "ankles); only +y or +z up is read",
+            where=where,
+            fix="Re-export the clip Y up or Z up",
+        )
+    leg = np.linalg.norm(at["left_knee"] - at["left_hip"]) + np.linalg.norm(at["left_ankle"] - at["left_knee"])
+    units = min(UNITS, key=lambda u: abs(np.log(max(leg * UNITS[u], 1e-9) / 0.85)))
+    return units, "yz"[axis - 1]
 
 
 def _is_number(value: str) -> bool:

@@ -29,7 +29,7 @@ PARSER_ERRORS = (
 """What a parser raises on a malformed file (json.JSONDecodeError is a ValueError)."""
 
 
-def load_clip(path: str | Path, *, skeleton: str | Path | None = None, units: str = "cm") -> MotionClip:
+def load_clip(path: str | Path, *, skeleton: str | Path | None = None, units: str = "auto") -> MotionClip:
     """The clip in ``path``, checked: a malformed file of any supported format is a GaitstackError that
     names the file and what the parser met (never a traceback), and a clip without at least two
     frames, a positive frame rate and finite values is refused."""

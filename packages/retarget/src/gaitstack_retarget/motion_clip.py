@@ -93,6 +93,33 @@ class MotionClip:
                 world[k] = world[parent] * local
         return out
 
+    def resample(self, fps: float) -> MotionClip:
+        """The clip at ``fps`` frames/s over the same time span: positions interpolated linearly,
+        rotations by slerp (every joint's local rotation and the root's)."""
+        from scipy.spatial.transform import Slerp
+
+        if not (np.isfinite(fps) and fps > 0):
+            raise GaitstackError(f"the frame rate must be positive, got {fps}", where="resample", fix="Pass --fps > 0")
+        t_old = np.arange(self.n_frames) / self.fps
+        n = int(np.floor(t_old[-1] * fps + 1e-9)) + 1
+        if n < 2:
+            raise GaitstackError(f"{fps} frames/s leaves fewer than 2 frames of the clip", where="resample")
+        t_new = np.arange(n) / fps
+        root_pos = np.column_stack([np.interp(t_new, t_old, self.root_pos[:, a]) for a in range(3)])
+
+        def slerp(q: np.ndarray) -> np.ndarray:
+            return rotation_to_wxyz(Slerp(t_old, wxyz_to_rotation(q))(t_new), (n,))
+
+        local = np.stack([slerp(self.local_rot[:, k]) for k in range(len(self.skeleton.names))], axis=1)
+        return replace(
+            self,
+            fps=float(fps),
+            root_pos=root_pos,
+            root_rot=slerp(self.root_rot),
+            local_rot=local,
+            notes=self.notes + (f"resampled from {self.fps:g} to {fps:g} frames/s",),
+        )
+
     def crop(self, start: int, end: int) -> MotionClip:
         """Frames [start, end)."""
         if not 0 <= start < end <= self.n_frames:
