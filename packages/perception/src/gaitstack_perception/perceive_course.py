@@ -66,9 +66,13 @@ class PerceiveCourseParams(Params):
 
 
 def course_truth(terrains: list[tuple[str, Any]]) -> list[tuple[float, float, str]]:
-    """(start, end, class) of every feature of the course, sorted by start [m]."""
+    """(start, end, class) of every feature of the course, sorted by start [m]. A composite course
+    (e.g. gaitstack-scheduler's ``fire-scene``) lists its own through ``params.course_features()``."""
     out = []
     for name, params in terrains:
+        if hasattr(params, "course_features"):
+            out += list(params.course_features())
+            continue
         if name not in FEATURE_CLASSES:
             continue
         if name == "overhead-bar":

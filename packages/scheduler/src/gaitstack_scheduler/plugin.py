@@ -1,9 +1,10 @@
-"""Registers the ``gait-scheduler`` and the ``scheduled`` controller."""
+"""Registers the ``gait-scheduler``, the ``scheduled`` controller and the ``fire-scene`` course."""
 
 from __future__ import annotations
 
 import gaitstack
 
+from gaitstack_scheduler.fire_scene import FireScene, FireSceneParams
 from gaitstack_scheduler.scheduled_controller import Scheduled, ScheduledParams
 from gaitstack_scheduler.switching_rule import GaitScheduler, GaitSchedulerParams
 
@@ -25,4 +26,14 @@ def gaitstack_controllers():
         "Run the gait a scheduler picks from camera perception (a gait set of controllers)",
         Scheduled,
         ScheduledParams,
+    )
+
+
+@gaitstack.hookimpl
+def gaitstack_terrains():
+    yield gaitstack.TerrainSpec(
+        "fire-scene",
+        "The method's warehouse course: a 15 deg ramp, 9 steps of 0.15 m up and down, a 0.8 m x 1.6 m passage",
+        FireScene,
+        FireSceneParams,
     )
