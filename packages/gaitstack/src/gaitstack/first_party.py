@@ -9,7 +9,7 @@ FIRST_PARTY: dict[str, dict[str, str]] = {
     "robots": {
         name: "gaitstack-robots" for name in ("a1", "aliengo", "biped", "humanoid22", "quadruped-ctrnn", "rhex")
     },
-    "terrains": {"occupancy-map": "gaitstack-planner-rrt"},
+    "terrains": {"occupancy-map": "gaitstack-planner-rrt", "fire-scene": "gaitstack-scheduler"},
     "controllers": {
         "convex-mpc": "gaitstack-mpc",
         "ctrnn-oscillator": "gaitstack-evo",
