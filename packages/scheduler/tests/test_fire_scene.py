@@ -48,7 +48,8 @@ def test_the_features_have_the_methods_sizes(course):
     }
     assert rises == {0.15, -0.15}
     assert h(s1 + 0.5) == pytest.approx(0.0) and h(q0 + 1.5) == pytest.approx(0.0)
-    assert h(r0 + 2.2, 1.0) < 0.4  # 1.4 m wide: off the ramp beside its top
+    assert h(r0 + 2.2, 0.75) == 0.0  # 1.4 m wide: the floor beside its top, then the rack
+    assert h(r0 + 2.2, 1.0) > 1.7
 
 
 def test_the_passage_is_narrow_and_low_and_the_racks_close_the_way_round(course):

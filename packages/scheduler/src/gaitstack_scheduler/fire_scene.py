@@ -146,32 +146,38 @@ class FireScene(Terrain):
         self.params = params
         reg = get_registry()
         self._parts = [(prefix, reg.get("terrains", name).factory(p)) for name, prefix, p in params.parts()]
+        self._solids: list[tuple[float, float, float, float, float]] = []  # (x0, x1, y0, y1, top) [m], by add_to
+
+    def _box(self, spec: mujoco.MjSpec, name: str, center, half, rgba) -> None:
+        """A static box, its footprint and top kept for ``height_at``."""
+        add_static_box(spec, name, center, half, self.params.friction, rgba=rgba)
+        (cx, cy, cz), (hx, hy, hz) = center, half
+        self._solids.append((cx - hx, cx + hx, cy - hy, cy + hy, cz + hz))
 
     def add_to(self, spec: mujoco.MjSpec, rng: np.random.Generator, prefix: str) -> None:
         p = self.params
+        self._solids.clear()
         for part_prefix, terrain in self._parts:
             terrain.add_to(spec, rng, part_prefix)
         half = p.width / 2
         x0, x1 = p.start_x - p.gap, p.end_x
         for side, sign in (("left", 1.0), ("right", -1.0)):  # the corridor walls
-            add_static_box(
+            self._box(
                 spec,
                 f"wall__0__{side}",
                 ((x0 + x1) / 2, sign * (half + 0.1), p.wall_height / 2),
                 ((x1 - x0) / 2, 0.1, p.wall_height / 2),
-                p.friction,
                 rgba=WALL_RGBA,
             )
         # the passage's side walls, up to its ceiling
         px = p.passage_x + PASSAGE_LENGTH / 2
         side_w = (p.width - PASSAGE_WIDTH) / 2
         for side, sign in (("left", 1.0), ("right", -1.0)):
-            add_static_box(
+            self._box(
                 spec,
                 f"wall__1__passage_{side}",
                 (px, sign * (PASSAGE_WIDTH / 2 + side_w / 2), PASSAGE_HEIGHT / 2),
                 (PASSAGE_LENGTH / 2, side_w / 2, PASSAGE_HEIGHT / 2),
-                p.friction,
                 rgba=WALL_RGBA,
             )
         if p.clutter:
@@ -189,12 +195,11 @@ class FireScene(Terrain):
             depth = half - feature_w / 2 - RACK_GAP
             height = float(rng.uniform(1.8, 2.4))
             for sign in (1.0, -1.0):
-                add_static_box(
+                self._box(
                     spec,
                     f"shelf__{shelf}__rack",
                     (x_start + length / 2, sign * (feature_w / 2 + RACK_GAP + depth / 2), height / 2),
                     (length / 2, depth / 2, height / 2),
-                    p.friction,
                     rgba=SHELF_RGBA,
                 )
                 shelf += 1
@@ -216,14 +221,17 @@ class FireScene(Terrain):
                 contype=1,
                 conaffinity=1,
             )
-            add_static_box(
+            self._solids.append((x - 0.1, x + 0.1, sign * (half - 0.15) - 0.1, sign * (half - 0.15) + 0.1, 0.7))
+            self._box(
                 spec,
                 f"exit__{k}__sign",
                 (float(rng.uniform(a, b)), -sign * (half - 0.02), 2.2),
                 (0.25, 0.02, 0.1),
-                p.friction,
                 rgba=(0.05, 0.7, 0.2, 1.0),
             )
 
     def height_at(self, x: float, y: float) -> float:
-        return max(t.height_at(x, y) for _, t in self._parts)
+        """The ramp's and the stairs' surface, and the tops of the walls, racks and hydrants (the
+        passage's ceiling is overhead, as the overhead-bar's is)."""
+        tops = [top for x0, x1, y0, y1, top in self._solids if x0 <= x <= x1 and y0 <= y <= y1]
+        return max([t.height_at(x, y) for _, t in self._parts] + tops)
