@@ -367,3 +367,40 @@ def test_broken_primitive_folder_is_one_paragraph_exit_2(tmp_path, capsys, break
         err = capsys.readouterr().err
         assert code == 2, (args, err)
         assert "Traceback" not in err and "error:" in err and str(folder) in " ".join(err.split()).replace(" /", "/")
+
+
+@pytest.mark.slow
+def test_evaluations_keep_the_best_policy_and_the_library_gets_it(tmp_path):
+    """Evaluations every 2048 samples on 4 held-out episodes: their figures are in the learning curve,
+    primitive.json names the one that chose the exported weights (the best return, not necessarily
+    the last), the exported normaliser is the best's, the state carries the best weights, and a
+    resumed run keeps the best."""
+    import onnxruntime as ort
+    from gaitstack_primitives.learning_curve_csv import read_learning_curve
+    from safetensors.numpy import load_file
+
+    text = TRAIN.format(total=8192, library=tmp_path / "library").replace(
+        "checkpoint_every = 4096", "checkpoint_every = 4096\nevaluation = { every = 2048, episodes = 4, seed = 7 }"
+    )
+    metrics = api.run_job(api.loads_manifest(text), out=tmp_path / "run")
+    rows = [
+        r for r in read_learning_curve(tmp_path / "run" / "checkpoint" / "learning_curve.csv.gz") if "eval/return" in r
+    ]
+    assert len(rows) == 3  # at 2048, 4096, 6144 (the 8192 mark is the end of the run: no update after it)
+    best = max(rows, key=lambda r: r["eval/return"])
+    selected = metrics["selected"]
+    assert selected["timesteps"] == best["timesteps"]  # evaluated after that rollout's update
+    assert selected["score"] == pytest.approx(best["eval/return"], rel=1e-5)
+    meta = json.loads((tmp_path / "library" / "aliengo-tiny" / "primitive.json").read_text())
+    assert meta["training"]["selected"]["timesteps"] == selected["timesteps"]
+    state = load_file(str(tmp_path / "run" / "checkpoint" / "tensors.safetensors"))
+    assert any(k.startswith("best.policy.") for k in state)
+    session = ort.InferenceSession(str(tmp_path / "library" / "aliengo-tiny" / "policy.onnx"))
+    assert session.get_inputs()[0].shape[-1] == len(meta["normalizer"]["mean"])
+    norm = json.loads((tmp_path / "library" / "aliengo-tiny" / "primitive.json").read_text())["normalizer"]
+    with np.load(tmp_path / "run" / "checkpoint" / "normalizer.npz") as z:
+        assert np.allclose(norm["mean"], z["best_obs_mean"])
+    more = api.run_job(
+        api.loads_manifest(text.replace("total_timesteps = 8192", "total_timesteps = 10240")), out=tmp_path / "run"
+    )
+    assert more["selected"]["score"] >= selected["score"]

@@ -50,6 +50,7 @@ class LocomotionVecEnv(VecEnv):
 
     def step_wait(self):
         obs, reward, terminated, truncated, info = self.batch.step(self._actions)
+        self.last_info = info  # the batch's own (B,) arrays of this step, e.g. base_lin_vel for evaluations
         self._returns += reward
         self.raw_reward_sum += float(reward.sum())
         self.raw_steps += self.num_envs

@@ -29,6 +29,7 @@ from pydantic import Field
 
 from gaitstack_primitives.env_params import LocomotionEnvParams
 from gaitstack_primitives.learning_curve_csv import write_learning_curve
+from gaitstack_primitives.policy_evaluation import BestPolicy, EvaluationParams, evaluate_policy, score
 from gaitstack_primitives.training_state import find_training_state, load_training_state, save_training_state
 
 
@@ -185,6 +186,11 @@ class TrainPrimitiveParams(Params):
         "MB; relative to the working directory), instead of <out>/checkpoint: commit it "
         "and `gaitstack train` continues the run on any machine",
     )
+    evaluation: EvaluationParams | None = Field(
+        None,
+        description="evaluate the policy every so many samples on held-out episodes and export the best "
+        "(policy_evaluation.py); unset: no evaluations, the last policy is exported",
+    )
     init_from: str | None = Field(
         None,
         description="fine-tune: start from this training state (a folder of "
@@ -245,8 +251,9 @@ class TrainPrimitive(Job):
         start_from = None
         # a different budget extends (or ends) a run: training continues to the new total, and a total
         # already reached just exports the state
+        best = BestPolicy()
         if ckpt is not None:
-            state, start_from = load_training_state(ckpt, model, vecnorm, venv.batch.rng), ckpt
+            state, start_from = load_training_state(ckpt, model, vecnorm, venv.batch.rng, best=best), ckpt
         elif init is not None:  # a fine-tune keeps the manifest's seed for its environments
             state = load_training_state(init, model, vecnorm, np.random.default_rng(seed), restore_environments=False)
             start_from = init
@@ -261,7 +268,20 @@ class TrainPrimitive(Job):
 
         def save() -> None:
             state["wall_s"] = wall_before + time.perf_counter() - start
-            save_training_state(state_dir, model, vecnorm, venv.batch.rng, state)
+            save_training_state(state_dir, model, vecnorm, venv.batch.rng, state, best=best)
+
+        evaluation = p.evaluation
+        eval_env = (
+            LocomotionVecEnv(env_params, evaluation.episodes, evaluation.seed) if evaluation is not None else None
+        )
+
+        def evaluate() -> None:
+            assert evaluation is not None and eval_env is not None
+            metrics = evaluate_policy(model, vecnorm, eval_env, evaluation.seed, eval_env.batch.max_steps)
+            value = score(metrics, evaluation.metric)
+            kept = best.offer(model, vecnorm, model.num_timesteps, value, metrics)
+            if state["curve"]:
+                state["curve"][-1].update({f"eval/{k}": v for k, v in metrics.items()} | {"eval/best": float(kept)})
 
         callback = TrainingCallback(
             venv,
@@ -273,6 +293,8 @@ class TrainPrimitive(Job):
             progress=context.progress,
             title=f"train {manifest.name}",
             max_action_std=p.ppo.max_action_std,
+            evaluate=evaluate if evaluation is not None else None,
+            evaluate_every=evaluation.every if evaluation is not None else None,
         )
         if total > start_steps:
             model.learn(
@@ -285,13 +307,19 @@ class TrainPrimitive(Job):
         callback.finish()
         save()
         library = Path(p.library) if p.library else out / "library"
-        folder = self._export(library / name, manifest, model, vecnorm, venv, env_params, state, context.budget)
+        last_timesteps = int(model.num_timesteps)
+        if best.record is not None:  # the library gets the best evaluated policy, the state keeps the last
+            best.apply(model, vecnorm)
+        folder = self._export(
+            library / name, manifest, model, vecnorm, venv, env_params, state, context.budget, best.record
+        )
         curve = state["curve"]
         metrics = {
             "primitive": name,
             "folder": str(folder),
-            "timesteps": int(model.num_timesteps),
+            "timesteps": last_timesteps,
             "resumed_from": start_steps,
+            "selected": best.record,
             "wall_s": state["wall_s"],
             "samples_per_s": (model.num_timesteps - start_steps) / wall if wall > 0 and total > start_steps else 0.0,
             "first_mean_step_reward": curve[0]["mean_step_reward"] if curve else None,
@@ -349,6 +377,7 @@ class TrainPrimitive(Job):
         env_params: LocomotionEnvParams,
         state: dict,
         budget: int | None = None,
+        selected: dict | None = None,
     ) -> Path:
         from gaitstack_primitives.policy_export import export_onnx
         from gaitstack_primitives.training_plots import plot_learning_curve
@@ -395,6 +424,7 @@ class TrainPrimitive(Job):
             "training": {
                 "manifest": "train.toml",
                 "timesteps": int(model.num_timesteps),
+                "selected": selected,  # the evaluation that chose these weights (None: the last update)
                 "wall_s": state["wall_s"],
                 "seed": manifest.model.seed,
                 "command": f"gaitstack train {manifest.source or 'train.toml'}"

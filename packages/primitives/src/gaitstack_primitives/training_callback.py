@@ -1,5 +1,6 @@
 """The SB3 callback of ``train-primitive``: progress bar, learning curve, TensorBoard reward terms,
-periodic atomic checkpoints, and the optional bound on the policy's action std."""
+periodic atomic checkpoints, periodic evaluations (``policy_evaluation``), and the optional bound on
+the policy's action std."""
 
 from __future__ import annotations
 
@@ -22,8 +23,12 @@ class TrainingCallback(BaseCallback):
         progress: bool,
         title: str,
         max_action_std: float | None = None,
+        evaluate: Callable[[], None] | None = None,
+        evaluate_every: int | None = None,
     ) -> None:
         super().__init__()
+        self.evaluate, self.eval_every = evaluate, evaluate_every
+        self._next_eval: int | None = None
         self.venv, self.out, self.total, self.every = venv, out, total, checkpoint_every
         self.state, self.save = state, save
         self.title, self.show = title, progress
@@ -36,6 +41,8 @@ class TrainingCallback(BaseCallback):
 
     def _on_training_start(self) -> None:
         self._next = (self.num_timesteps // self.every + 1) * self.every
+        if self.eval_every:
+            self._next_eval = (self.num_timesteps // self.eval_every + 1) * self.eval_every
         if self.show:
             from rich.progress import (
                 BarColumn,
@@ -57,7 +64,11 @@ class TrainingCallback(BaseCallback):
 
     def _on_rollout_start(self) -> None:
         # here the previous rollout's update and its curve row are done: the state saved now resumes
-        # exactly after them (saving mid-rollout would lose that rollout on resume)
+        # exactly after them (saving mid-rollout would lose that rollout on resume); an evaluation due
+        # now comes first, so the state saved holds its best
+        if self.evaluate is not None and self._next_eval is not None and self.num_timesteps >= self._next_eval:
+            self._next_eval = (self.num_timesteps // self.eval_every + 1) * self.eval_every
+            self.evaluate()
         if self.num_timesteps >= self._next:
             self._next = (self.num_timesteps // self.every + 1) * self.every
             self.save()

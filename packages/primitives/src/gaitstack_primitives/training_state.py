@@ -3,7 +3,8 @@
 A folder::
 
     tensors.safetensors   policy parameters (``policy.<name>``), Adam moments
-                          (``optim.<param index>.<exp_avg|exp_avg_sq|step>``), torch's RNG state
+                          (``optim.<param index>.<exp_avg|exp_avg_sq|step>``), torch's RNG state,
+                          the best evaluated policy's parameters (``best.policy.<name>``, if any)
     normalizer.npz        VecNormalize running statistics: obs mean/var/count, return mean/var/count,
                           the discounted returns of the running episodes
     learning_curve.csv.gz the learning curve so far, one row per rollout
@@ -39,9 +40,12 @@ FORMAT = "gaitstack-training-state/1"
 FILES = ("tensors.safetensors", "normalizer.npz", "state.json")
 
 
-def save_training_state(folder: Path, model, vecnorm, batch_rng: np.random.Generator, state: dict[str, Any]) -> None:
+def save_training_state(
+    folder: Path, model, vecnorm, batch_rng: np.random.Generator, state: dict[str, Any], best=None
+) -> None:
     """Write ``model`` (SB3 PPO), ``vecnorm`` (VecNormalize), the env RNG and ``state`` (JSON-able:
-    curve, wall_s, ...) atomically into ``folder``."""
+    curve, wall_s, ...) atomically into ``folder``; ``best`` (a ``policy_evaluation.BestPolicy``)
+    adds the best evaluated policy (``best.policy.*`` tensors, ``best_obs_*`` statistics)."""
     import torch
     from safetensors.torch import save_file
 
@@ -58,6 +62,9 @@ def save_training_state(folder: Path, model, vecnorm, batch_rng: np.random.Gener
             t = value if isinstance(value, torch.Tensor) else torch.tensor(float(value))
             tensors[f"optim.{idx}.{key}"] = t.detach().cpu().contiguous()
     tensors["rng.torch"] = torch.get_rng_state()
+    has_best = best is not None and best.record is not None
+    if has_best:
+        tensors.update({f"best.policy.{k}": v.detach().cpu().contiguous() for k, v in best.tensors.items()})
     save_file(tensors, str(tmp / "tensors.safetensors"))
     venv = vecnorm.venv
     if hasattr(venv, "get_state") and model._last_obs is not None:
@@ -77,11 +84,14 @@ def save_training_state(folder: Path, model, vecnorm, batch_rng: np.random.Gener
         ret_var=np.asarray(ret.var),
         ret_count=np.array(ret.count),
         returns=np.asarray(vecnorm.returns),
+        **({"best_obs_mean": best.obs_mean, "best_obs_var": best.obs_var} if has_best else {}),
     )
     from gaitstack_primitives.learning_curve_csv import write_learning_curve
 
     write_learning_curve(state.get("curve", []), tmp / "learning_curve.csv.gz")
     meta = {k: v for k, v in state.items() if k != "curve"}
+    if has_best:
+        meta["best"] = best.record
     meta.update(
         {
             "format": FORMAT,
@@ -143,11 +153,12 @@ def find_training_state(folder: Path) -> Path | None:
 
 
 def load_training_state(
-    folder: Path, model, vecnorm, batch_rng: np.random.Generator, restore_environments: bool = True
+    folder: Path, model, vecnorm, batch_rng: np.random.Generator, restore_environments: bool = True, best=None
 ) -> dict[str, Any]:
     """Restore into a freshly built ``model`` / ``vecnorm`` (same architecture and sizes) what
     :func:`save_training_state` wrote; returns the JSON state. Mismatches are clear errors.
-    ``restore_environments=False`` (a fine-tune into other environments) keeps the new ones."""
+    ``restore_environments=False`` (a fine-tune into other environments) keeps the new ones.
+    ``best`` (a ``BestPolicy``) receives the saved best evaluated policy, if there is one."""
     import torch
     from safetensors.torch import load_file
 
@@ -196,6 +207,10 @@ def load_training_state(
         vecnorm.ret_rms.count = float(z["ret_count"])
         if z["returns"].shape == np.shape(vecnorm.returns):
             vecnorm.returns = z["returns"].copy()
+        if best is not None and "best" in meta and "best_obs_mean" in z.files:
+            best.record = meta["best"]
+            best.tensors = {k[len("best.policy.") :]: v for k, v in tensors.items() if k.startswith("best.policy.")}
+            best.obs_mean, best.obs_var = z["best_obs_mean"].copy(), z["best_obs_var"].copy()
     batch_rng.bit_generator.state = meta["env_rng"]
     if restore_environments:
         _restore_global_rngs(meta)
