@@ -95,9 +95,15 @@ def main() -> None:
             env_block(actions)
             t_env = time.perf_counter() - start
             datas = [copy.copy(d) for d in live]  # the bare step runs from the env's own states (same contacts)
+            # and, as the env does, writes a new control into every MjData before each step (the same
+            # targets the env got: its q_default + scale * action, as one array copy)
+            source = env.batch if envs == 1 else batch
+            targets = source.q_default + params.action_scale * actions
+            act = source.ix.actuators
             start = time.perf_counter()
-            for _ in range(args.steps):
-                for d in datas:
+            for s in range(args.steps):
+                for i, d in enumerate(datas):
+                    d.ctrl[act] = targets[s, i]
                     mujoco.mj_step(model, d, params.decimation)
             t_bare = time.perf_counter() - start
             n = args.steps * envs
