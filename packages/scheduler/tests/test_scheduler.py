@@ -163,3 +163,20 @@ def test_terrain_ahead_only_keeps_a_terrain_gait_against_a_misread_of_the_terrai
     assert method[15] == "slope"  # the method's rule takes the misread for a ramp
     assert ahead[15] == "stairs"  # the misread alone never switches ...
     assert ahead[-1] == "slope"  # ... a ramp that starts ahead does
+
+
+def test_via_flat_holds_a_terrain_gait_until_flat_ground_ends_it():
+    def run(**options):
+        scheduler = GaitScheduler(GaitSchedulerParams(switch_distance=0.5, leave_frames=3, **options))
+        t, gaits = 0.0, []
+        sequence = [("stairs", 0.3)] * 8 + [("slope", 0.3)] * 8 + [("flat", math.inf)] * 4 + [("slope", 0.3)] * 8
+        for label, boundary in sequence:  # on the stairs a "slope" misread ahead; then flat; then a real ramp
+            t += 0.1
+            gaits.append(scheduler.update(TerrainEstimate(label=label, confidence=0.95, boundary_distance=boundary), t))
+        return gaits
+
+    ahead, held = run(ahead_only=("slope",)), run(via_flat=("slope",))
+    assert ahead[15] == "slope"  # a misread with its boundary ahead passes ahead_only
+    assert held[15] == "stairs"  # via_flat holds the stair gait ...
+    assert held[19] == "walk"  # ... until flat ground ends it
+    assert held[-1] == "slope"  # and a ramp met from the flat gait is switched to

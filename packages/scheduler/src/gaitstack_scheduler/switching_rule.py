@@ -5,12 +5,13 @@ The method's rule: for a non-flat terrain, switch to its gait when the estimate'
 frames, and the distance to its boundary ``x < switch_distance`` (1 m); otherwise keep the current
 gait. On flat ground with nothing else seen, walk (or run when ``explore``).
 
-Three options beyond it, all off by default (the method's rule): ``leave_frames`` — a terrain gait is
+Four options beyond it, all off by default (the method's rule): ``leave_frames`` — a terrain gait is
 left for the flat gait only after flat ground was seen that many consecutive frames (hysteresis:
 one stray flat frame on a staircase does not end the stair gait); ``min_dwell`` [s] — no switch
 within that time of the last one; ``ahead_only`` — terrain classes switched to from another terrain
 gait only when their boundary lies ahead (a "slope" that starts behind a robot on a staircase is the
-staircase it stands on, misread).
+staircase it stands on, misread); ``via_flat`` — terrain classes switched to only from the flat gait (never
+straight from another terrain gait, whatever the boundary says).
 """
 
 from __future__ import annotations
@@ -38,6 +39,12 @@ class GaitSchedulerParams(Params):
         description="terrain classes switched to from another terrain gait only when they start ahead "
         "(boundary > 0): on a terrain, such a detection that starts behind the robot is the terrain it "
         "stands on, misread (e.g. 'slope' for a camera that reads descending steps as a ramp)",
+    )
+    via_flat: tuple[str, ...] = Field(
+        (),
+        description="terrain classes switched to only from the flat gait, never straight from another "
+        "terrain gait (the terrain gait is held until flat ground ends it): for a camera that misreads the "
+        "terrain it stands on as this class, boundary ahead or not",
     )
     terrain_gaits: dict[str, str] = Field(
         default_factory=lambda: dict(TERRAIN_GAITS), description="gait name for each terrain class"
@@ -90,7 +97,9 @@ class GaitScheduler:
         if label != "flat":
             on_terrain = self.gait not in (self._flat_gait, p.terrain_gaits["flat"])
             ahead = estimate.boundary_distance > 0 or not (label in p.ahead_only and on_terrain)
-            if confident and self._streak > p.min_frames and estimate.boundary_distance < p.switch_distance and ahead:
+            allowed = not (on_terrain and label in p.via_flat)
+            near = estimate.boundary_distance < p.switch_distance
+            if confident and self._streak > p.min_frames and near and ahead and allowed:
                 target = p.terrain_gaits[label]
         elif self.gait in (p.terrain_gaits[c] for c in ("slope", "stairs", "passage")):
             if p.leave_frames == 0 or self._flat_streak >= p.leave_frames:
