@@ -25,6 +25,14 @@ class CommandSchedule:
             segs[:, :, 2] = rng.uniform(*p.yaw_rate_range, (k, 5))
             self.table[index] = segs
             return
+        if p.mode == "plane":
+            segs = np.zeros((k, 5, 3))  # five segments, each its own (vx, vy, yaw rate) over the plane
+            segs[:, :, 0] = rng.uniform(*p.vx_range, (k, 5))
+            segs[:, :, 1] = rng.uniform(*p.vy_range, (k, 5))
+            segs[:, :, 2] = rng.uniform(*p.yaw_rate_range, (k, 5))
+            segs[rng.random((k, 5)) < p.standing_share] = 0.0
+            self.table[index] = segs
+            return
         vx = rng.uniform(*p.vx_range, k)
         vy = rng.uniform(*p.vy_range, k) * rng.choice([-1.0, 1.0], k)
         segs = np.zeros((k, 5, 3))  # standing, forward, lateral, diagonal, standing

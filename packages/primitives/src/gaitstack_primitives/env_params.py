@@ -7,6 +7,8 @@ from typing import Any, Literal
 from gaitstack import Params, component_ref
 from pydantic import Field, field_validator, model_validator
 
+from gaitstack_primitives.domain_randomization import RandomizationParams
+
 # the issue's quadruped velocity-tracking set, with its weights (gaitstack-rewards' defaults)
 DEFAULT_REWARDS: dict[str, float] = {
     "lin_vel_xy_tracking": 10.0,
@@ -36,9 +38,13 @@ class CommandParams(Params):
     standing, the speeds drawn per episode uniformly from ``vx_range`` / ``vy_range`` (signs
     included). ``uniform``: every segment draws vx from ``vx_range`` and the yaw rate from
     ``yaw_rate_range`` (vy = 0; the humanoid's forward-speed and turn commands). ``fixed``:
-    ``fixed`` (vx, vy, yaw rate) all episode."""
+    ``fixed`` (vx, vy, yaw rate) all episode. ``plane``: every segment draws vx, vy and the yaw rate
+    uniformly from ``vx_range``, ``vy_range`` and ``yaw_rate_range`` as given (signed ranges: commands
+    over the whole plane, e.g. vx in [-1, 1.5], vy in [-0.6, 0.6], yaw rate in [-1, 1]), and a segment
+    is a standstill (all zero) with probability ``standing_share``."""
 
-    mode: Literal["cycle", "uniform", "fixed"] = Field("cycle", description="cycle, uniform or fixed")
+    mode: Literal["cycle", "uniform", "fixed", "plane"] = Field("cycle", description="cycle, uniform, fixed or plane")
+    standing_share: float = Field(0.1, ge=0, le=1, description="plane: share of segments that command a standstill")
     segment_s: float = Field(4.0, gt=0, description="length of each command segment [s]")
     vx_range: tuple[float, float] = Field((0.3, 1.2), description="forward speed range [m/s]")
     vy_range: tuple[float, float] = Field((0.2, 0.5), description="lateral speed range [m/s] (either sign)")
@@ -143,6 +149,11 @@ class LocomotionEnvParams(Params):
     hip_joints: list[str] = Field(["hip_joint"], description="suffixes of the hip (abduction) joint names")
     init_noise: float = Field(0.05, ge=0, description="std of the initial joint-position noise [rad]")
     terminate_on_fall: bool = Field(True, description="also end an episode on robot.toml's fall thresholds")
+    randomization: RandomizationParams = Field(
+        default_factory=RandomizationParams,
+        description="domain randomisation: friction, added mass, motor strength, pushes, observation noise, "
+        "action latency (gaitstack_primitives.domain_randomization; all off by default)",
+    )
 
     @model_validator(mode="before")
     @classmethod

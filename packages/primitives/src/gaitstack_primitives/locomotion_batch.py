@@ -34,6 +34,7 @@ from gaitstack_rewards.reward_batch import RewardBatch
 from gaitstack_rewards.reward_table import RewardTable
 
 from gaitstack_primitives.commands import CommandSchedule
+from gaitstack_primitives.domain_randomization import DomainRandomizer
 from gaitstack_primitives.env_params import LocomotionEnvParams, RewardMachineRef
 from gaitstack_primitives.observation import (
     ObservationSpec,
@@ -115,6 +116,8 @@ class LocomotionBatch:
         self.obs_spec = ObservationSpec(
             self.n, len(self.machine.states) if self.machine else 0, self.reference is not None, params.observation
         )
+        # after the PD gains are in the model: a randomised batch copies it per environment
+        self.randomizer = DomainRandomizer(params.randomization, self.model, num_envs, self.obs_spec.blocks)
         ngeom = self.model.ngeom
         self.foot_of_geom = np.full(ngeom, -1)
         self.foot_of_geom[ix.foot_geoms] = np.arange(len(ix.foot_geoms))
@@ -272,6 +275,8 @@ class LocomotionBatch:
         if ref is not None:
             rsi = self.rng.random(len(index)) < self.p.imitation.reference_init
             self.phase_s[index] = np.where(rsi, self.rng.uniform(0.0, ref.period_s, len(index)), 0.0)
+        self.randomizer.reset(index, self.rng, ix.base_body, ix.actuators)
+        self.randomizer.clear_delay(index)
         for j, i in enumerate(index):
             d = self.datas[i]
             mujoco.mj_resetData(self.model, d)
@@ -282,7 +287,7 @@ class LocomotionBatch:
             d.ctrl[ix.actuators] = (
                 d.qpos[ix.joint_qpos] if ref is not None and self.p.imitation.residual else self.q_default
             )
-            mujoco.mj_forward(self.model, d)
+            mujoco.mj_forward(self.randomizer.model_of(i), d)
             self._gather(i, d)
         self.feet_prev[index] = self.feet[index]
         self.a1[index] = 0.0
@@ -294,7 +299,7 @@ class LocomotionBatch:
         self.command[index] = self.commands.at(np.zeros(self.num_envs))[index]
         if self.vrm is not None:
             self.vrm.reset(mask)
-        return self.observe()
+        return self.randomizer.noisy(self.observe(), self.rng)
 
     def _reference_state(self, d: mujoco.MjData, k: int) -> None:
         """Put one environment in the reference's state at sample k (reference state initialisation):
@@ -320,12 +325,14 @@ class LocomotionBatch:
             self.phase_s += self.control_dt * self._phase_rate()
             k_now = self._ref_index()
         base = ref.q[k_now] if ref is not None and self.p.imitation.residual else self.q_default
-        target = base + self.p.action_scale * a
+        target = base + self.p.action_scale * self.randomizer.delayed(a)
         act, nsub, model = self.ix.actuators, self.p.decimation, self.model
+        rand = self.randomizer
+        rand.push(self.datas, self.ix.base_dof, self.control_dt, self.rng)
         geoms = []
         for i, d in enumerate(self.datas):
             d.ctrl[act] = target[i]
-            mujoco.mj_step(model, d, nsub)
+            mujoco.mj_step(model if rand.models is None else rand.models[i], d, nsub)
             self._copy(i, d)
             geoms.append(d.contact.geom)
         self._contacts(geoms, self._all)
@@ -384,7 +391,7 @@ class LocomotionBatch:
         self.feet_prev[:] = self.feet
         truncated = self.steps >= self.max_steps
         self.command = self.commands.at(self.steps * self.control_dt)
-        obs = self.observe(rot)
+        obs = self.randomizer.noisy(self.observe(rot), self.rng)
         info = {
             "terms": terms,
             "foot_contact": self.contact.copy(),
@@ -427,6 +434,7 @@ class LocomotionBatch:
         out = {f"batch/{name}": np.array(getattr(self, name)) for name in self._STATE_ARRAYS}
         out["batch/physics"] = physics
         out["batch/command_table"] = self.commands.table.copy()
+        out.update(self.randomizer.get_state())
         if self.vrm is not None:
             out["batch/machine_state"] = self.vrm.s.state.copy()
             out["batch/machine_dwell"] = self.vrm.s.dwell.copy()
@@ -447,6 +455,7 @@ class LocomotionBatch:
         for name in self._STATE_ARRAYS:
             getattr(self, name)[...] = state[f"batch/{name}"]
         self.commands.table[...] = state["batch/command_table"]
+        self.randomizer.set_state(state, self.ix.base_body, self.ix.actuators)
         if self.vrm is not None and "batch/machine_state" in state:
             self.vrm.s.state[...] = state["batch/machine_state"]
             self.vrm.s.dwell[...] = state["batch/machine_dwell"]

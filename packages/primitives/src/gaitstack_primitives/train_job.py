@@ -425,6 +425,8 @@ class TrainPrimitive(Job):
                 "manifest": "train.toml",
                 "timesteps": int(model.num_timesteps),
                 "selected": selected,  # the evaluation that chose these weights (None: the last update)
+                "randomization": env_params.randomization.model_dump(mode="json"),
+                "commands": env_params.commands.model_dump(mode="json"),
                 "wall_s": state["wall_s"],
                 "seed": manifest.model.seed,
                 "command": f"gaitstack train {manifest.source or 'train.toml'}"
