@@ -90,6 +90,7 @@ _LAZY = {
     "JobContext": "gaitstack.job",
     "Terrain": "gaitstack.world.terrain",
     "add_static_box": "gaitstack.world.terrain",
+    "add_heightfield": "gaitstack.world.terrain",
     # robots and worlds
     "RobotDescription": "gaitstack.robot",
     "World": "gaitstack.world.builder",
@@ -157,7 +158,7 @@ if TYPE_CHECKING:  # the lazy names, for type checkers and editors
         wrap_angle,
     )
     from gaitstack.world.builder import World, build_world
-    from gaitstack.world.terrain import Terrain, add_static_box
+    from gaitstack.world.terrain import Terrain, add_heightfield, add_static_box
 
 __all__ = sorted(
     [

@@ -9,7 +9,11 @@ FIRST_PARTY: dict[str, dict[str, str]] = {
     "robots": {
         name: "gaitstack-robots" for name in ("a1", "aliengo", "biped", "humanoid22", "quadruped-ctrnn", "rhex")
     },
-    "terrains": {"occupancy-map": "gaitstack-planner-rrt", "fire-scene": "gaitstack-scheduler"},
+    "terrains": {
+        "occupancy-map": "gaitstack-planner-rrt",
+        "fire-scene": "gaitstack-scheduler",
+        "curriculum-grid": "gaitstack-primitives",
+    },
     "controllers": {
         "convex-mpc": "gaitstack-mpc",
         "ctrnn-oscillator": "gaitstack-evo",

@@ -81,6 +81,19 @@ class ImitationParams(Params):
     )
 
 
+class CurriculumParams(Params):
+    """A terrain curriculum on a ``curriculum-grid`` terrain (legged_gym's rule): each environment keeps
+    a terrain type (environment index modulo the grid's types) and a level; at the end of an episode
+    it moves a level up when it walked farther than ``promote`` x half a tile from its start, down when
+    it covered less than ``demote`` x the distance its commands asked for; past the top level it goes
+    to a random level. Episodes start on the tile's centre platform, up to ``spawn_jitter`` m off it."""
+
+    start_level_max: int = Field(0, ge=0, description="levels at the start drawn from [0, this]")
+    promote: float = Field(1.0, gt=0, description="level up beyond this x half a tile walked [-]")
+    demote: float = Field(0.5, ge=0, description="level down below this x the commanded distance [-]")
+    spawn_jitter: float = Field(0.5, ge=0, description="start up to this far from the tile centre [m]")
+
+
 class LocomotionEnvParams(Params):
     robot: str = Field("aliengo", description="registered robot")
     terrain: list[TerrainRef] = Field(default_factory=lambda: [TerrainRef.of("flat")], description="terrain features")
@@ -149,6 +162,9 @@ class LocomotionEnvParams(Params):
     hip_joints: list[str] = Field(["hip_joint"], description="suffixes of the hip (abduction) joint names")
     init_noise: float = Field(0.05, ge=0, description="std of the initial joint-position noise [rad]")
     terminate_on_fall: bool = Field(True, description="also end an episode on robot.toml's fall thresholds")
+    curriculum: CurriculumParams | None = Field(
+        None, description="terrain curriculum on a curriculum-grid terrain; unset: every episode starts at the origin"
+    )
     randomization: RandomizationParams = Field(
         default_factory=RandomizationParams,
         description="domain randomisation: friction, added mass, motor strength, pushes, observation noise, "

@@ -152,8 +152,45 @@ class LocomotionBatch:
         self.command = np.zeros((B, 3))
         self.phase_s = np.zeros(B)  # time into the reference cycle [s]
         self.q_prev = np.zeros((B, n))  # joint positions before the last step (imitation shaping)
+        self.grid = self._curriculum_grid(terrains)
+        self.level = np.zeros(B, dtype=np.int64)  # terrain level (curriculum)
+        self.terrain_type = np.arange(B) % len(self.grid.params.types) if self.grid else np.zeros(B, dtype=np.int64)
+        self.spawn_xy = np.zeros((B, 2))  # where the episode started [m]
+        self.commanded_m = np.zeros(B)  # distance the episode's commands asked for so far [m]
+        if self.grid is not None:
+            self.level[:] = self.rng.integers(
+                0, min(params.curriculum.start_level_max, self.grid.params.levels - 1) + 1, B
+            )
 
     # -- helpers -----------------------------------------------------------------------------
+    def _curriculum_grid(self, terrains):
+        """The curriculum-grid terrain of a curriculum (None without one); a curriculum needs it."""
+        grids = [t for name, t in terrains if name == "curriculum-grid"]
+        if self.p.curriculum is None:
+            return None
+        if len(grids) != 1:
+            raise GaitstackError(
+                f"a terrain curriculum needs one curriculum-grid terrain, env.terrain has {len(grids)}",
+                where="env.curriculum",
+                fix='Add { name = "curriculum-grid" } to env.terrain, or drop env.curriculum',
+            )
+        return grids[0]
+
+    def _next_levels(self, index: np.ndarray) -> None:
+        """The curriculum's rule (CurriculumParams) for environments ``index`` ending an episode."""
+        c, g = self.p.curriculum, self.grid
+        ran = index[self.steps[index] > 0]
+        if len(ran) == 0:
+            return
+        walked = np.linalg.norm(self.qpos[ran, self.ix.base_qpos : self.ix.base_qpos + 2] - self.spawn_xy[ran], axis=1)
+        up = walked > c.promote * g.params.tile / 2
+        down = ~up & (walked < c.demote * self.commanded_m[ran])
+        level = self.level[ran] + up - down
+        top = g.params.levels - 1
+        past = level > top
+        level[past] = self.rng.integers(0, top + 1, int(past.sum()))
+        self.level[ran] = np.clip(level, 0, top)
+
     def _load_reference(self, value: str) -> ReferenceMotion:
         """The reference named by ``env.reference``: a path, or a bare name for the robot folder's
         ``references/<name>.npz``."""
@@ -277,10 +314,22 @@ class LocomotionBatch:
             self.phase_s[index] = np.where(rsi, self.rng.uniform(0.0, ref.period_s, len(index)), 0.0)
         self.randomizer.reset(index, self.rng, ix.base_body, ix.actuators)
         self.randomizer.clear_delay(index)
+        if self.grid is not None:
+            self._next_levels(index)
+            jitter = self.rng.uniform(-1.0, 1.0, (len(index), 2)) * self.p.curriculum.spawn_jitter
+            for j, i in enumerate(index):
+                self.spawn_xy[i] = np.add(
+                    self.grid.spawn_point(int(self.level[i]), int(self.terrain_type[i])), jitter[j]
+                )
+            self.commanded_m[index] = 0.0
         for j, i in enumerate(index):
             d = self.datas[i]
             mujoco.mj_resetData(self.model, d)
             d.qpos[:] = self.world.initial_qpos
+            if self.grid is not None:  # on the tile's platform, at the initial height above its ground
+                x, y = self.spawn_xy[i]
+                d.qpos[ix.base_qpos : ix.base_qpos + 2] = (x, y)
+                d.qpos[ix.base_qpos + 2] += self.world.ground_height(float(x), float(y))
             if ref is not None and rsi[j]:
                 self._reference_state(d, int(ref.index(self.phase_s[i : i + 1])[0]))
             d.qpos[ix.joint_qpos] += self.rng.normal(0.0, self.p.init_noise, self.n)
@@ -346,6 +395,7 @@ class LocomotionBatch:
         forbidden = self.forbidden | (fallen if self.p.terminate_on_fall else False)
         rpy = quat_to_rpy(quat)
         self.heading += self.command[:, 2] * self.control_dt
+        self.commanded_m += np.linalg.norm(self.command[:, :2], axis=1) * self.control_dt
         self.yaw_error = wrap_angle(self.heading - rpy[:, 2])
         lin_body = np.einsum("bji,bj->bi", rot, self.qvel[:, ix.base_dof : ix.base_dof + 3])
         foot_vel = (self.feet - self.feet_prev) / self.control_dt
@@ -398,6 +448,7 @@ class LocomotionBatch:
             "fallen": fallen,
             "forbidden": self.forbidden.copy(),
             "base_lin_vel": lin_body,
+            "terrain_level": self.level,
         }
         return obs, reward.astype(np.float32), forbidden.copy(), truncated & ~forbidden, info
 
@@ -420,6 +471,9 @@ class LocomotionBatch:
         "command",
         "phase_s",
         "q_prev",
+        "level",
+        "spawn_xy",
+        "commanded_m",
     )
     _PHYSICS_STATE = mujoco.mjtState.mjSTATE_INTEGRATION
 
@@ -453,7 +507,8 @@ class LocomotionBatch:
         for i, d in enumerate(self.datas):
             mujoco.mj_setState(self.model, d, physics[i], self._PHYSICS_STATE)
         for name in self._STATE_ARRAYS:
-            getattr(self, name)[...] = state[f"batch/{name}"]
+            if f"batch/{name}" in state:  # states saved before an array existed keep its fresh value
+                getattr(self, name)[...] = state[f"batch/{name}"]
         self.commands.table[...] = state["batch/command_table"]
         self.randomizer.set_state(state, self.ix.base_body, self.ix.actuators)
         if self.vrm is not None and "batch/machine_state" in state:

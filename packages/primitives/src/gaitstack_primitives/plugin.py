@@ -46,3 +46,15 @@ def gaitstack_cli(app):
     )
     add_eval_command(app)
     add_library_commands(app)
+
+
+@gaitstack.hookimpl
+def gaitstack_terrains():
+    from gaitstack_primitives.curriculum_grid import CurriculumGrid, CurriculumGridParams
+
+    yield gaitstack.TerrainSpec(
+        "curriculum-grid",
+        "Tiles of flat, rough, sloped and stepped ground in difficulty levels, for a terrain curriculum",
+        CurriculumGrid,
+        CurriculumGridParams,
+    )

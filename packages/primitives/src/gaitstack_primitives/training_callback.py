@@ -97,6 +97,9 @@ class TrainingCallback(BaseCallback):
             "fell_share": v.fell / max(v.episodes, 1) if v.episodes else float("nan"),
             "action_std": float(self.model.policy.log_std.detach().exp().mean()),
         }
+        if v.batch.grid is not None:  # a terrain curriculum: the mean level reached
+            row["terrain_level"] = float(v.batch.level.mean())
+            self.logger.record("curriculum/terrain_level", row["terrain_level"])
         for k, values in self._terms.items():
             row[f"term/{k}"] = float(np.mean(values))
             self.logger.record(f"reward/{k}", float(np.mean(values)))

@@ -9,13 +9,7 @@ import mujoco
 import numpy as np
 from pydantic import Field, PositiveFloat
 
-from gaitstack.world.terrain import (
-    TERRAIN_GEOM_DEFAULTS,
-    TERRAIN_PRIORITY,
-    SurfaceParams,
-    Terrain,
-    friction_triple,
-)
+from gaitstack.world.terrain import SurfaceParams, Terrain, add_heightfield
 
 
 class HeightfieldParams(SurfaceParams):
@@ -81,27 +75,7 @@ class Heightfield(Terrain):
 
     def add_to(self, spec: mujoco.MjSpec, rng: np.random.Generator, prefix: str) -> None:
         p = self.params
-        h = self.heights(rng)
-        top = float(h.max())
-        scale = top if top > 0 else 1e-6
-        nrow, ncol = h.shape
-        spec.add_hfield(
-            name=f"{prefix}hfield",
-            size=[p.size[0] / 2, p.size[1] / 2, scale, 0.1],
-            nrow=nrow,
-            ncol=ncol,
-            userdata=(h / scale).ravel().tolist(),
-        )
-        spec.worldbody.add_geom(
-            name=f"{prefix}hfield",
-            type=mujoco.mjtGeom.mjGEOM_HFIELD,
-            hfieldname=f"{prefix}hfield",
-            pos=[p.center[0], p.center[1], 0.0],
-            friction=friction_triple(p.friction),
-            priority=TERRAIN_PRIORITY,
-            **TERRAIN_GEOM_DEFAULTS,
-            rgba=[0.5, 0.55, 0.45, 1.0],
-        )
+        add_heightfield(spec, f"{prefix}hfield", self.heights(rng), p.size, p.center, p.friction)
 
     def height_at(self, x: float, y: float) -> float:
         if self._heights is None:

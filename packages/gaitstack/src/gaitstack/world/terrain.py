@@ -75,3 +75,35 @@ def add_static_box(
         rgba=list(rgba),
         **TERRAIN_GEOM_DEFAULTS,
     )
+
+
+def add_heightfield(
+    spec: mujoco.MjSpec,
+    name: str,
+    heights: np.ndarray,
+    size: tuple[float, float],
+    center: tuple[float, float],
+    mu: float,
+    rgba: tuple[float, float, float, float] = (0.5, 0.55, 0.45, 1.0),
+) -> None:
+    """A heightfield geom fixed to the world: ``heights`` (nrow, ncol) [m], lowest point 0, rows along
+    y and columns along x over ``size`` (x, y) [m] centred on ``center`` (x, y) [m]."""
+    top = float(heights.max()) or 1e-6
+    nrow, ncol = heights.shape
+    spec.add_hfield(
+        name=name,
+        size=[size[0] / 2, size[1] / 2, top, 0.1],
+        nrow=nrow,
+        ncol=ncol,
+        userdata=(heights / top).ravel().tolist(),
+    )
+    spec.worldbody.add_geom(
+        name=name,
+        type=mujoco.mjtGeom.mjGEOM_HFIELD,
+        hfieldname=name,
+        pos=[center[0], center[1], 0.0],
+        friction=friction_triple(mu),
+        priority=TERRAIN_PRIORITY,
+        **TERRAIN_GEOM_DEFAULTS,
+        rgba=list(rgba),
+    )

@@ -1,0 +1,137 @@
+"""``curriculum-grid``: a grid of terrain tiles in difficulty levels, for a terrain curriculum.
+
+Rows along x are levels ``l = 0 .. L-1`` (difficulty ``d = l / (L - 1)``), columns along y are
+terrain types; every tile is ``tile`` m square with a flat ``platform`` in its centre where the
+robots start, and the terrain rising or falling from the platform's edge outwards (legged_gym's
+pyramids: at a distance ``r`` from the centre, Chebyshev, ``s = max(r - platform / 2, 0)``):
+
+=============  =============================================================  =================
+type           height h(s) [m]                                                 hardest (d = 1)
+=============  =============================================================  =================
+flat           0                                                               -
+rough          smoothed noise of std ``d max_rough / 2``, lowest point 0        5 cm peak-peak
+slope-up       ``tan(theta) s``  (the robot climbs away from the centre)        20 deg
+slope-down     ``tan(theta) (s_max - s)``  (the centre is the top)             20 deg
+stairs-up      ``step floor(s / step_depth)``                                  10 cm steps
+stairs-down    ``step (n_max - floor(s / step_depth))``                        10 cm steps
+=============  =============================================================  =================
+
+with ``theta = d max_slope_deg`` and ``step = min_step + d (max_step - min_step)``. The grid is one
+MuJoCo heightfield (``resolution`` m cells), its lowest point at z = 0; ``height_at`` samples the
+same surface bilinearly. ``spawn_point(level, type_index)`` is a tile's centre.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import cached_property
+
+import mujoco
+import numpy as np
+from gaitstack import Params, Terrain, add_heightfield
+from pydantic import Field
+
+TYPES = ("flat", "rough", "slope-up", "slope-down", "stairs-up", "stairs-down")
+
+
+class CurriculumGridParams(Params):
+    types: tuple[str, ...] = Field(TYPES, min_length=1, description=f"terrain types, one column each, of {TYPES}")
+    levels: int = Field(10, ge=1, le=50, description="difficulty levels, one row each")
+    tile: float = Field(8.0, gt=2.0, description="tile side [m]")
+    platform: float = Field(2.0, gt=0, description="flat start platform in each tile's centre [m]")
+    resolution: float = Field(0.05, gt=0.005, le=0.2, description="heightfield cell [m]")
+    max_rough: float = Field(0.05, ge=0, description="rough: peak-to-peak height at the hardest level [m]")
+    max_slope_deg: float = Field(20.0, ge=0, lt=45, description="slopes at the hardest level [deg]")
+    min_step: float = Field(0.02, ge=0, description="stairs: riser at level 0 [m]")
+    max_step: float = Field(0.10, gt=0, description="stairs: riser at the hardest level [m]")
+    step_depth: float = Field(0.3, gt=0.05, description="stairs: tread depth [m]")
+    friction: float = Field(1.0, gt=0, description="sliding friction [-]")
+
+
+class CurriculumGrid(Terrain):
+    """The grid of tiles (module docstring); levels along +x from x = 0, types along +y from y = 0."""
+
+    name = "curriculum-grid"
+
+    def __init__(self, params: CurriculumGridParams) -> None:
+        unknown = [t for t in params.types if t not in TYPES]
+        if unknown:
+            from gaitstack import GaitstackError
+
+            raise GaitstackError(
+                f"unknown terrain types {unknown}", where="curriculum-grid types", choices=TYPES, got=unknown[0]
+            )
+        self.params = params
+        self._heights: np.ndarray | None = None
+
+    @cached_property
+    def _axes(self) -> tuple[np.ndarray, np.ndarray]:
+        p = self.params
+        ncol = int(round(p.levels * p.tile / p.resolution)) + 1
+        nrow = int(round(len(p.types) * p.tile / p.resolution)) + 1
+        return np.linspace(0.0, p.levels * p.tile, ncol), np.linspace(0.0, len(p.types) * p.tile, nrow)
+
+    def difficulty(self, level: int) -> float:
+        return level / max(self.params.levels - 1, 1)
+
+    def spawn_point(self, level: int, type_index: int) -> tuple[float, float]:
+        """Centre (x, y) [m] of the tile of ``level`` and terrain type ``type_index``."""
+        t = self.params.tile
+        return (level + 0.5) * t, (type_index + 0.5) * t
+
+    def tile_heights(self, kind: str, d: float, rng: np.random.Generator, n: int) -> np.ndarray:
+        """(n, n) heights of one tile [m] on an n x n grid over [-tile/2, tile/2]^2."""
+        p = self.params
+        u = np.linspace(-p.tile / 2, p.tile / 2, n)
+        r = np.maximum(np.abs(u)[None, :], np.abs(u)[:, None])  # Chebyshev distance from the centre
+        s = np.maximum(r - p.platform / 2, 0.0)
+        s_max = p.tile / 2 - p.platform / 2
+        theta = math.radians(d * p.max_slope_deg)
+        step = p.min_step + d * (p.max_step - p.min_step)
+        if kind == "rough":
+            from scipy.ndimage import gaussian_filter
+
+            noise = gaussian_filter(rng.standard_normal((n, n)), 1.0)
+            h = noise / (noise.std() or 1.0) * (d * p.max_rough / 4)  # +-2 std ~ the peak-to-peak
+            return np.clip(h, -d * p.max_rough / 2, d * p.max_rough / 2) + d * p.max_rough / 2
+        if kind == "slope-up":
+            return math.tan(theta) * s
+        if kind == "slope-down":
+            return math.tan(theta) * (s_max - s)
+        if kind == "stairs-up":
+            return step * np.floor(s / p.step_depth)
+        if kind == "stairs-down":
+            return step * (np.floor(s_max / p.step_depth) - np.floor(s / p.step_depth))
+        return np.zeros((n, n))
+
+    def heights(self, rng: np.random.Generator) -> np.ndarray:
+        """The whole grid's heights (nrow, ncol) [m], rows along y, computed once."""
+        if self._heights is not None:
+            return self._heights
+        p = self.params
+        xs, ys = self._axes
+        h = np.zeros((len(ys), len(xs)))
+        cells = int(round(p.tile / p.resolution))
+        for t, kind in enumerate(p.types):
+            for level in range(p.levels):
+                tile = self.tile_heights(kind, self.difficulty(level), rng, cells + 1)
+                h[t * cells : (t + 1) * cells + 1, level * cells : (level + 1) * cells + 1] = tile
+        h -= h.min()
+        self._heights = h
+        from scipy.interpolate import RegularGridInterpolator
+
+        self._interp = RegularGridInterpolator((ys, xs), h)  # bilinear, as MuJoCo's surface
+        return h
+
+    def add_to(self, spec: mujoco.MjSpec, rng: np.random.Generator, prefix: str) -> None:
+        p = self.params
+        size = (p.levels * p.tile, len(p.types) * p.tile)
+        add_heightfield(spec, f"{prefix}hfield", self.heights(rng), size, (size[0] / 2, size[1] / 2), p.friction)
+
+    def height_at(self, x: float, y: float) -> float:
+        if self._heights is None:
+            return -np.inf
+        xs, ys = self._axes
+        if not (xs[0] <= x <= xs[-1] and ys[0] <= y <= ys[-1]):
+            return -np.inf
+        return float(self._interp((y, x)))

@@ -1,0 +1,76 @@
+"""The curriculum-grid terrain (its tiles' shapes) and the curriculum's level rule."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from gaitstack.errors import GaitstackError
+from gaitstack_primitives.curriculum_grid import CurriculumGrid, CurriculumGridParams
+from gaitstack_primitives.env_params import LocomotionEnvParams
+from gaitstack_primitives.locomotion_batch import LocomotionBatch
+
+GRID = {"name": "curriculum-grid", "params": {"levels": 5, "tile": 6.0, "resolution": 0.05}}
+
+
+def test_the_tiles_have_their_shapes_and_the_hardest_level_its_sizes():
+    grid = CurriculumGrid(CurriculumGridParams(levels=5, tile=6.0))
+    grid.heights(np.random.default_rng(0))
+    top = 4  # hardest level
+    t = {k: grid.params.types.index(k) for k in grid.params.types}
+    cx, cy = grid.spawn_point(top, t["slope-up"])
+    h0 = grid.height_at(cx, cy)
+    assert grid.height_at(cx + 1.0, cy) == pytest.approx(h0, abs=1e-9)  # the platform is flat
+    rise = grid.height_at(cx + 2.5, cy) - grid.height_at(cx + 1.5, cy)
+    assert rise == pytest.approx(math.tan(math.radians(20.0)), rel=0.02)  # 20 deg over 1 m
+    cx, cy = grid.spawn_point(top, t["stairs-down"])
+    profile = np.array([grid.height_at(cx + d, cy) for d in np.arange(1.0, 2.95, 0.05)])  # on the grid nodes
+    drops = -np.diff(profile)
+    assert drops.max() == pytest.approx(0.10, abs=0.002) and drops.min() > -1e-9  # 10 cm steps, going down
+    cx, cy = grid.spawn_point(0, t["slope-up"])
+    assert abs(grid.height_at(cx + 2.5, cy) - grid.height_at(cx, cy)) < 1e-9  # level 0 is flat
+    cx, cy = grid.spawn_point(top, t["rough"])
+    patch = [grid.height_at(cx + dx, cy + dy) for dx in np.linspace(-2.5, 2.5, 40) for dy in np.linspace(-2.5, 2.5, 40)]
+    assert 0.03 < np.ptp(patch) <= 0.05 + 1e-9
+
+
+def test_unknown_types_are_refused():
+    with pytest.raises(GaitstackError, match="unknown terrain types.*gravel"):
+        CurriculumGrid(CurriculumGridParams(types=("flat", "gravel")))
+
+
+def curriculum_batch(n: int = 12, **curriculum) -> LocomotionBatch:
+    params = LocomotionEnvParams(robot="aliengo", terrain=[GRID], curriculum=curriculum, commands={"mode": "fixed"})
+    b = LocomotionBatch(params, n, 0)
+    b.reset()
+    return b
+
+
+def test_episodes_start_on_their_tiles_platform_and_levels_follow_the_distance_walked():
+    b = curriculum_batch(start_level_max=2)
+    assert set(b.level) <= {0, 1, 2} and len(set(b.terrain_type)) == 6
+    for i in range(len(b.level)):
+        cx, cy = b.grid.spawn_point(int(b.level[i]), int(b.terrain_type[i]))
+        assert np.abs(b.spawn_xy[i] - (cx, cy)).max() <= 0.5
+        assert np.abs(b.qpos[i, :2] - b.spawn_xy[i]).max() < 1e-9
+    before = b.level.copy()
+    b.steps[:] = 100
+    b.commanded_m[:] = 2.0
+    xy = b.qpos[:, :2]
+    xy[0] = b.spawn_xy[0] + (3.5, 0.0)  # past half a tile (3 m): up
+    xy[1] = b.spawn_xy[1] + (0.2, 0.0)  # under half the 2 m asked for: down
+    xy[2] = b.spawn_xy[2] + (1.5, 0.0)  # in between: stays
+    b._next_levels(np.arange(3))
+    assert b.level[0] == min(before[0] + 1, 4) and b.level[1] == max(before[1] - 1, 0) and b.level[2] == before[2]
+
+
+def test_a_curriculum_without_its_grid_is_a_clear_error():
+    with pytest.raises(GaitstackError, match="needs one curriculum-grid terrain"):
+        LocomotionBatch(LocomotionEnvParams(robot="aliengo", curriculum={}), 2, 0)
+
+
+def test_the_level_travels_with_the_resumable_state():
+    a, b = curriculum_batch(4, start_level_max=3), curriculum_batch(4)
+    b.set_state(a.get_state())
+    assert np.array_equal(a.level, b.level) and np.array_equal(a.spawn_xy, b.spawn_xy)
