@@ -92,7 +92,7 @@ class AMCLLocalizer:
 
     def update(self, state: RobotState, sensors: dict[str, dict[str, np.ndarray]]) -> None:
         p = self.p
-        self._odom = self.odometry.update(_pose_of(state), state.t)
+        self._odom = self.odometry.update(_pose_of(state), state.t, state)
         if p.kidnap is not None and not self._kidnapped and state.t >= p.kidnap.t:
             self._kidnapped = True
             self._move_belief(np.asarray(p.kidnap.offset, float))
@@ -165,6 +165,12 @@ class AMCLLocalizer:
             "particles_min": min(counts) if counts else None,
             "particles_max": max(counts) if counts else None,
             "kidnapped_at_s": self.p.kidnap.t if self.p.kidnap is not None and self._kidnapped else None,
+            "odometry": self.p.odometry.source,
+            "odometry_blind_share": (
+                self.odometry.blind_steps / max(self.odometry.blind_steps + self.odometry.stance_steps, 1)
+                if self.p.odometry.source == "legs"
+                else None
+            ),  # leg odometry: share of ticks with no foot in stance at both ends
         }
 
 
