@@ -56,7 +56,9 @@ def test_leg_odometry_follows_a_trot_within_a_few_percent_of_its_path():
     poses = np.array(poses)
     path = float(np.linalg.norm(np.diff(truth[:, :2], axis=0), axis=1).sum())
     error = np.linalg.norm(poses[-1, :2] - truth[-1, :2])
-    print(f"leg odometry: {error:.3f} m after {path:.2f} m ({100 * error / path:.1f} %), yaw {poses[-1, 2] - truth[-1, 2]:+.4f} rad")
+    print(
+        f"leg odometry: {error:.3f} m after {path:.2f} m ({100 * error / path:.1f} %), yaw {poses[-1, 2] - truth[-1, 2]:+.4f} rad"
+    )
     assert path > 1.0  # it walked (0.3 m/s for 5 s, turning)
     assert error < 0.05 * path, (error, path)  # feet that slip a little
     assert abs(math.remainder(poses[-1, 2] - truth[-1, 2], 2 * math.pi)) < 0.02  # the gyro, integrated

@@ -59,6 +59,15 @@ class AMCLParams(Params):
         (0.25, 0.25, 0.0685), description="start variances x, y [m^2], yaw [rad^2]"
     )
     seed: int = Field(0, ge=0, description="RNG seed of the filter")
+    global_search: bool = Field(
+        False,
+        description="global localisation: score every pose of a grid over the free space on the first "
+        "scan (correlative search) and start the particles on the best, instead of uniformly",
+    )
+    global_search_step: float = Field(0.2, gt=0, description="position spacing of the search grid [m]")
+    global_search_yaw_deg: float = Field(10.0, gt=0, le=90, description="heading spacing of the search grid [deg]")
+    global_search_keep: int = Field(300, ge=1, description="best poses of the search the particles start on")
+    global_search_power: float = Field(20.0, ge=0, description="sharpening of the best poses' weights [-]")
 
     @model_validator(mode="after")
     def _bounds(self) -> AMCLParams:
@@ -212,6 +221,7 @@ class AMCL:
             cov = np.sqrt(np.asarray(self.p.initial_cov))
             self.particles = np.asarray(pose, float) + self.rng.standard_normal((n, 3)) * cov
             self.particles[:, 2] = _wrap(self.particles[:, 2])
+        self._global = pose is None
         self.weights = np.full(n, 1.0 / n)
         self._last_odom: np.ndarray | None = None
         self._updates = 0
@@ -224,6 +234,8 @@ class AMCL:
         odometry = np.asarray(odometry, float)
         if self._last_odom is None:
             self._last_odom = odometry
+            if self._global and self.p.global_search:
+                self._search(ranges, angles, range_max)
             return False
         moved = math.hypot(*(odometry[:2] - self._last_odom[:2]))
         turned = abs(_wrap(odometry[2] - self._last_odom[2]))
@@ -246,6 +258,43 @@ class AMCL:
         if self._updates % p.resample_interval == 0:
             self._resample()
         return True
+
+    def _search(self, ranges: np.ndarray, angles: np.ndarray, range_max: float) -> None:
+        """Correlative global search on one scan: every free pose of a grid (``global_search_step``,
+        ``global_search_yaw_deg``) scored by the likelihood field, in chunks; the particles start on the
+        ``global_search_keep`` best, drawn in proportion to their likelihood, jittered within a grid cell.
+        Brute force is the method here (as in cartographer's and hector's global matchers): the field
+        lookup is vectorised, and it runs once."""
+        p, field = self.p, self.field
+        assert field is not None
+        spacing = max(int(round(p.global_search_step / field.resolution)), 1)
+        cells = np.floor((field.free - np.asarray(field.origin)) / field.resolution).astype(np.int64)
+        keep = (cells[:, 0] % spacing == 0) & (cells[:, 1] % spacing == 0)
+        positions = field.free[keep]
+        yaws = np.arange(-math.pi, math.pi, math.radians(p.global_search_yaw_deg))
+        poses = np.column_stack([np.repeat(positions, len(yaws), axis=0), np.tile(yaws, len(positions))])
+        scores = np.concatenate(
+            [
+                likelihood_field_weights(chunk, ranges, angles, field, p, range_max)
+                for chunk in np.array_split(poses, max(len(poses) // 20000, 1))
+            ]
+        )
+        best = np.argsort(scores)[-p.global_search_keep :]
+        # AMCL's factor 1 + sum(pz^3) is flat across poses (the random-measurement floor in every beam);
+        # the best ones are told apart by a sharpened weight, (score / best score)^global_search_power
+        weights = (scores[best] / scores[best].max()) ** p.global_search_power
+        weights /= weights.sum()
+        n = p.max_particles
+        pick = best[self.rng.choice(len(best), size=n, p=weights)]
+        jitter = self.rng.uniform(-0.5, 0.5, size=(n, 3)) * [
+            p.global_search_step,
+            p.global_search_step,
+            math.radians(p.global_search_yaw_deg),
+        ]
+        self.particles = poses[pick] + jitter
+        self.particles[:, 2] = _wrap(self.particles[:, 2])
+        self.weights = np.full(n, 1.0 / n)
+        self.searched = len(poses)
 
     def _resample(self) -> None:
         p = self.p
