@@ -112,3 +112,24 @@ def test_bad_parameters_are_refused(kwargs, message):
 def test_update_before_reset_is_named():
     with pytest.raises(gaitstack.GaitstackError, match="reset\\(\\) the localiser with a map first"):
         AMCL().update(np.zeros(3), np.ones(3), np.zeros(3), 10.0)
+
+
+def test_the_global_search_starts_most_particles_at_the_true_pose():
+    """On the first scan the correlative search scores every grid pose of the free space; with the
+    room's pillars the true pose stands out, so most particles start near it (a uniform start puts
+    under 1 % within 0.5 m)."""
+    occupied, free, res = room()
+    field = LikelihoodField.from_occupancy(occupied, free, res, (0.0, 0.0), max_dist=2.0)
+    true = np.array([3.1, 6.2, 0.7])
+    angles = np.linspace(-math.radians(135), math.radians(135), 181)
+    ranges = cast(occupied, res, true, angles) + np.random.default_rng(0).normal(0, 0.02, len(angles))
+    spread = {}
+    for search in (False, True):
+        amcl = AMCL(AMCLParams(max_particles=3000, sigma_hit=0.1, global_search=search, global_search_step=0.25))
+        amcl.reset(field)
+        amcl.update(true, ranges, angles, 10.0)  # the first scan: no motion yet, the search runs
+        near = np.hypot(*(amcl.particles[:, :2] - true[:2]).T) < 0.5
+        heading = np.abs(np.remainder(amcl.particles[:, 2] - true[2] + math.pi, 2 * math.pi) - math.pi) < 0.2
+        spread[search] = float((near & heading).mean())
+    assert spread[False] < 0.01
+    assert spread[True] > 0.5
