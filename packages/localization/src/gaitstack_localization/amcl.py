@@ -20,8 +20,8 @@ parameters are named as nav2's ``amcl`` names them, with its defaults.
   [``min_particles``, ``max_particles``]; with ``recovery_alpha_slow`` / ``recovery_alpha_fast`` > 0 a
   share ``max(0, 1 - w_fast / w_slow)`` of particles is drawn uniformly over the free space
   (kidnapped-robot recovery).
-- Estimate: the weighted mean position and circular mean heading of the heaviest particle cluster
-  (AMCL's best cluster; clusters: touching bins of 1 m x 1 m x 30 deg).
+- Estimate: the weighted mean position and circular mean heading around the heaviest histogram bin (a
+  flat-window mean shift: the heaviest mode's mean, where AMCL reports its best cluster).
 - Global start (no initial pose): uniform over the free cells and headings, as AMCL's
   ``global_localization``; or, with ``global_search`` (not in AMCL), a correlative search on the first
   scan: every pose of a grid (``global_search_step``, ``global_search_yaw_deg``) over the free space
@@ -39,9 +39,8 @@ import numpy as np
 from gaitstack import GaitstackError, Params
 from pydantic import Field, model_validator
 
-
-CLUSTER_BIN_M = 1.0  # [m] position bins of the estimate's clustering
-CLUSTER_HEADING_BINS = 12  # heading bins (30 deg)
+ESTIMATE_RADIUS_M = 1.0  # [m] window of the estimate's mean shift
+ESTIMATE_RADIUS_YAW = math.radians(30.0)  # [rad]
 
 
 class AMCLParams(Params):
@@ -326,40 +325,34 @@ class AMCL:
         self.weights = np.full(count, 1.0 / count)
 
     def estimate(self) -> np.ndarray:
-        """(x, y, yaw) of the heaviest particle cluster, as AMCL reports its best cluster: particles
-        binned on a 1 m x 1 m x 30 deg grid (coarser than the KLD histogram, so that a converged cloud
-        of a few hundred particles is not cut into pieces by empty bins), bins that touch
-        (26-neighbours, the heading wrapping round) joined into clusters, the cluster of the largest total weight taken; its
-        weighted mean position and circular mean heading. (The mean over all particles lies between the
-        modes while the belief has several: after a global start, or a kidnap.)"""
-        from scipy import ndimage
-
+        """(x, y, yaw) of the belief's heaviest concentration: the KLD histogram's 0.5 m x 0.5 m x 10 deg
+        bin of the largest total weight, then twice the weighted mean (position, circular heading) of
+        the particles within ``ESTIMATE_RADIUS_M`` and ``ESTIMATE_RADIUS_YAW`` of the last one (a
+        mean shift with a flat window). While the belief is one cloud this is the cloud's mean; while
+        it has several modes (after a global start, a kidnap) it is the heaviest mode's, where the mean
+        over all particles lies between them, and AMCL's own best cluster (touching bins) can span a
+        map the particles cover densely."""
         w = self.weights / self.weights.sum()
         pts = self.particles
-        bx = np.floor(pts[:, 0] / CLUSTER_BIN_M).astype(np.int64)
-        by = np.floor(pts[:, 1] / CLUSTER_BIN_M).astype(np.int64)
-        nt = CLUSTER_HEADING_BINS
-        bt = np.floor((pts[:, 2] + math.pi) / (2 * math.pi) * nt).astype(np.int64) % nt
-        bx, by = bx - bx.min(), by - by.min()
-        if bx.max() + 1 > 4096 or by.max() + 1 > 4096:  # a belief spread over kilometres: one mean
-            members = np.ones(len(pts), bool)
-        else:
-            occupied = np.zeros((bx.max() + 1, by.max() + 1, nt + 2), bool)  # headings padded for the wrap
-            occupied[bx, by, bt + 1] = True
-            occupied[:, :, 0], occupied[:, :, -1] = occupied[:, :, nt], occupied[:, :, 1]
-            labels, count = ndimage.label(occupied, structure=np.ones((3, 3, 3), bool))
-            inner = labels[:, :, 1:-1]
-            for edge, twin in ((0, nt), (nt + 1, 1)):  # bins joined across the wrap share one label
-                for a, b in zip(labels[:, :, edge][occupied[:, :, edge]], labels[:, :, twin][occupied[:, :, edge]]):
-                    if a != b:
-                        inner[inner == a] = b
-            label = inner[bx, by, bt]
-            totals = np.bincount(label, weights=w, minlength=count + 1)
-            members = label == int(np.argmax(totals))
-        wm = w[members] / w[members].sum()
-        x, y = float(wm @ pts[members, 0]), float(wm @ pts[members, 1])
-        yaw = math.atan2(float(wm @ np.sin(pts[members, 2])), float(wm @ np.cos(pts[members, 2])))
-        return np.array([x, y, yaw])
+        bx = np.floor(pts[:, 0] / 0.5).astype(np.int64)
+        by = np.floor(pts[:, 1] / 0.5).astype(np.int64)
+        bt = np.floor((pts[:, 2] + math.pi) / math.radians(10)).astype(np.int64)
+        _, key = np.unique((bx << 42) + (by << 21) + bt, return_inverse=True)
+        heaviest = np.argmax(np.bincount(key, weights=w))
+        centre = _weighted_pose(pts[key == heaviest], w[key == heaviest])
+        for _ in range(2):
+            near = (np.hypot(pts[:, 0] - centre[0], pts[:, 1] - centre[1]) < ESTIMATE_RADIUS_M) & (
+                np.abs(_wrap(pts[:, 2] - centre[2])) < ESTIMATE_RADIUS_YAW
+            )
+            centre = _weighted_pose(pts[near], w[near])
+        return centre
+
+
+def _weighted_pose(points: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """Weighted mean position and circular mean heading of poses (n, 3)."""
+    wm = weights / weights.sum()
+    yaw = math.atan2(float(wm @ np.sin(points[:, 2])), float(wm @ np.cos(points[:, 2])))
+    return np.array([float(wm @ points[:, 0]), float(wm @ points[:, 1]), yaw])
 
 
 def _wrap(angle):
