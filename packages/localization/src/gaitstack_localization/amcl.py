@@ -180,8 +180,10 @@ def likelihood_field_weights(
     along_v = np.empty((n, 3), np.float32)
     along_v[:, 0], along_v[:, 1], along_v[:, 2] = (particles[:, 1] - field.origin[1]) * inv + 1.0, s, c
     rows, cols = field.distance.shape
-    u = np.clip(along_u @ beams, 0.0, cols + 1.0)  # (n, m) columns of the padded grid
-    v = np.clip(along_v @ beams, 0.0, rows + 1.0)
+    u = along_u @ beams  # (n, m) columns of the padded grid
+    np.clip(u, 0.0, cols + 1.0, out=u)  # in place: these arrays are megabytes, each copy costs
+    v = along_v @ beams
+    np.clip(v, 0.0, rows + 1.0, out=v)
     flat = v.astype(np.int32)
     flat *= cols + 2
     flat += u.astype(np.int32)
