@@ -44,6 +44,7 @@ class MappingFile(BaseModel):
     groups: dict[str, list[str]]
     scale: ScaleEntry
     guides: dict[str, float] = {}  # robot frame -> IK position weight (keypoints that guide a limb's bend)
+    regularization: dict[str, float] = {}  # robot joint -> IK weight toward the seed (default IKWeights')
 
 
 @dataclass(frozen=True)

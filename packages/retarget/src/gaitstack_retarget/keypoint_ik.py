@@ -71,15 +71,22 @@ class KeypointIK:
         root_frame: str,
         weights: IKWeights | None = None,
         frame_weights: dict[str, float] | None = None,
+        joint_regularization: dict[str, float] | None = None,
     ) -> None:
         """``frame_weights`` {frame: weight} replaces the position weight of those frames (guide
-        points such as knees and elbows, weighted below the end points they help to reach)."""
+        points such as knees and elbows, weighted below the end points they help to reach);
+        ``joint_regularization`` {joint: weight} replaces ``regularization`` for those joints (a torso
+        held near the source's, instead of twisting to bring the hands onto their targets)."""
         self.kin = kin
         self.frames = [kin.frame_id(f) for f in frames]
         self.foot = {kin.frame_id(f) for f in foot_frames}
         self.root = kin.frame_id(root_frame)
         self.w = weights or IKWeights()
         self.frame_weight = {kin.frame_id(f): w for f, w in (frame_weights or {}).items()}
+        # per joint (robot.toml order): the regularisation weight toward the seed, w_reg unless named
+        self.reg_weight = np.full(len(kin.q_index), self.w.regularization)
+        for name, weight in (joint_regularization or {}).items():
+            self.reg_weight[kin.robot.joint_names.index(name)] = weight
         nq = kin.model.nq
         self._lo = np.full(nq, -np.inf)
         self._hi = np.full(nq, np.inf)
@@ -136,9 +143,9 @@ class KeypointIK:
                     rows.append(w.floor * slope[:, None] * (jz - floor.grade * jx))
                     errs.append(w.floor * w.floor_softness * np.logaddexp(0.0, x[near]))
             reg = np.zeros((len(joints_v), model.nv))
-            reg[np.arange(len(joints_v)), joints_v] = w.regularization
+            reg[np.arange(len(joints_v)), joints_v] = self.reg_weight
             rows.append(reg)
-            errs.append(w.regularization * (q0[self.kin.q_index] - q[self.kin.q_index]))
+            errs.append(self.reg_weight * (q0[self.kin.q_index] - q[self.kin.q_index]))
             jac, err = np.vstack(rows), np.concatenate(errs)
             dq = np.linalg.solve(jac.T @ jac + w.damping * np.eye(model.nv), jac.T @ err)
             dq *= min(1.0, w.max_step / max(float(np.abs(dq).max()), 1e-12))  # a trust region

@@ -32,6 +32,7 @@ class RobotRoles(BaseModel):
     model_config = ConfigDict(extra="forbid")
     keypoints: dict[str, str]  # role -> robot frame
     guides: dict[str, float] = {}  # role -> IK position weight, for keypoints that guide the limbs
+    regularization: dict[str, float] = {}  # robot joint -> IK weight toward the previous frame
     groups: dict[str, list[str]]
     scale: RobotScale
 
