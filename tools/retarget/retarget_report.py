@@ -20,6 +20,7 @@ from gaitstack_retarget.deepmimic_loader import load_deepmimic
 from gaitstack_retarget.motion_clip import Skeleton
 from gaitstack_retarget.preprocessing import clip_channels, detect_outliers, inject_spikes
 from gaitstack_retarget.retarget_pipeline import retarget
+from gaitstack_retarget.skeleton_roles import renaming
 from gaitstack_robots import robot_folder
 
 CLIPS = {
@@ -28,18 +29,7 @@ CLIPS = {
     "run": "humanoid3d_run.txt",
     "crouched walk": "humanoid3d_stealthy_walk.txt",
 }
-MIXAMO = {"root": "Hips", "chest": "Spine", "neck": "Neck"} | {
-    f"{side}_{a}": f"mixamorig:{side.title()}{b}"
-    for side in ("left", "right")
-    for a, b in (
-        ("hip", "UpLeg"),
-        ("knee", "Leg"),
-        ("ankle", "Foot"),
-        ("shoulder", "Arm"),
-        ("elbow", "ForeArm"),
-        ("wrist", "Hand"),
-    )
-}
+MIXAMO = renaming("deepmimic-humanoid3d", "humanik", prefix="mixamorig:")  # the clips under Mixamo names
 SHARED = (gaitstack.data_dir() or Path("/nonexistent-GAITSTACK_DATA")) / "mocap" / "deepmimic"
 
 

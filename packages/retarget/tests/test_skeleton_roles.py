@@ -12,7 +12,7 @@ import pytest
 from gaitstack.errors import GaitstackError
 from gaitstack.robot import RobotDescription
 from gaitstack_retarget.motion_clip import Skeleton
-from gaitstack_retarget.skeleton_roles import KNOWN_SKELETONS, REQUIRED_ROLES, normalise, recognise
+from gaitstack_retarget.skeleton_roles import KNOWN_SKELETONS, REQUIRED_ROLES, normalise, recognise, renaming
 from gaitstack_robots import robot_folder
 
 ROBOT = RobotDescription.from_folder(robot_folder("humanoid22"))
@@ -56,23 +56,7 @@ def renamed(clip, names: dict[str, str], prefix: str = ""):
     )
 
 
-HUMANIK = {
-    "root": "Hips",
-    "chest": "Spine",
-    "neck": "Neck",
-    **{
-        f"{s}_{a}": f"{s.title()}{b}"
-        for s in ("left", "right")
-        for a, b in (
-            ("hip", "UpLeg"),
-            ("knee", "Leg"),
-            ("ankle", "Foot"),
-            ("shoulder", "Arm"),
-            ("elbow", "ForeArm"),
-            ("wrist", "Hand"),
-        )
-    },
-}
+HUMANIK = renaming("deepmimic-humanoid3d", "humanik")  # the DeepMimic joints under HumanIK names
 
 
 @pytest.mark.slow
@@ -88,7 +72,7 @@ def test_the_walk_under_mixamo_names_retargets_like_the_deepmimic_path():
         pytest.skip(f"DeepMimic clips absent at {SHARED}")
     clip = load_deepmimic(path)
     direct = retarget(clip, ROBOT, "ik", foot_lock=True)
-    by_roles = retarget(renamed(clip, HUMANIK, "mixamorig:"), ROBOT, "ik", foot_lock=True)
+    by_roles = retarget(renamed(clip, MIXAMO_NAMES), ROBOT, "ik", foot_lock=True)
     assert direct.metrics["source_skeleton"] == "deepmimic-humanoid3d"
     assert by_roles.metrics["source_skeleton"] == "humanik"
     common = [by_roles.keypoint_names.index(n) for n in direct.keypoint_names]
@@ -115,7 +99,7 @@ def deepmimic_walk():
     return load_deepmimic(path)
 
 
-MIXAMO_NAMES = {k: f"mixamorig:{v}" for k, v in HUMANIK.items()}
+MIXAMO_NAMES = renaming("deepmimic-humanoid3d", "humanik", prefix="mixamorig:")
 CONVENTIONS = {  # exporter-like variants of one clip: names, rotation order, units, up axis, encoding
     "mixamo-cm-y-zxy-latin1": dict(names=MIXAMO_NAMES, order="ZXY", units="cm", up_axis="y", encoding="latin-1"),
     "humanik-m-z-xyz": dict(names=HUMANIK, order="XYZ", units="m", up_axis="z", encoding="utf-8"),

@@ -136,29 +136,26 @@ def retarget(
                         foot_rot[t][foot_ids[i]] = (incline * Rotation.from_euler("z", yaw)).as_matrix()
             floor = spec.scale.ankle_height + grade * (ik_targets[:, feet_k, 0] - root_pos[0, 0])
             ik_targets[:, feet_k, 2] = np.maximum(ik_targets[:, feet_k, 2], floor)
-        ik = KeypointIK(
-            kin,
-            list(names),
-            spec.scale.feet,
-            root_frame=names[0],
-            frame_weights=spec.guides,
-            joint_regularization=spec.regularization,
-        )
+
+        def solver(iterations_scale: int = 1) -> KeypointIK:
+            made = KeypointIK(
+                kin,
+                list(names),
+                spec.scale.feet,
+                root_frame=names[0],
+                frame_weights=spec.guides,
+                joint_regularization=spec.regularization,
+            )
+            made.w = replace(made.w, iterations=iterations_scale * made.w.iterations)
+            return made
+
+        ik = solver()
         floor = Floor(0.0, grade, float(root_pos[0, 0]), tuple(sole_points))  # the targets' floor: z = 0 at x0
         qs = np.empty_like(seeds)
         # Without a joint-space seed (a skeleton known only by its roles) the first frame starts from
         # the robot's zero pose and is given ten times the iterations; every later frame starts from the
         # previous solution, which is also its regularisation target (smoothness instead of the seed)
-        first = KeypointIK(
-            kin,
-            list(names),
-            spec.scale.feet,
-            root_frame=names[0],
-            frame_weights=spec.guides,
-            joint_regularization=spec.regularization,
-        )
-        if not spec.joints:
-            first.w = replace(first.w, iterations=10 * first.w.iterations)
+        first = ik if spec.joints else solver(10)
         for t in range(clip.n_frames):
             root_rot = wxyz_to_rotation(root_wxyz[t]).as_matrix()[0]
             warm = None if t == 0 else np.concatenate([seeds[t, :7], qs[t - 1, 7:]])  # warm joints

@@ -206,3 +206,11 @@ def recognise(skeleton: Skeleton, where: str = "clip") -> RecognisedSkeleton:
             "name the clip's joint for each robot frame and [scale].source_leg the hip, knee and ankle",
         )
     return RecognisedSkeleton(name, found)
+
+
+def renaming(source: str, target: str, prefix: str = "") -> dict[str, str]:
+    """{joint of the ``source`` skeleton: the same role's joint of the ``target``} for every role both
+    name (``prefix`` before each target name, e.g. ``mixamorig:``): a clip of one convention renamed
+    into another (tests, the retarget report). Joints without a role keep their names."""
+    a, b = KNOWN_SKELETONS[source], KNOWN_SKELETONS[target]
+    return {a[role]: prefix + b[role] for role in a if role in b}
