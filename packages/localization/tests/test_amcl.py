@@ -29,10 +29,14 @@ def test_the_measurement_model_against_a_hand_computed_likelihood():
     # one beam straight ahead, 3.2 m: the end point (3.7, 2.5) lies in the cell centred (3.5, 2.5), 1 m from the obstacle
     w = likelihood_field_weights(particle, np.array([3.2]), np.array([0.0]), field, p, range_max=30.0)
     pz = 0.8 * math.exp(-(1.0**2) / (2 * 0.5**2)) + 0.2 / 30.0
-    assert w[0] == pytest.approx(1.0 + pz**3)
+    # the table is uint16: each beam's pz^3 within half a step, max pz^3 / 65535 / 2 (4e-6 here)
+    step = (0.8 + 0.2 / 30.0) ** 3 / 65535
+    assert w[0] == pytest.approx(1.0 + pz**3, abs=step / 2 + 1e-12)
     # a beam leaving the map reads the capped distance
     w_out = likelihood_field_weights(particle, np.array([20.0]), np.array([math.pi]), field, p, range_max=30.0)
-    assert w_out[0] == pytest.approx(1.0 + (0.8 * math.exp(-(2.0**2) / (2 * 0.25)) + 0.2 / 30.0) ** 3)
+    assert w_out[0] == pytest.approx(
+        1.0 + (0.8 * math.exp(-(2.0**2) / (2 * 0.25)) + 0.2 / 30.0) ** 3, abs=step / 2 + 1e-12
+    )
 
 
 def test_the_motion_models_spread_follows_the_alphas():
