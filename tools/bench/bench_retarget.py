@@ -6,13 +6,12 @@ lock; each method three times, interleaved, median of the three; time per frame 
 the joint mapping. The clip's keypoint error and iteration count are printed beside so a speed-up that
 changes the answer shows.
 
-    GAITSTACK_DATA=../shared/data uv run python tools/bench/bench_retarget.py
+    GAITSTACK_DATA=/path/to/data uv run python tools/bench/bench_retarget.py   # the folder holding mocap/deepmimic
 """
 
 from __future__ import annotations
 
 import time
-from pathlib import Path
 
 import numpy as np
 
@@ -24,7 +23,9 @@ def main() -> None:
     from gaitstack_retarget.retarget_pipeline import retarget
     from gaitstack_robots import robot_folder
 
-    data = gaitstack.data_dir() or Path("../shared/data")
+    data = gaitstack.data_dir()
+    if data is None:
+        raise SystemExit("set GAITSTACK_DATA to the folder holding mocap/deepmimic (see the README)")
     clip = load_deepmimic(data / "mocap" / "deepmimic" / "humanoid3d_walk.txt")
     robot = RobotDescription.from_folder(robot_folder("humanoid22"))
     runs = {"joint-map": ("joint-map", False), "ik": ("ik", False), "ik + foot lock": ("ik", True)}
