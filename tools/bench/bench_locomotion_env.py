@@ -95,8 +95,8 @@ def main() -> None:
             env_block(actions)
             t_env = time.perf_counter() - start
             datas = [copy.copy(d) for d in live]  # the bare step runs from the env's own states (same contacts)
-            # and, as the env does, writes a new control into every MjData before each step (the same
-            # targets the env got: its q_default + scale * action, as one array copy)
+            # and, as the env does, writes a new control into every MjData before each step (q_default +
+            # scale * action: the env's own targets, but for a residual imitation env, which adds the reference)
             source = env.batch if envs == 1 else batch
             targets = source.q_default + params.action_scale * actions
             act = source.ix.actuators

@@ -15,11 +15,23 @@ def batch(n: int = 4, seed: int = 0, **randomization) -> LocomotionBatch:
     return b
 
 
-def test_off_by_default_one_shared_model_and_no_extra_random_draws():
-    plain, zeroed = batch(), batch(noise_scale=0.0, action_delay=0)
-    assert plain.randomizer.models is None
-    a = np.random.default_rng(1).uniform(-0.3, 0.3, (4, plain.n))
-    assert np.array_equal(plain.step(a)[0], zeroed.step(a)[0])
+def test_off_by_default_one_shared_model_and_no_random_draws():
+    """Off (the default), the randomiser leaves the model shared and never touches the generator, so
+    runs made before it existed replay unchanged: a generator that raises on any use goes through."""
+
+    class NoDraws:
+        def __getattr__(self, name):
+            raise AssertionError(f"the randomiser drew from the generator ({name})")
+
+    plain = batch()
+    r = plain.randomizer
+    assert r.models is None and all(m is plain.model for m in r.step_models)
+    obs = np.ones((4, plain.obs_spec.size))
+    actions = np.full((4, plain.n), 0.3)
+    r.reset(np.arange(4), NoDraws(), plain.ix.base_body, plain.ix.actuators)
+    assert not r.push(plain.datas, plain.ix.base_dof, plain.control_dt, NoDraws()).any()
+    assert r.noisy(obs, NoDraws()) is obs and r.delayed(actions) is actions
+    assert r.get_state() == {}
 
 
 def test_friction_mass_and_strength_are_drawn_per_episode_into_each_environments_model():

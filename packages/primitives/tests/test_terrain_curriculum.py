@@ -74,3 +74,30 @@ def test_the_level_travels_with_the_resumable_state():
     a, b = curriculum_batch(4, start_level_max=3), curriculum_batch(4)
     b.set_state(a.get_state())
     assert np.array_equal(a.level, b.level) and np.array_equal(a.spawn_xy, b.spawn_xy)
+
+
+def test_evaluations_on_a_curriculum_start_the_same_every_time():
+    """The evaluation environments rewind before each evaluation: the same starts and the same levels,
+    although their episodes ended (which, without the rewind, moves the levels at the next reset)."""
+    from gaitstack_primitives.policy_evaluation import evaluate_policy
+    from gaitstack_primitives.sb3_vec_env import LocomotionVecEnv
+
+    params = LocomotionEnvParams(
+        robot="aliengo", terrain=[GRID], curriculum={"start_level_max": 2}, commands={"mode": "fixed"}, episode_s=0.5
+    )
+    env = LocomotionVecEnv(params, 6, 3)
+
+    class StandStill:
+        def predict(self, obs, deterministic):
+            return np.zeros((len(obs), env.batch.n)), None
+
+    class NoNormaliser:
+        norm_obs = False
+
+    levels = env.batch.level.copy()
+    first = evaluate_policy(StandStill(), NoNormaliser(), env, 3, env.batch.max_steps)
+    env.batch.level[:] = 4  # as if the environments had climbed
+    second = evaluate_policy(StandStill(), NoNormaliser(), env, 3, env.batch.max_steps)
+    assert first == second
+    env.batch.rewind(3)
+    assert np.array_equal(env.batch.level, levels)

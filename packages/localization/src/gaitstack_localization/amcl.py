@@ -317,15 +317,10 @@ class AMCL:
         self.particles = poses[pick] + jitter
         self.particles[:, 2] = _wrap(self.particles[:, 2])
         self.weights = np.full(n, 1.0 / n)
-        self.searched = len(poses)
 
     def _resample(self) -> None:
         p = self.p
-        # KLD histogram: 0.5 m x 0.5 m x 10 deg bins, counted by one integer key per particle
-        bx = np.floor(self.particles[:, 0] / 0.5).astype(np.int64)
-        by = np.floor(self.particles[:, 1] / 0.5).astype(np.int64)
-        bt = np.floor(self.particles[:, 2] / math.radians(10)).astype(np.int64)
-        k = len(np.unique((bx << 42) + (by << 21) + bt))
+        k = len(np.unique(histogram_bins(self.particles)))
         count = kld_particle_count(k, p)
         idx = low_variance_resample(self.weights, count, self.rng)
         particles = self.particles[idx]
@@ -348,10 +343,7 @@ class AMCL:
         map the particles cover densely."""
         w = self.weights / self.weights.sum()
         pts = self.particles
-        bx = np.floor(pts[:, 0] / 0.5).astype(np.int64)
-        by = np.floor(pts[:, 1] / 0.5).astype(np.int64)
-        bt = np.floor((pts[:, 2] + math.pi) / math.radians(10)).astype(np.int64)
-        _, key = np.unique((bx << 42) + (by << 21) + bt, return_inverse=True)
+        _, key = np.unique(histogram_bins(pts), return_inverse=True)
         heaviest = np.argmax(np.bincount(key, weights=w))
         centre = _weighted_pose(pts[key == heaviest], w[key == heaviest])
         for _ in range(2):
@@ -360,6 +352,15 @@ class AMCL:
             )
             centre = _weighted_pose(pts[near], w[near])
         return centre
+
+
+def histogram_bins(particles: np.ndarray) -> np.ndarray:
+    """(n,) int64 key of each particle's bin of the KLD histogram, 0.5 m x 0.5 m x 10 deg (x, y and
+    heading packed in 21 bits each); KLD sampling counts the distinct keys, the estimate weighs them."""
+    bx = np.floor(particles[:, 0] / 0.5).astype(np.int64)
+    by = np.floor(particles[:, 1] / 0.5).astype(np.int64)
+    bt = np.floor(particles[:, 2] / math.radians(10)).astype(np.int64)
+    return (bx << 42) + (by << 21) + bt
 
 
 def _weighted_pose(points: np.ndarray, weights: np.ndarray) -> np.ndarray:

@@ -112,10 +112,7 @@ class Odometry:
             c, s = math.cos(err), math.sin(err)
             self.pose[0] += self.scale * (c * move[0] - s * move[1])
             self.pose[1] += self.scale * (s * move[0] + c * move[1])
-        # gyro yaw: the body rate turned into the world's vertical rate (R[2, :] . omega)
-        w, x, y, z = state.base_quat
-        yaw_rate = 2 * (x * z - y * w) * state.base_ang_vel[0] + 2 * (y * z + x * w) * state.base_ang_vel[1]
-        yaw_rate += (1 - 2 * (x * x + y * y)) * state.base_ang_vel[2]
+        yaw_rate = float(state.rotation[2] @ state.base_ang_vel)  # gyro: the body rate's world-vertical part
         dyaw = self.yaw_scale * yaw_rate * dt + self.yaw_bias * dt + rng.normal(0, p.yaw_rate_sigma * dt)
         self.pose[2] = math.remainder(self.pose[2] + dyaw, 2 * math.pi)
         self._feet, self._contact, self._t = feet, contact, t

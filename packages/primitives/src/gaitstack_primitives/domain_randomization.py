@@ -69,7 +69,7 @@ class DomainRandomizer:
         self.p = params
         self.base_model = model
         self.models = [copy.deepcopy(model) for _ in range(num_envs)] if params.changes_model else None
-        self.base_body = None
+        self.step_models = self.models if self.models is not None else [model] * num_envs  # what each env steps
         self.push_clock = np.zeros(num_envs)
         self.friction = np.ones(num_envs)
         self.added_mass = np.zeros(num_envs)
@@ -77,9 +77,6 @@ class DomainRandomizer:
         self._delay: list[np.ndarray] = []
         levels = [np.full(size, NOISE_LEVELS.get(name, 0.0)) for name, size in obs_blocks.items()]
         self.noise_levels = np.concatenate(levels) * params.noise_scale if levels else np.zeros(0)
-
-    def model_of(self, i: int) -> mujoco.MjModel:
-        return self.models[i] if self.models is not None else self.base_model
 
     def reset(self, index: np.ndarray, rng: np.random.Generator, base_body: int, actuators: np.ndarray) -> None:
         """New episode parameters for the environments ``index``."""
@@ -142,8 +139,7 @@ class DomainRandomizer:
         if not self._delay:
             self._delay = [np.zeros_like(actions) for _ in range(d)]
         self._delay.append(actions.copy())
-        out = self._delay.pop(0)
-        return out
+        return self._delay.pop(0)
 
     def clear_delay(self, index: np.ndarray) -> None:
         for buffered in self._delay:

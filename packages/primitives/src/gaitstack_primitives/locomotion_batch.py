@@ -161,6 +161,7 @@ class LocomotionBatch:
             self.level[:] = self.rng.integers(
                 0, min(params.curriculum.start_level_max, self.grid.params.levels - 1) + 1, B
             )
+        self._first_level = self.level.copy()
 
     # -- helpers -----------------------------------------------------------------------------
     def _curriculum_grid(self, terrains):
@@ -303,6 +304,14 @@ class LocomotionBatch:
         )
 
     # -- episode -------------------------------------------------------------------------------
+    def rewind(self, seed: int) -> None:
+        """Start over as if built with ``seed``: the generator re-seeded, the curriculum back at its first
+        levels and no episode under way (so the next reset moves no level). Evaluations rewind their
+        environments before each run, so that every evaluation starts from the same states."""
+        self.rng = np.random.default_rng(seed)
+        self.level[:] = self._first_level
+        self.steps[:] = 0
+
     def reset(self, mask: np.ndarray | None = None) -> np.ndarray:
         """Reset the environments where mask (B,) is True (all by default); returns every observation."""
         mask = np.ones(self.num_envs, bool) if mask is None else np.asarray(mask, bool)
@@ -336,7 +345,7 @@ class LocomotionBatch:
             d.ctrl[ix.actuators] = (
                 d.qpos[ix.joint_qpos] if ref is not None and self.p.imitation.residual else self.q_default
             )
-            mujoco.mj_forward(self.randomizer.model_of(i), d)
+            mujoco.mj_forward(self.randomizer.step_models[i], d)
             self._gather(i, d)
         self.feet_prev[index] = self.feet[index]
         self.a1[index] = 0.0
@@ -375,13 +384,12 @@ class LocomotionBatch:
             k_now = self._ref_index()
         base = ref.q[k_now] if ref is not None and self.p.imitation.residual else self.q_default
         target = base + self.p.action_scale * self.randomizer.delayed(a)
-        act, nsub, model = self.ix.actuators, self.p.decimation, self.model
-        rand = self.randomizer
-        rand.push(self.datas, self.ix.base_dof, self.control_dt, self.rng)
+        act, nsub = self.ix.actuators, self.p.decimation
+        self.randomizer.push(self.datas, self.ix.base_dof, self.control_dt, self.rng)
         geoms = []
-        for i, d in enumerate(self.datas):
+        for i, (d, model) in enumerate(zip(self.datas, self.randomizer.step_models)):
             d.ctrl[act] = target[i]
-            mujoco.mj_step(model if rand.models is None else rand.models[i], d, nsub)
+            mujoco.mj_step(model, d, nsub)
             self._copy(i, d)
             geoms.append(d.contact.geom)
         self._contacts(geoms, self._all)

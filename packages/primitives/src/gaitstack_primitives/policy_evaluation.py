@@ -34,11 +34,11 @@ class EvaluationParams(Params):
 
 
 def evaluate_policy(model, vecnorm, eval_env, seed: int, max_steps: int) -> dict[str, float]:
-    """One deterministic episode in every environment of ``eval_env`` (a ``LocomotionVecEnv``, its
-    generator re-seeded with ``seed`` so every evaluation starts from the same states and commands)
+    """One deterministic episode in every environment of ``eval_env`` (a ``LocomotionVecEnv``, rewound
+    with ``seed`` so every evaluation starts from the same states, commands and curriculum levels)
     with ``model`` acting on observations normalised by ``vecnorm``'s statistics (not updated); the
     module docstring's figures."""
-    eval_env.batch.rng = np.random.default_rng(seed)
+    eval_env.batch.rewind(seed)
     obs = eval_env.reset()
     n = eval_env.num_envs
     returns, lengths = np.zeros(n), np.zeros(n, dtype=int)

@@ -87,6 +87,8 @@ class KeypointIK:
         self.reg_weight = np.full(len(kin.q_index), self.w.regularization)
         for name, weight in (joint_regularization or {}).items():
             self.reg_weight[kin.robot.joint_names.index(name)] = weight
+        self._reg_rows = np.zeros((len(kin.v_index), kin.model.nv))  # the same every iterate: built once
+        self._reg_rows[np.arange(len(kin.v_index)), kin.v_index] = self.reg_weight
         nq = kin.model.nq
         self._lo = np.full(nq, -np.inf)
         self._hi = np.full(nq, np.inf)
@@ -110,7 +112,6 @@ class KeypointIK:
         model, data, w = self.kin.model, self.kin.data, self.w
         q = np.clip((q0 if start is None else start).copy(), self._lo, self._hi)
         frame_ref = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-        joints_v = self.kin.v_index
         it = 0
         for it in range(1, w.iterations + 1):  # noqa: B007 (the count is reported after the loop)
             pin.forwardKinematics(model, data, q)
@@ -142,9 +143,7 @@ class KeypointIK:
                     slope = 1.0 / (1.0 + np.exp(-x[near]))  # d softplus / d depth
                     rows.append(w.floor * slope[:, None] * (jz - floor.grade * jx))
                     errs.append(w.floor * w.floor_softness * np.logaddexp(0.0, x[near]))
-            reg = np.zeros((len(joints_v), model.nv))
-            reg[np.arange(len(joints_v)), joints_v] = self.reg_weight
-            rows.append(reg)
+            rows.append(self._reg_rows)
             errs.append(self.reg_weight * (q0[self.kin.q_index] - q[self.kin.q_index]))
             jac, err = np.vstack(rows), np.concatenate(errs)
             dq = np.linalg.solve(jac.T @ jac + w.damping * np.eye(model.nv), jac.T @ err)

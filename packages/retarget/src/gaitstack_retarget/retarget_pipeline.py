@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Literal
 
 import numpy as np
-from gaitstack import RobotDescription
+from gaitstack import RobotDescription, wrap_angle
 from scipy.spatial.transform import Rotation
 
 from gaitstack_retarget.joint_mapping import map_joints
@@ -183,7 +183,7 @@ def retarget(
     heading_error = None  # max |robot pelvis yaw - source pelvis yaw| over the clip [deg]
     if source_pelvis is not None:
         diff = heading(wxyz_to_rotation(quat_out)) - heading(source_pelvis)
-        heading_error = float(np.degrees(np.abs(np.angle(np.exp(1j * diff))).max()))
+        heading_error = float(np.degrees(np.abs(wrap_angle(diff)).max()))
     violations = int(((joints_out < kin.limits[:, 0] - 1e-9) | (joints_out > kin.limits[:, 1] + 1e-9)).sum())
     rms = {
         g: float(

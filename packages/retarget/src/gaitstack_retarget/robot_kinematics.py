@@ -52,11 +52,14 @@ class RobotKinematics:
 
     def trajectory_points(self, qs: np.ndarray, frame_points: list[tuple[int, np.ndarray]]) -> np.ndarray:
         """(T, F, c, 3) world positions of points fixed in frames, (frame id, (c, 3) points in the
-        frame [m]) each, along configurations (T, nq)."""
-        out = np.empty((len(qs), len(frame_points), max(len(p) for _, p in frame_points), 3))
+        frame [m]) each, the same count c for every frame, along configurations (T, nq)."""
+        counts = {len(p) for _, p in frame_points}
+        if len(counts) != 1:
+            raise ValueError(f"every frame needs the same number of points, got {sorted(counts)}")
+        out = np.empty((len(qs), len(frame_points), counts.pop(), 3))
         for t, q in enumerate(qs):
             pin.framesForwardKinematics(self.model, self.data, q)
             for i, (fid, points) in enumerate(frame_points):
                 placement = self.data.oMf[fid]
-                out[t, i, : len(points)] = placement.translation + points @ placement.rotation.T
+                out[t, i] = placement.translation + points @ placement.rotation.T
         return out
