@@ -39,14 +39,10 @@ def test_the_features_have_the_methods_sizes(course):
     assert h(r0 + 2.2) == pytest.approx(0.4)  # the ramp's top
     run = 0.4 / np.tan(np.radians(15.0))
     assert h(r0 + run / 2) == pytest.approx(0.2, abs=1e-6)  # 15 deg
-    top = max(h(x) for x in np.linspace(s0, s1, 400))
-    assert top == pytest.approx(1.35)  # 9 steps of 0.15 m
-    rises = {
-        round(b - a, 3)
-        for a, b in zip([h(x) for x in np.linspace(s0, s1, 2000)][:-1], [h(x) for x in np.linspace(s0, s1, 2000)][1:])
-        if abs(b - a) > 1e-6
-    }
-    assert rises == {0.15, -0.15}
+    profile = np.array([h(x) for x in np.linspace(s0, s1, 2000)])  # along the staircase
+    assert profile.max() == pytest.approx(1.35)  # 9 steps of 0.15 m
+    steps = np.diff(profile)
+    assert set(np.round(steps[np.abs(steps) > 1e-6], 3)) == {0.15, -0.15}  # every riser 15 cm, up then down
     assert h(s1 + 0.5) == pytest.approx(0.0) and h(q0 + 1.5) == pytest.approx(0.0)
     assert h(r0 + 2.2, 0.75) == 0.0  # 1.4 m wide: the floor beside its top, then the rack
     assert h(r0 + 2.2, 1.0) > 1.7
