@@ -404,3 +404,35 @@ def test_evaluations_keep_the_best_policy_and_the_library_gets_it(tmp_path):
         api.loads_manifest(text.replace("total_timesteps = 8192", "total_timesteps = 10240")), out=tmp_path / "run"
     )
     assert more["selected"]["score"] >= selected["score"]
+
+
+@pytest.mark.slow
+def test_fine_tune_from_the_best_evaluated_policy(tmp_path):
+    """init_policy = "best": the fine-tune starts from the weights and observation statistics the
+    evaluations kept, not the state's last ones; a state without evaluations is refused."""
+    from safetensors.numpy import load_file
+
+    text = TRAIN.format(total=8192, library=tmp_path / "library").replace(
+        "checkpoint_every = 4096", "checkpoint_every = 4096\nevaluation = { every = 2048, episodes = 4, seed = 7 }"
+    )
+    api.run_job(api.loads_manifest(text), out=tmp_path / "run")
+    init = tmp_path / "run" / "checkpoint"
+    saved = load_file(str(init / "tensors.safetensors"))
+    best = {k[len("best.policy.") :]: v for k, v in saved.items() if k.startswith("best.policy.")}
+    last = {k[len("policy.") :]: v for k, v in saved.items() if k.startswith("policy.")}
+    assert any(not np.array_equal(best[k], last[k]) for k in best)  # the best is not the last here
+    # a budget the lineage already reached: the fine-tune loads, applies and saves without training
+    tune = TRAIN.format(total=8192, library=tmp_path / "library2").replace(
+        "checkpoint_every = 4096", f'checkpoint_every = 4096\ninit_from = "{init}"\ninit_policy = "best"'
+    )
+    api.run_job(api.loads_manifest(tune), out=tmp_path / "tune")
+    started = load_file(str(tmp_path / "tune" / "checkpoint" / "tensors.safetensors"))
+    for k, v in best.items():
+        assert np.array_equal(started[f"policy.{k}"], v), k
+    with np.load(init / "normalizer.npz") as a, np.load(tmp_path / "tune" / "checkpoint" / "normalizer.npz") as b:
+        assert np.allclose(b["obs_mean"], a["best_obs_mean"])
+    plain = TRAIN.format(total=4096, library=tmp_path / "library3")
+    api.run_job(api.loads_manifest(plain), out=tmp_path / "plain")
+    refused = tune.replace(str(init), str(tmp_path / "plain" / "checkpoint"))
+    with pytest.raises(GaitstackError, match="keeps no best evaluated policy"):
+        api.run_job(api.loads_manifest(refused), out=tmp_path / "tune2")

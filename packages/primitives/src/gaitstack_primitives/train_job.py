@@ -119,6 +119,23 @@ def model_from_state(folder: Path | str, n_envs: int | None = None):
     return model, vecnorm, venv
 
 
+def _start_from_best(kept: BestPolicy, model, folder: Path) -> None:
+    """Put the best evaluated policy ``kept`` (loaded from ``folder``) into ``model`` with a fresh
+    optimiser: the state's Adam moments belong to its last weights, not to these."""
+    if kept.record is None:
+        raise GaitstackError(
+            f"'{folder}' keeps no best evaluated policy (its training ran without evaluation)",
+            where="task.params.init_policy",
+            choices=["last", "best"],
+            fix='Use init_policy = "last", or a state trained with task.params.evaluation set',
+        )
+    # BestPolicy.apply also loads the observation statistics that scored it
+    kept.apply(model, model.get_env())
+    model.policy.optimizer = model.policy.optimizer_class(
+        model.policy.parameters(), lr=model.lr_schedule(1.0), **model.policy.optimizer_kwargs
+    )
+
+
 def _revive_constant_inputs(vecnorm, floor: float = 1e-6) -> None:
     """Give observation dimensions that never varied in the checkpoint's run (running variance
     below ``floor``) unit variance. A fine-tune that starts using such an input (e.g. the yaw-rate
@@ -198,6 +215,12 @@ class TrainPrimitiveParams(Params):
         "checkpoint/ or state/: weights, optimiser, normaliser, learning curve) when the "
         "run has no state of its own; the budget counts its samples too",
     )
+    init_policy: Literal["last", "best"] = Field(
+        "last",
+        description="which policy of init_from's state a fine-tune starts from: 'last' (the state's own "
+        "weights and optimiser) or 'best' (the best evaluated policy the state kept, with its observation "
+        "statistics and a fresh optimiser; needs a state trained with evaluation)",
+    )
 
 
 ACTIVATIONS = {"leaky_relu": "LeakyReLU", "elu": "ELU", "tanh": "Tanh", "relu": "ReLU"}
@@ -255,8 +278,13 @@ class TrainPrimitive(Job):
         if ckpt is not None:
             state, start_from = load_training_state(ckpt, model, vecnorm, venv.batch.rng, best=best), ckpt
         elif init is not None:  # a fine-tune keeps the manifest's seed for its environments
-            state = load_training_state(init, model, vecnorm, np.random.default_rng(seed), restore_environments=False)
+            kept = BestPolicy()
+            state = load_training_state(
+                init, model, vecnorm, np.random.default_rng(seed), restore_environments=False, best=kept
+            )
             start_from = init
+            if p.init_policy == "best":
+                _start_from_best(kept, model, init)
             _revive_constant_inputs(vecnorm)
         state = {k: state[k] for k in ("curve", "wall_s", "total") if k in state}
         state["total"] = total
