@@ -198,3 +198,31 @@ params = {{ duration = 1.0 }}
         loads_manifest(base.format(params="mu = 1e12"))
     with pytest.raises(ManifestError, match=r"controller\.params\.mu: Input should be a finite number"):
         loads_manifest(base.format(params="mu = inf"))
+
+
+@pytest.mark.parametrize("horizon", [1, 4, 10])
+def test_sparse_update_writes_the_blocks_values(horizon):
+    """The index-mapped update of the constraint values equals the QP assembled from the blocks
+    A_k, B_k of discrete_a / discrete_b (each step's own yaw, footholds), entry by entry, also after
+    the instance changes (the maps write only what changes)."""
+    import scipy.sparse as sp
+
+    rng = np.random.default_rng(3)
+    solver = SparseMPCSolver(horizon, 4, WEIGHTS)
+    for _ in range(3):
+        inst = random_instance(rng, horizon)
+        ax = solver._update_values(inst).copy()
+        got = sp.csc_matrix((ax, solver._A.indices, solver._A.indptr), shape=solver._A.shape).toarray()
+        want = np.zeros_like(got)
+        nx = 13 * horizon
+        for k in range(horizon):
+            rows = slice(13 * k, 13 * k + 13)
+            want[rows, 13 * k : 13 * k + 13] = np.eye(13)
+            if k > 0:
+                want[rows, 13 * (k - 1) : 13 * k] = -discrete_a(inst.yaw[k], inst.dt)
+            want[rows, nx + 12 * k : nx + 12 * k + 12] = -discrete_b(
+                inst.yaw[k], inst.r[k], inst.mass, inst.inertia, inst.dt
+            )
+        dyn = slice(0, nx)
+        assert np.allclose(got[dyn], want[dyn], atol=1e-12), np.abs(got[dyn] - want[dyn]).max()
+        assert np.array_equal(got[nx:] != 0, solver._A.toarray()[nx:] != 0)  # the force rows untouched

@@ -201,14 +201,18 @@ class ConvexMPC(Controller):
         rpy = self._rpy.copy()
         rpy[2] = self._unwrapped_yaw(state)
         x0 = np.concatenate([rpy, state.base_pos, state.rotation @ state.base_ang_vel, state.base_lin_vel, [GRAVITY]])
-        x_ref = np.zeros((H, N_STATE))
+        # the reference over the horizon: the command's velocity turned by the planned yaw, integrated
+        # from the position reference, at the body height above the ground plane (vectorised over H)
         yaw = self.ref_yaw + cmd.yaw_rate * dt * np.arange(1, H + 1)  # (H,)
-        xy = self.ref_xy.copy()
-        for k in range(H):
-            v = yaw_rotation(yaw[k]) @ np.array([cmd.vx, cmd.vy, 0.0])
-            xy = xy + v[:2] * dt
-            z = self.ground.height(xy[0], xy[1]) + self.height
-            x_ref[k] = [0, 0, yaw[k], xy[0], xy[1], z, 0, 0, cmd.yaw_rate, v[0], v[1], 0, GRAVITY]
+        c, s = np.cos(yaw), np.sin(yaw)
+        v = np.stack([c * cmd.vx - s * cmd.vy, s * cmd.vx + c * cmd.vy], axis=1)  # (H, 2) world [m/s]
+        steps = np.empty((H + 1, 2))
+        steps[0], steps[1:] = self.ref_xy, v * dt
+        xy = np.cumsum(steps, axis=0)[1:]  # (H, 2): ref_xy + sum of v dt, in the order of a loop
+        x_ref = np.zeros((H, N_STATE))
+        x_ref[:, 2], x_ref[:, 3:5] = yaw, xy
+        x_ref[:, 5] = self.ground.heights(xy[:, 0], xy[:, 1]) + self.height
+        x_ref[:, 8], x_ref[:, 9:11], x_ref[:, 12] = cmd.yaw_rate, v, GRAVITY
         contact = self.gait.contact_schedule(state.t, dt, H)
         # now: planned stance (a leg that lost contact keeps pushing to find the ground) or early touchdown
         contact[0] = (self.gait.desired_state == LegState.STANCE) | (self.gait.leg_state == LegState.EARLY_CONTACT)

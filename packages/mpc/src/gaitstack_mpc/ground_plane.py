@@ -28,3 +28,7 @@ class GroundPlane:
     def height(self, x: float, y: float) -> float:
         """Surface height [m] at (x, y)."""
         return float(self.coef[0] + self.coef[1] * x + self.coef[2] * y)
+
+    def heights(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """Surface heights [m] at points (x, y), arrays of one shape."""
+        return self.coef[0] + self.coef[1] * x + self.coef[2] * y

@@ -22,9 +22,14 @@ import osqp
 import scipy.sparse as sp
 
 from gaitstack_mpc.mpc_problem import MPCInstance, MPCWeights
-from gaitstack_mpc.srb_dynamics import N_STATE
+from gaitstack_mpc.srb_dynamics import N_STATE, discrete_a, skew_rows, yaw_rotations
 
-OSQP_SETTINGS = dict(verbose=False, warm_starting=True, polishing=False, max_iter=4000, adaptive_rho=True)
+OSQP_SETTINGS = dict(
+    verbose=False, warm_starting=True, polishing=False, max_iter=4000, adaptive_rho=True, check_termination=10
+)
+"""check_termination: OSQP tests convergence every 10 iterations, not its default 25: warm-started, the
+a1 trot converges in 26-30, so at 25 it ran 50 (median; 0.46 ms of OSQP per solve against 0.30 at 10,
+tools/bench/bench_mpc.py). The tolerances are the same, so is the accuracy of the answer."""
 DEFAULT_EPS = 1e-4
 """OSQP's absolute and relative tolerance. With R = 4e-6 the force distribution among stance feet is
 only weakly determined by the cost, so at 1e-4 forces may differ from the exact optimum by a few
@@ -130,13 +135,57 @@ class SparseMPCSolver:
         self._perm = ids.data.astype(int) - 1
         self._A = sp.csc_matrix((values[self._perm], ids.indices, ids.indptr), shape=ids.shape)
         self._prob: osqp.OSQP | None = None
+        self._index_maps(a_mask, b_mask)
+
+    def _index_maps(self, a_mask: np.ndarray, b_mask: np.ndarray) -> None:
+        """Where the entries that change with the instance lie in the CSC data array OSQP holds
+        (``Ax``): ``-R_z(yaw_k)^T dt`` of A_k (k = 1..H-1) at rows 0:3, columns 6:9, and
+        ``-I_w,k^-1 [r_ik]_x dt`` of B_k at rows 6:9 (k = 0..H-1); and the constant ones
+        (the identity of -A_k; ``-dt`` of p-v and v_z-g in A_k, ``-dt / m`` of B_k's rows 9:12, which
+        follow dt and m).
+        A tick then writes two vectorised blocks into ``Ax`` instead of rebuilding A_k and B_k."""
+        H, n = self.horizon, self.n_feet
+        csc_of_slot = np.empty_like(self._perm)
+        csc_of_slot[self._perm] = np.arange(len(self._perm))  # Ax[csc_of_slot[s]] is slot s
+        # slot of mask entry (row, col) of step k: start + k * count + its rank in the mask's row-major order
+        a_rank = np.full(a_mask.shape, -1)
+        a_rank[a_mask] = np.arange(a_mask.sum())
+        b_rank = np.full(b_mask.shape, -1)
+        b_rank[b_mask] = np.arange(b_mask.sum())
+        a_steps = self._a_start + a_mask.sum() * np.arange(H - 1)[:, None, None]  # (H-1, 1, 1), steps 1..H-1
+        b_steps = self._b_start + b_mask.sum() * np.arange(H)[:, None, None]  # (H, 1, 1)
+        self._yaw_pos = csc_of_slot[a_steps + a_rank[0:3, 6:9]]  # (H-1, 3, 3)
+        self._ang_pos = csc_of_slot[b_steps + b_rank[6:9, :]]  # (H, 3, 3 n)
+        dt_entries = np.concatenate([a_rank[3:6, 9:12][np.eye(3, dtype=bool)], [a_rank[11, 12]]])
+        self._a_dt_pos = csc_of_slot[(a_steps[:, :, 0] + dt_entries).ravel()]
+        mass_entries = np.concatenate([b_rank[9:12, 3 * i : 3 * i + 3][np.eye(3, dtype=bool)] for i in range(n)])
+        self._b_mass_pos = csc_of_slot[(b_steps[:, :, 0] + mass_entries).ravel()]
+        self._ax = self._A.data.copy()  # the current Ax, updated in place
+        diagonal = a_rank[np.eye(N_STATE, dtype=bool)]
+        self._ax[csc_of_slot[(a_steps[:, :, 0] + diagonal).ravel()]] = -1.0  # -A_k's identity part
+        self._constants: tuple[float, float] | None = None  # (dt, mass) the constant entries hold
 
     def _update_values(self, inst: MPCInstance) -> np.ndarray:
-        a, b = inst.blocks
-        vals = self._values
-        vals[self._a_start : self._b_start] = -a[1:, self._a_mask].ravel()
-        vals[self._b_start : self._b_end] = -b[:, self._b_mask].ravel()
-        return vals[self._perm]
+        """``Ax`` for ``inst``: the same values as the blocks of :func:`discrete_blocks` would give
+        (``-A_k``, ``-B_k`` at the dynamics rows; ``tests/test_qp.py`` compares them), computed only
+        where they change (:meth:`_index_maps`)."""
+        ax, dt = self._ax, inst.dt
+        if self._constants != (dt, inst.mass):
+            ax[self._a_dt_pos] = -dt
+            ax[self._b_mass_pos] = -dt / inst.mass
+            self._constants = (dt, inst.mass)
+        rz = yaw_rotations(inst.yaw)  # (H, 3, 3)
+        rz_t = np.transpose(rz, (0, 2, 1))
+        ax[self._yaw_pos] = rz_t[1:] * -dt
+        inv_iw = rz @ self._inertia_inv(inst.inertia) @ rz_t  # (H, 3, 3) world inverse inertia
+        ax[self._ang_pos] = (inv_iw @ skew_rows(inst.r)) * -dt  # (H, 3, 3 n)
+        return ax
+
+    def _inertia_inv(self, inertia: np.ndarray) -> np.ndarray:
+        cached = getattr(self, "_inv_cache", None)
+        if cached is None or not np.array_equal(cached[0], inertia):
+            cached = self._inv_cache = (inertia.copy(), np.linalg.inv(inertia))
+        return cached[1]
 
     def solve(self, inst: MPCInstance) -> SolveResult:
         start = time.perf_counter()
@@ -144,7 +193,7 @@ class SparseMPCSolver:
         q = np.concatenate([-2 * self._qdiag * inst.x_ref.ravel(), np.zeros(self.nu)])
         lo_f, hi_f = _force_bounds(inst.contact, self.w)
         dyn = np.zeros(self.nx)
-        dyn[:N_STATE] = inst.a(0) @ inst.x0
+        dyn[:N_STATE] = discrete_a(inst.yaw[0], inst.dt) @ inst.x0  # A_0 alone (inst.blocks would build all H)
         lo, hi = np.concatenate([dyn, lo_f]), np.concatenate([dyn, hi_f])
         if self._prob is None:
             self._A.data[:] = ax

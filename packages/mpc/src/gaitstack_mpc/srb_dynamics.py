@@ -64,6 +64,16 @@ def yaw_rotations(yaw: np.ndarray) -> np.ndarray:
     return out
 
 
+def skew_rows(r: np.ndarray) -> np.ndarray:
+    """``[[r_1]_x  [r_2]_x ... [r_n]_x]`` of every step: (H, 3, 3 n) for foot offsets r (H, n, 3)."""
+    horizon, n = r.shape[0], r.shape[1]
+    sk = np.zeros((horizon, 3, n, 3))  # (step, row, foot, column)
+    sk[:, 0, :, 1], sk[:, 0, :, 2] = -r[..., 2], r[..., 1]
+    sk[:, 1, :, 0], sk[:, 1, :, 2] = r[..., 2], -r[..., 0]
+    sk[:, 2, :, 0], sk[:, 2, :, 1] = -r[..., 1], r[..., 0]
+    return sk.reshape(horizon, 3, 3 * n)
+
+
 def discrete_blocks(
     yaw: np.ndarray, r: np.ndarray, mass: float, inertia_body_inv: np.ndarray, dt: float
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -76,13 +86,8 @@ def discrete_blocks(
     a[:, 3:6, 9:12] += np.eye(3) * dt
     a[:, 11, 12] += dt
     inv_iw = rz @ inertia_body_inv @ np.transpose(rz, (0, 2, 1))  # (H, 3, 3)
-    sk = np.zeros((horizon, n, 3, 3))
-    sk[..., 0, 1], sk[..., 0, 2] = -r[..., 2], r[..., 1]
-    sk[..., 1, 0], sk[..., 1, 2] = r[..., 2], -r[..., 0]
-    sk[..., 2, 0], sk[..., 2, 1] = -r[..., 1], r[..., 0]
-    ang = np.einsum("kab,knbc->kanc", inv_iw, sk) * dt  # (H, 3, n, 3)
     b = np.zeros((horizon, N_STATE, 3 * n))
-    b[:, 6:9, :] = ang.reshape(horizon, 3, 3 * n)
+    b[:, 6:9, :] = (inv_iw @ skew_rows(r)) * dt
     for i in range(n):
         b[:, 9:12, 3 * i : 3 * i + 3] = np.eye(3) / mass * dt
     return a, b

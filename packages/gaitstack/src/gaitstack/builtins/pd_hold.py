@@ -32,10 +32,14 @@ class PDHold(Controller):
         self._kp = robot.kp * self.params.kp_scale
         self._kd = robot.kd * self.params.kd_scale
         self._zeros = np.zeros(robot.n_joints)
+        self._held = JointCommand(self._target, self._zeros, self._kp, self._kd, self._zeros)  # after the ramp
 
     def compute(self, state: RobotState, command: VelocityCommand) -> JointCommand:
         ramp = self.params.ramp_time
-        s = 1.0 if ramp <= 0 else min(max((state.t - self._t0) / ramp, 0.0), 1.0)
+        elapsed = state.t - self._t0
+        if elapsed >= ramp:
+            return self._held
+        s = min(max(elapsed / ramp, 0.0), 1.0)
         s = s * s * (3 - 2 * s)
         q_ref = self._start + s * (self._target - self._start)
         return JointCommand(q_ref, self._zeros, self._kp, self._kd, self._zeros)

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from gaitstack.sim.state_reader import StateLayout, state_layout
 from gaitstack.types import JointCommand, RobotState, VelocityCommand, quat_to_rpy
 
 
@@ -49,57 +50,61 @@ class Recording:
 
 
 class Recorder:
+    """Records each tick into preallocated arrays: the state reader's whole row (one copy, see
+    :mod:`gaitstack.sim.state_reader`), the contacts, the command and the joint command; the named
+    series are column views of the rows, made once in :meth:`finish`."""
+
     def __init__(
-        self, capacity: int, joint_names: tuple[str, ...], foot_names: tuple[str, ...], n_terrain: int = 0
+        self,
+        capacity: int,
+        joint_names: tuple[str, ...],
+        foot_names: tuple[str, ...],
+        n_terrain: int = 0,
+        layout: StateLayout | None = None,
     ) -> None:
         n, f = len(joint_names), len(foot_names)
-        shapes = {
-            "t": (),
-            "base_pos": (3,),
-            "base_quat": (4,),
-            "base_lin_vel": (3,),
-            "base_ang_vel": (3,),
-            "q": (n,),
-            "qd": (n,),
-            "tau": (n,),
-            "q_ref": (n,),
-            "tau_ff": (n,),
-            "command": (3,),
-            "foot_pos": (f, 3),
-        }
-        arrays = {k: np.zeros((capacity, *s)) for k, s in shapes.items()}
-        arrays["foot_contact"] = np.zeros((capacity, f), dtype=bool)
-        arrays["terrain_contact"] = np.zeros((capacity, n_terrain), dtype=bool)
-        self.recording = Recording(joint_names, foot_names, arrays)
+        self.layout = layout or state_layout(n, f)
+        self.rows = np.zeros((capacity, self.layout.length))  # (T, L)
+        self.q_ref = np.zeros((capacity, n))
+        self.tau_ff = np.zeros((capacity, n))
+        self.command = np.zeros((capacity, 3))
+        self.foot_contact = np.zeros((capacity, f), dtype=bool)
+        self.terrain_contact = np.zeros((capacity, n_terrain), dtype=bool)
+        self.recording = Recording(joint_names, foot_names, {})
 
-    def record(self, state: RobotState, command: VelocityCommand, joint: JointCommand, extra: dict[str, Any]) -> None:
+    def record(
+        self, row: np.ndarray, state: RobotState, command: VelocityCommand, joint: JointCommand, extra: dict[str, Any]
+    ) -> None:
+        """Tick ``recording.n``: ``row`` is the reader's row that ``state`` views (``StateReader.row``)."""
         rec = self.recording
         k = rec.n
-        a = rec.arrays
-        a["t"][k] = state.t
-        a["base_pos"][k] = state.base_pos
-        a["base_quat"][k] = state.base_quat
-        a["base_lin_vel"][k] = state.base_lin_vel
-        a["base_ang_vel"][k] = state.base_ang_vel
-        a["q"][k] = state.q
-        a["qd"][k] = state.qd
-        a["tau"][k] = state.tau
-        a["q_ref"][k] = joint.q
-        a["tau_ff"][k] = joint.tau_ff
-        a["command"][k] = (command.vx, command.vy, command.yaw_rate)
-        a["foot_pos"][k] = state.foot_pos
-        a["foot_contact"][k] = state.foot_contact
-        if len(state.terrain_contact):
-            a["terrain_contact"][k] = state.terrain_contact
+        self.rows[k] = row
+        self.foot_contact[k] = state.foot_contact
+        if self.terrain_contact.shape[1]:
+            self.terrain_contact[k] = state.terrain_contact
+        self.command[k] = (command.vx, command.vy, command.yaw_rate)
+        self.q_ref[k] = joint.q
+        self.tau_ff[k] = joint.tau_ff
         for key, value in extra.items():
             rec.extra.setdefault(key, []).append(value)
         rec.n = k + 1
 
     def finish(self) -> Recording:
-        """Derive the frame-dependent series once, after the run (not in the loop)."""
+        """Name the columns and derive the frame-dependent series once, after the run (not in the loop)."""
         rec = self.recording
         n = rec.n
-        a = rec.arrays
+        fields = self.layout.fields
+        a = {name: self.rows[:, where] for name, where in fields.items()}
+        a["t"] = a["t"][:, 0]
+        a["foot_pos"] = a["foot_pos"].reshape(len(self.rows), self.layout.n_feet, 3)
+        a.update(
+            q_ref=self.q_ref,
+            tau_ff=self.tau_ff,
+            command=self.command,
+            foot_contact=self.foot_contact,
+            terrain_contact=self.terrain_contact,
+        )
+        rec.arrays = a
         quat = a["base_quat"][:n]
         rpy = quat_to_rpy(quat) if n else np.zeros((0, 3))
         yaw = rpy[:, 2]

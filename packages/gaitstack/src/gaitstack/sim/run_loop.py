@@ -74,6 +74,35 @@ def divergence(data: mujoco.MjData, before: list[int], time_before: float | None
     return None
 
 
+class DivergenceWatch:
+    """:func:`divergence` at a fraction of its cost, for every tick of the run loop: the warning
+    counts are read through one view of MjData's warning table (taken once), and the clock and the
+    counts are the whole per-tick check. That suffices because MuJoCo checks the state itself at every
+    step (``mj_checkPos``, ``mj_checkVel`` before it, ``mj_checkAcc`` before integrating: a value not
+    finite or above 1e10 resets the data and counts a warning), so a state that is not finite cannot
+    outlive a step unreported; :meth:`final` still checks finiteness once, at the end."""
+
+    def __init__(self, data: mujoco.MjData) -> None:
+        self._data = data
+        self._number = data.warning.number  # (mjNWARNING,) view, valid for the life of data
+        self._kinds = [int(k) for k in INSTABILITY_WARNINGS]
+        self._before = [self._number[k] for k in self._kinds]
+        self._count = sum(self._before)
+
+    def check(self, time_before: float) -> str | None:
+        """Why the last steps diverged (the clock read ``time_before`` before them), or None."""
+        data = self._data
+        if data.time > time_before:
+            number = self._number.tolist()
+            if sum(number[k] for k in self._kinds) == self._count:
+                return None
+        return divergence(data, self._before, time_before)
+
+    def final(self) -> str | None:
+        """The full check (non-finite state included), once after the loop."""
+        return divergence(self._data, self._before)
+
+
 def steps_per_tick(physics_dt: float, control_dt: float) -> int:
     ratio = control_dt / physics_dt
     steps = int(round(ratio))
@@ -125,23 +154,25 @@ def run_loop(
             fix=f"Run at most {MAX_TICKS * control_dt:.0f} s (split longer runs)",
         )
     n_ticks = max(int(math.ceil(ticks - 1e-9)), 1)
-    recorder = Recorder(n_ticks + 1, world.robot.joint_names, world.robot.foot_names, len(world.terrains))
+    recorder = Recorder(
+        n_ticks + 1, world.robot.joint_names, world.robot.foot_names, len(world.terrains), reader.layout
+    )
     sensors = sensors or []
     schedule = start_components(world, controller, task, context, data, sensors, reader)
     fell = False
     pushed = False
     diverged: str | None = None
     base_body = world.indices.base_body
-    warnings_before = [data.warning[w].number for w in INSTABILITY_WARNINGS]
+    watch = DivergenceWatch(data)
     start = time.perf_counter()
     for k in range(n_ticks + 1):
-        if k > 0:
+        if k > 0 and sensors:
             schedule.read(world, data, context)
         state = reader.read(data)
         command = task.command(state)
         joint = controller.compute(state, command)
         applier.apply(data, joint)
-        recorder.record(state, command, joint, controller.signals())
+        recorder.record(reader.row, state, command, joint, controller.signals())
         if tick_info is not None:
             tick_info["command"] = command
         if detect_falls and detector.fallen(state):
@@ -157,12 +188,14 @@ def run_loop(
         pushed = wrench is not None
         time_before = data.time
         mujoco.mj_step(model, data, nstep)
-        diverged = divergence(data, warnings_before, time_before)
+        diverged = watch.check(time_before)
         if diverged is not None:
             break
         if on_tick is not None:
             on_tick(k, n_ticks, data)
     wall = time.perf_counter() - start
+    if diverged is None:
+        diverged = watch.final()
     for _, sensor in sensors:
         sensor.close()
     return LoopResult(
