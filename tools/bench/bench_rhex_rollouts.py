@@ -3,7 +3,10 @@
 * the gaitstack loop (StateReader -> ClockGait -> CommandApplier -> mj_step) at 1 kHz physics;
 * ``mujoco.rollout`` of the precomputed open-loop controls (no steering, one thread) at 1, 2 and 4 ms
   physics — what an optimiser of the open-loop gait can use;
-* bare ``mj_step`` of the same model at 1 ms (no control at all).
+* bare ``mj_step`` of the same model at 1 ms (no control at all);
+* steered corridor trials (``tune-gait``'s trial: run-up 1 m, 3 m measured) through the gaitstack loop
+  (steered every tick) and through the fast path (``gaitstack_evo.steered_rollout``: open-loop chunks
+  in ``mujoco.rollout``, steered every 20 or 100 ms), as 5 s of simulated trial per wall second.
 
     uv run python tools/bench/bench_rhex_rollouts.py
 """
@@ -23,6 +26,7 @@ from gaitstack.world.builder import build_world
 from gaitstack.world.flat import FlatGround, FlatParams
 from gaitstack_evo.clock_gait import ClockGait, ClockGaitParams
 from gaitstack_evo.open_loop_rollout import clock_gait_controls, rollout_controls
+from gaitstack_evo.rhex_trials import RhexTrialRunner, TrialParams
 from gaitstack_robots import robot_folder
 
 GAIT = ClockGaitParams(period=0.6, sweep=1.0)
@@ -63,10 +67,28 @@ def main() -> None:
     start = time.perf_counter()
     mujoco.mj_step(world.model, data, 5000)
     rows.append(("bare mj_step, no control", "1 ms", 1 / (time.perf_counter() - start), float(data.qpos[0])))
+    trial_rows = []
+    gait = GAIT
+    for label, extra in (
+        ("steered trial, gaitstack loop (steering every 2 ms tick)", {"fast_path": False}),
+        ("steered trial, fast path, steering every 20 ms", {"fast_path": True, "steer_period": 0.02}),
+        ("steered trial, fast path, steering every 100 ms", {"fast_path": True, "steer_period": 0.1}),
+    ):
+        runner = RhexTrialRunner(robot, TrialParams(corridor_length=3.0, **extra))
+        runner.run(gait)
+        start = time.perf_counter()
+        result = runner.run(gait)
+        wall = time.perf_counter() - start
+        simulated = 4.0 / result.speed if result.status == "done" else float("nan")  # ~ run-up + corridor time
+        trial_rows.append((label, "1 ms", simulated / wall / 5.0, result.speed, result.specific_resistance))
     print("| form | physics step | 5 s rollouts/s per core | x after 5 s [m] |")
     print("|---|---|---|---|")
     for form, dt, rate, x in rows:
         print(f"| {form} | {dt} | {rate:.1f} | {x:.3f} |")
+    print("\n| corridor trial | physics step | 5 s of trial per second per core | speed [m/s] | specific resistance |")
+    print("|---|---|---|---|---|")
+    for form, dt, rate, speed, sr in trial_rows:
+        print(f"| {form} | {dt} | {rate:.1f} | {speed:.4f} | {sr:.4f} |")
 
 
 if __name__ == "__main__":

@@ -86,6 +86,31 @@ def test_residual_action_zero_targets_the_reference():
     assert np.allclose(batch.datas[0].ctrl[batch.ix.actuators], batch.reference.q[k])
 
 
+def test_stride_law_scales_the_reference_to_walk_at_the_commanded_speed():
+    """cadence_exponent 0.5 + stride_exponent 0.5: at 0.55 m/s the clip's excursions shrink by
+    sqrt(0.55 / v_ref) about their cycle means, in the PD targets and in the reference-state start,
+    and cadence x stride x v_ref is the command; at the clip's speed nothing changes."""
+    law = {"cadence_exponent": 0.5, "stride_exponent": 0.5, "rate_range": (0.5, 1.5), "reference_init": 1.0}
+    batch = LocomotionBatch(_params(imitation=law, commands={"mode": "fixed", "fixed": (0.55, 0.0, 0.0)}), 2, seed=1)
+    batch.reset()
+    ref = batch.reference
+    s = (0.55 / ref.speed) ** 0.5
+    mean = ref.q.mean(axis=0)
+    k = batch._ref_index()
+    assert np.allclose(batch.qpos[:, batch.ix.joint_qpos], mean + s * (ref.q[k] - mean), atol=1e-9)
+    batch.step(np.zeros((2, batch.n)))
+    k = batch._ref_index()
+    assert np.allclose(batch.datas[0].ctrl[batch.ix.actuators], mean + s * (ref.q[k[0]] - mean))
+    assert batch._phase_rate()[0] * batch._stride()[0] * ref.speed == pytest.approx(0.55)
+    assert np.ptp(batch._ref_q(np.arange(ref.samples), np.full(ref.samples, s)), axis=0) == pytest.approx(
+        s * np.ptp(ref.q, axis=0)
+    )
+    at_clip = LocomotionBatch(_params(imitation=law, commands={"mode": "fixed", "fixed": (ref.speed, 0.0, 0.0)}), 1)
+    at_clip.reset()
+    at_clip.step(np.zeros((1, at_clip.n)))
+    assert np.allclose(at_clip.datas[0].ctrl[at_clip.ix.actuators], ref.q[at_clip._ref_index()[0]])
+
+
 @pytest.mark.filterwarnings("ignore:.*observation space (minimum|maximum) value is:UserWarning")
 def test_imitation_env_passes_check_env_with_the_methods_observation():
     env = LocomotionEnv(_params())

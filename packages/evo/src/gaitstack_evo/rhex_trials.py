@@ -76,6 +76,14 @@ class TrialParams(Params):
     friction: float = Field(1.0, gt=0, description="ground friction [-]")
     failed_cost: float = Field(1e3, gt=0, description="cost of a trial that failed every attempt")
     heading_noise: float = Field(0.02, ge=0, description="std of the start heading per attempt [rad]")
+    physics_dt: float = Field(0.001, gt=0, description="physics step of the trial world [s]")
+    fast_path: bool = Field(
+        True,
+        description="run each attempt as open-loop chunks in MuJoCo's C rollout, steered once per chunk "
+        "(steered_rollout.py: speed and specific resistance within 1 % of the loop's at 20 ms), instead of "
+        "the gaitstack run loop (steered every tick; about 4x slower)",
+    )
+    steer_period: float = Field(0.02, gt=0, description="fast path: the steering command is held this long [s]")
 
 
 def next_state(state: TrialState, s: Situation, p: TrialParams) -> tuple[TrialState, str | None]:
@@ -173,16 +181,23 @@ class RhexTrialRunner:
         self,
         robot: RobotDescription,
         params: TrialParams | None = None,
-        physics_dt: float = 0.001,
+        physics_dt: float | None = None,
         control_dt: float = 0.002,
     ) -> None:
+        """``physics_dt``: the trial's physics step [s] (default ``params.physics_dt``)."""
         self.p = params or TrialParams()
+        physics_dt = self.p.physics_dt if physics_dt is None else physics_dt
         self.robot = robot
         ground = TerrainRef.of("flat", friction=self.p.friction).build()
         self.world = build_world(robot, [("flat", ground)], physics_dt=physics_dt)
         self.mass = float(self.world.model.body_mass.sum())
         self.physics_dt, self.control_dt = physics_dt, control_dt
         steps_per_tick(physics_dt, control_dt)  # a whole number of physics steps per tick, or a clear error
+        self._fast = None
+        if self.p.fast_path:
+            from gaitstack_evo.steered_rollout import SteeredChunkTrial  # it uses this module's state machine
+
+            self._fast = SteeredChunkTrial(self.world, self.p, control_dt)
 
     def run(self, gait: ClockGaitParams, rng: np.random.Generator | None = None) -> TrialResult:
         """One trial, redone after an abort; each attempt starts with a small random heading error
@@ -208,6 +223,8 @@ class RhexTrialRunner:
 
     def _attempt(self, gait: ClockGaitParams, heading: float) -> tuple[float, float] | str:
         """HOME: a fresh simulation at the start (heading [rad]); then run-up and experiment."""
+        if self._fast is not None:
+            return self._fast.run(gait, heading)
         world = self.world
         data = world.make_data()
         adr = world.indices.base_qpos

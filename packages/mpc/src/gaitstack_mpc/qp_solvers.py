@@ -24,12 +24,11 @@ import scipy.sparse as sp
 from gaitstack_mpc.mpc_problem import MPCInstance, MPCWeights
 from gaitstack_mpc.srb_dynamics import N_STATE, discrete_a, skew_rows, yaw_rotations
 
-OSQP_SETTINGS = dict(
-    verbose=False, warm_starting=True, polishing=False, max_iter=4000, adaptive_rho=True, check_termination=10
-)
-"""check_termination: OSQP tests convergence every 10 iterations, not its default 25: warm-started, the
-a1 trot converges in 26-30, so at 25 it ran 50 (median; 0.46 ms of OSQP per solve against 0.30 at 10,
-tools/bench/bench_mpc.py). The tolerances are the same, so is the accuracy of the answer."""
+OSQP_SETTINGS = dict(verbose=False, warm_starting=True, polishing=False, max_iter=4000, adaptive_rho=True)
+"""OSQP checks convergence every 25 iterations (its default): warm-started, the a1 trot converges in
+26-30, so it runs 50. Checking every 10 stops at 30 (0.30 against 0.46 ms of OSQP per solve,
+tools/bench/bench_mpc.py), but the less converged forces walk measurably differently: the AMCL
+navigation test's tracking error rose on 4 of 4 seeds (median 0.087 -> 0.104 m), so the default stays."""
 DEFAULT_EPS = 1e-4
 """OSQP's absolute and relative tolerance. With R = 4e-6 the force distribution among stance feet is
 only weakly determined by the cost, so at 1e-4 forces may differ from the exact optimum by a few

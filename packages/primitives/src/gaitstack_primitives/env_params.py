@@ -59,7 +59,12 @@ class ImitationParams(Params):
     corrects the reference instead of producing the whole pose). The phase clock advances at
     ``rate = clip((vx_d / v_ref) ** cadence_exponent, *rate_range)`` cycles per reference cycle: a
     slower command slows the cadence (human cadence grows roughly with the square root of speed,
-    stride length taking the rest), ``cadence_exponent = 0`` keeps the clip's own."""
+    stride length taking the rest), ``cadence_exponent = 0`` keeps the clip's own. The stride follows
+    ``stride = clip((vx_d / v_ref) ** stride_exponent, *stride_range)``: every joint's excursion about
+    its cycle mean scales by it, ``q_ref = q_mean + stride (q_clip - q_mean)`` (and the reference root
+    velocity by ``rate * stride``), so that with ``cadence_exponent + stride_exponent = 1`` the reference
+    walks at the commanded speed instead of asking for the clip's stride at a slower cadence;
+    ``stride_exponent = 0`` keeps the clip's stride."""
 
     residual: bool = Field(True, description="PD targets around the reference pose instead of the default pose")
     reference_init: float = Field(
@@ -71,6 +76,8 @@ class ImitationParams(Params):
     )
     cadence_exponent: float = Field(0.5, ge=0, description="exponent of the command-to-cadence law")
     rate_range: tuple[float, float] = Field((0.5, 1.5), description="bounds of the phase rate [-]")
+    stride_exponent: float = Field(0.0, ge=0, description="exponent of the command-to-stride law")
+    stride_range: tuple[float, float] = Field((0.5, 1.2), description="bounds of the stride factor [-]")
     contact_height: float = Field(
         0.03, gt=0, description="reference foot contact: sole within this of its lowest over the cycle [m]"
     )

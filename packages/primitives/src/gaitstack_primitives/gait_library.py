@@ -87,6 +87,8 @@ class Primitive:
                 "residual": ref["residual"],
                 "cadence_exponent": ref["cadence_exponent"],
                 "rate_range": tuple(ref["rate_range"]),
+                "stride_exponent": ref.get("stride_exponent", 0.0),  # primitives before it: the clip's stride
+                "stride_range": tuple(ref.get("stride_range", (0.5, 1.2))),
             }
         return LocomotionEnvParams(**(values | overrides))
 

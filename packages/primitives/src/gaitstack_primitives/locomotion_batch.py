@@ -107,6 +107,7 @@ class LocomotionBatch:
         )
         self.control_dt = params.physics_dt * params.decimation  # = params.control_dt, on the physics grid
         self.reference = self._load_reference(params.reference) if params.reference else None
+        self._q_mean = self.reference.q.mean(axis=0) if self.reference is not None else None  # (n,)
         if params.observation == "imitation" and self.reference is None:
             raise GaitstackError(
                 "the 'imitation' observation carries the reference phase and needs a reference",
@@ -269,6 +270,22 @@ class LocomotionBatch:
         ratio = np.maximum(self.command[:, 0], 0.0) / ref.speed
         return np.clip(ratio**im.cadence_exponent, *im.rate_range)
 
+    def _stride(self) -> np.ndarray:
+        """(B,) stride factor of the reference for each environment's command (ImitationParams)."""
+        im, ref = self.p.imitation, self.reference
+        if im.stride_exponent == 0.0 or ref.speed < 0.05:
+            return np.ones(self.num_envs)
+        ratio = np.maximum(self.command[:, 0], 0.0) / ref.speed
+        return np.clip(ratio**im.stride_exponent, *im.stride_range)
+
+    def _ref_q(self, k: np.ndarray, stride: np.ndarray) -> np.ndarray:
+        """(B, n) reference joint positions at samples k (B,) with each environment's stride (B,):
+        ``q_mean + stride (q[k] - q_mean)``; the clip's own where stride is 1."""
+        q = self.reference.q[k]
+        if self.p.imitation.stride_exponent == 0.0:
+            return q
+        return self._q_mean + stride[:, None] * (q - self._q_mean)
+
     def _ref_index(self, ahead_s: float | np.ndarray = 0.0) -> np.ndarray:
         return self.reference.index(self.phase_s + ahead_s)
 
@@ -321,6 +338,13 @@ class LocomotionBatch:
         if ref is not None:
             rsi = self.rng.random(len(index)) < self.p.imitation.reference_init
             self.phase_s[index] = np.where(rsi, self.rng.uniform(0.0, ref.period_s, len(index)), 0.0)
+        stride = np.ones(self.num_envs)
+        if ref is not None and self.p.imitation.stride_exponent != 0.0:
+            # the first command sets the starting stride: drawn before the states (only then, so that
+            # the random stream of references without stride scaling stays as it was)
+            self.commands.reset(index, self.rng)
+            self.command[index] = self.commands.at(np.zeros(self.num_envs))[index]
+            stride = self._stride()
         self.randomizer.reset(index, self.rng, ix.base_body, ix.actuators)
         self.randomizer.clear_delay(index)
         if self.grid is not None:
@@ -340,7 +364,7 @@ class LocomotionBatch:
                 d.qpos[ix.base_qpos : ix.base_qpos + 2] = (x, y)
                 d.qpos[ix.base_qpos + 2] += self.world.ground_height(float(x), float(y))
             if ref is not None and rsi[j]:
-                self._reference_state(d, int(ref.index(self.phase_s[i : i + 1])[0]))
+                self._reference_state(d, int(ref.index(self.phase_s[i : i + 1])[0]), float(stride[i]))
             d.qpos[ix.joint_qpos] += self.rng.normal(0.0, self.p.init_noise, self.n)
             d.ctrl[ix.actuators] = (
                 d.qpos[ix.joint_qpos] if ref is not None and self.p.imitation.residual else self.q_default
@@ -353,23 +377,29 @@ class LocomotionBatch:
         self.steps[index] = 0
         self.yaw_error[index] = 0.0
         self.heading[index] = quat_to_rpy(self.qpos[index][:, ix.base_qpos + 3 : ix.base_qpos + 7])[:, 2]
-        self.commands.reset(index, self.rng)
-        self.command[index] = self.commands.at(np.zeros(self.num_envs))[index]
+        if ref is None or self.p.imitation.stride_exponent == 0.0:
+            self.commands.reset(index, self.rng)
+            self.command[index] = self.commands.at(np.zeros(self.num_envs))[index]
         if self.vrm is not None:
             self.vrm.reset(mask)
         return self.randomizer.noisy(self.observe(), self.rng)
 
-    def _reference_state(self, d: mujoco.MjData, k: int) -> None:
+    def _reference_state(self, d: mujoco.MjData, k: int, stride: float = 1.0) -> None:
         """Put one environment in the reference's state at sample k (reference state initialisation):
-        joints and their velocities, pelvis height, orientation and velocity, at the world origin."""
+        joints and their velocities (their excursions scaled by ``stride``), pelvis height,
+        orientation and velocity, at the world origin."""
         ref, ix = self.reference, self.ix
         ground = self.world.ground_height(float(d.qpos[ix.base_qpos]), float(d.qpos[ix.base_qpos + 1]))
         d.qpos[ix.base_qpos + 2] = ground + ref.root_height[k]
         d.qpos[ix.base_qpos + 3 : ix.base_qpos + 7] = ref.root_quat[k]
-        d.qpos[ix.joint_qpos] = ref.q[k]
         d.qvel[ix.base_dof : ix.base_dof + 3] = ref.root_lin_vel[k]  # heading frame = world at reset
         d.qvel[ix.base_dof + 3 : ix.base_dof + 6] = ref.root_ang_vel[k]
-        d.qvel[ix.joint_dof] = ref.qd[k]
+        if stride == 1.0:
+            d.qpos[ix.joint_qpos] = ref.q[k]
+            d.qvel[ix.joint_dof] = ref.qd[k]
+        else:
+            d.qpos[ix.joint_qpos] = self._q_mean + stride * (ref.q[k] - self._q_mean)
+            d.qvel[ix.joint_dof] = stride * ref.qd[k]
 
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         """Advance every environment one control period with actions (B, n); returns (obs (B, D),
@@ -382,7 +412,9 @@ class LocomotionBatch:
             k_prev = self._ref_index()
             self.phase_s += self.control_dt * self._phase_rate()
             k_now = self._ref_index()
-        base = ref.q[k_now] if ref is not None and self.p.imitation.residual else self.q_default
+            stride = self._stride()
+            q_ref = self._ref_q(k_now, stride)
+        base = q_ref if ref is not None and self.p.imitation.residual else self.q_default
         target = base + self.p.action_scale * self.randomizer.delayed(a)
         act, nsub = self.ix.actuators, self.p.decimation
         self.randomizer.push(self.datas, self.ix.base_dof, self.control_dt, self.rng)
@@ -429,12 +461,12 @@ class LocomotionBatch:
             groups=self._groups(),
         )
         if ref is not None:
-            batch.q_ref, batch.q_prev, batch.q_ref_prev = ref.q[k_now], self.q_prev, ref.q[k_prev]
+            batch.q_ref, batch.q_prev, batch.q_ref_prev = q_ref, self.q_prev, self._ref_q(k_prev, stride)
             batch.contact_ref = ref.foot_contact[k_now]
             rate = self._phase_rate()
-            batch.base_lin_vel_ref = ref.root_lin_vel[k_now] * rate[:, None]
+            batch.base_lin_vel_ref = ref.root_lin_vel[k_now] * (rate * stride)[:, None]
             if self.p.imitation.max_joint_error is not None:
-                rms = np.sqrt(np.mean((q - ref.q[k_now]) ** 2, axis=1))
+                rms = np.sqrt(np.mean((q - q_ref) ** 2, axis=1))
                 forbidden = forbidden | (rms > self.p.imitation.max_joint_error)
                 batch.forbidden_contact = forbidden
         reward, terms = self.rewards(batch)

@@ -11,7 +11,8 @@ starting at the robot's heading when the controller is reset.
 
 Reference-trained (imitation) primitives replay their reference cycle (``reference.npz`` in the
 library entry): a phase clock starts at 0 when the controller is reset and advances every tick at
-the rate the training used, ``clip((vx_d / v_ref) ** cadence_exponent, *rate_range)``; the
+the rate the training used, ``clip((vx_d / v_ref) ** cadence_exponent, *rate_range)``, and its
+stride law (the reference's excursions scaled by ``clip((vx_d / v_ref) ** stride_exponent, ...)``); the
 observation is the ``imitation`` layout (commands vx and yaw rate, q, qdot, previous action, base
 angular velocity, base quaternion, phase) and the target is ``q_ref(phase) + s a``, the same order
 of operations as :meth:`~.locomotion_batch.LocomotionBatch.step`. ``signals`` records the phase.
@@ -116,6 +117,7 @@ class PrimitiveController(Controller):
             )
         with np.load(path, allow_pickle=False) as z:
             self.reference = np.asarray(z["q"], dtype=float)  # (K, n) on the control grid
+        self.reference_mean = self.reference.mean(axis=0)  # (n,) the stride law scales about it
         self.ref_info = info
         self.phase_s = 0.0
 
@@ -125,6 +127,15 @@ class PrimitiveController(Controller):
             return 1.0
         lo, hi = info["rate_range"]
         return float(np.clip((max(vx, 0.0) / info["speed"]) ** info["cadence_exponent"], lo, hi))
+
+    def _stride(self, vx: float) -> float:
+        """The training's stride law (ImitationParams); 1 for primitives trained without one."""
+        info = self.ref_info
+        exponent = info.get("stride_exponent", 0.0)
+        if exponent == 0.0 or info["speed"] < 0.05:
+            return 1.0
+        lo, hi = info["stride_range"]
+        return float(np.clip((max(vx, 0.0) / info["speed"]) ** exponent, lo, hi))
 
     def _reference_index(self) -> int:
         period, k = self.ref_info["period_s"], len(self.reference)
@@ -147,7 +158,10 @@ class PrimitiveController(Controller):
         self.a2, self.a1 = self.a1, a[None, :]
         self.last_action = a
         self.phase_s += self.control_dt * self._phase_rate(command.vx)
-        base = self.reference[self._reference_index()] if self.ref_info["residual"] else self.q_default
+        stride, q_ref = self._stride(command.vx), self.reference[self._reference_index()]
+        if stride != 1.0:
+            q_ref = self.reference_mean + stride * (q_ref - self.reference_mean)
+        base = q_ref if self.ref_info["residual"] else self.q_default
         q = base + self.scale * a
         zeros = np.zeros_like(q)
         return JointCommand(q, zeros, self.kp, self.kd, zeros)

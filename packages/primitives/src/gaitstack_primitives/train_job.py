@@ -393,6 +393,8 @@ class TrainPrimitive(Job):
             "residual": im.residual,
             "cadence_exponent": im.cadence_exponent,
             "rate_range": list(im.rate_range),
+            "stride_exponent": im.stride_exponent,
+            "stride_range": list(im.stride_range),
         }
 
     def _export(
