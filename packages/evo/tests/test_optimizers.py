@@ -62,3 +62,14 @@ def test_bad_bounds_and_genotypes():
         Bounds.of([0.0] * 3, [1.0] * 3).check(np.zeros(2))
     with pytest.raises(GaitstackError, match="x0"):
         make("nelder-mead", 3, x0=[0.0, 0.0])
+
+
+def test_cma_es_budget_ending_inside_a_generation():
+    """A budget of fewer trials than one CMA-ES generation (or ending inside one) is spent and
+    recorded; pycma is told whole generations only (it refuses a population of 2)."""
+    opt = make("cma-es", 8)
+    assert opt.es.popsize > 2
+    result = optimize(opt, rosenbrock, 2)
+    assert result.evaluations == 2 and np.isfinite(result.best_cost)
+    result = optimize(make("cma-es", 8), rosenbrock, 25)  # 2 generations of 10, then 5
+    assert result.evaluations == 25

@@ -135,6 +135,10 @@ class CMAES(_Base):
 
     def tell(self, xs: np.ndarray, costs: np.ndarray) -> None:
         self._record(xs, costs)
+        if len(xs) < self.es.popsize:
+            # the budget ended inside a generation (the loop asks for fewer): pycma updates its
+            # distribution from whole generations only, so the last partial one is recorded, not told
+            return
         self.es.tell(list(xs), list(map(float, costs)))
 
     @property
