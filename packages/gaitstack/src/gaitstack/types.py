@@ -53,6 +53,9 @@ class RobotState:
     foot_pos: foot site positions in world (n_feet, 3) [m]
     foot_contact: foot touching anything (n_feet,) bool
     terrain_contact: any robot geom touching terrain feature i, in manifest order (n_terrain,) bool
+
+    In the run loop the arrays are views of a preallocated row (:mod:`gaitstack.sim.state_reader`):
+    valid through the next tick, overwritten on the one after; copy what you keep longer.
     """
 
     t: float
