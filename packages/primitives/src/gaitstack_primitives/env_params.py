@@ -64,7 +64,10 @@ class ImitationParams(Params):
     its cycle mean scales by it, ``q_ref = q_mean + stride (q_clip - q_mean)`` (and the reference root
     velocity by ``rate * stride``), so that with ``cadence_exponent + stride_exponent = 1`` the reference
     walks at the commanded speed instead of asking for the clip's stride at a slower cadence;
-    ``stride_exponent = 0`` keeps the clip's stride."""
+    ``stride_exponent = 0`` keeps the clip's stride. Mind that the stride law scales the knees and
+    ankles too: on humanoid22's walk at stride 0.76 the swing foot's clearance falls from 12 to 5 cm
+    and the stance foot reaches 2-3.5 cm under the floor; ``cadence_exponent = 1`` (the clip's own
+    poses, time-warped to the commanded speed) is the kinematically exact alternative."""
 
     residual: bool = Field(True, description="PD targets around the reference pose instead of the default pose")
     reference_init: float = Field(
