@@ -5,9 +5,12 @@ queries per map, drawn among free cells with a grid path between them (so every 
 Robot radius 0.1 m (the maps' own scale). OMPL plans in a 2-D real vector space over the map with a
 validity checker on the *same* inflated grid (a Python callback), checking resolution equal to our
 0.5-cell check step, range equal to our 10-cell step; its paths are simplified with
-``simplifySolution``. Lengths are relative to the shortest 8-connected grid path (grid A*).
+``simplifySolution``. Beside them the registered ``ompl-rrt-connect`` and ``ompl-rrt`` planners
+(gaitstack_planner_rrt.ompl_planners: the same OMPL planners behind the gaitstack interface, each
+motion checked in one numpy call on the grid instead of a Python callback per state). Lengths are
+relative to the shortest 8-connected grid path (grid A*).
 
-    uv run --group bench python tools/bench/bench_planners.py [--queries 10]
+    uv run python tools/bench/bench_planners.py [--queries 10]
 """
 
 from __future__ import annotations
@@ -106,11 +109,18 @@ def main() -> None:
         "gaitstack rrt": RRT(),
         "gaitstack rrt-star (0.2 s)": RRTStar(RRTStarParams(time_budget=0.2)),
     }
+    try:
+        from gaitstack_planner_rrt.ompl_planners import OMPLPlanner
+
+        ours["ompl-rrt-connect (grid motion check)"] = OMPLPlanner("RRTConnect", "ompl-rrt-connect")
+        ours["ompl-rrt (grid motion check)"] = OMPLPlanner("RRT", "ompl-rrt")
+    except gaitstack.GaitstackError as exc:
+        print(f"{exc}", file=sys.stderr)
     theirs = {}
     try:
         theirs = {"OMPL RRTConnect": ompl_planner("RRTConnect"), "OMPL RRT": ompl_planner("RRT")}
     except ImportError:
-        print("ompl not installed: run with `uv run --group bench ...`", file=sys.stderr)
+        print("ompl not installed: the workspace installs it (gaitstack-planner-rrt[ompl])", file=sys.stderr)
     stats = {name: {"ok": 0, "n": 0, "t": [], "ratio": [], "invalid": 0} for name in [*ours, *theirs]}
     n_queries = 0
     for _map_name, grid in maps:

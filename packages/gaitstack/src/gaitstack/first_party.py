@@ -30,7 +30,10 @@ FIRST_PARTY: dict[str, dict[str, str]] = {
         "perceive-course": "gaitstack-perception",
     },
     "gaits": {name: "gaitstack-mpc" for name in ("bound", "crawl", "gallop", "pace", "stand", "trot")},
-    "planners": {name: "gaitstack-planner-rrt" for name in ("rrt", "rrt-connect", "rrt-star")},
+    "planners": {
+        name: "gaitstack-planner-rrt"
+        for name in ("rrt", "rrt-connect", "rrt-star", "ompl-rrt-connect", "ompl-rrt", "ompl-rrt-star", "ompl-prm")
+    },
     "followers": {"dwa": "gaitstack-planner-rrt"},
     "retargeters": {"ik": "gaitstack-retarget", "joint-map": "gaitstack-retarget"},
     "reward_machines": {name: "gaitstack-reward-machines" for name in ("bound", "pace", "trot")},

@@ -37,7 +37,12 @@ def add_plan_command(app: typer.Typer) -> None:
         map_yaml: Annotated[Path, typer.Argument(help="map_server YAML")],
         start: Annotated[str, typer.Option("--start", help="start X,Y [m]")],
         goal: Annotated[str, typer.Option("--goal", help="goal X,Y [m]")],
-        planner: Annotated[str, typer.Option(help="rrt, rrt-connect or rrt-star")] = "rrt-connect",
+        planner: Annotated[
+            str,
+            typer.Option(
+                help="rrt, rrt-connect, rrt-star, or OMPL's ompl-rrt-connect, ompl-rrt, ompl-rrt-star, ompl-prm"
+            ),
+        ] = "rrt-connect",
         radius: Annotated[float, typer.Option(help="robot radius for inflation [m]")] = 0.2,
         scale: Annotated[float, typer.Option(help="map scale")] = 1.0,
         seed: Annotated[int, typer.Option(help="RNG seed")] = 0,

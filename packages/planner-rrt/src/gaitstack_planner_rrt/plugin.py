@@ -1,4 +1,5 @@
-"""Registers planners rrt, rrt-connect, rrt-star, follower dwa, terrain occupancy-map, task navigate
+"""Registers planners rrt, rrt-connect, rrt-star (and OMPL's: ompl-rrt-connect, ompl-rrt, ompl-rrt-star,
+ompl-prm, with the ompl extra), follower dwa, terrain occupancy-map, task navigate
 and the ``gaitstack plan`` command."""
 
 from __future__ import annotations
@@ -8,10 +9,18 @@ import gaitstack
 from gaitstack_planner_rrt.dwa import DWA, DWAParams
 from gaitstack_planner_rrt.navigate_task import Navigate, NavigateParams
 from gaitstack_planner_rrt.occupancy_map_terrain import MapParams, OccupancyMapTerrain
+from gaitstack_planner_rrt.ompl_planners import OMPLParams, ompl_factory
 from gaitstack_planner_rrt.rrt import RRT
 from gaitstack_planner_rrt.rrt_connect import RRTConnect
 from gaitstack_planner_rrt.rrt_params import RRTParams
 from gaitstack_planner_rrt.rrt_star import RRTStar, RRTStarParams
+
+OMPL_PLANNERS = (
+    ("ompl-rrt-connect", "RRTConnect", "OMPL's RRT-Connect on the same grid (extra: ompl)"),
+    ("ompl-rrt", "RRT", "OMPL's RRT on the same grid (extra: ompl)"),
+    ("ompl-rrt-star", "RRTstar", "OMPL's RRT* within a time budget on the same grid (extra: ompl)"),
+    ("ompl-prm", "PRM", "OMPL's PRM within a time budget on the same grid (extra: ompl)"),
+)
 
 
 @gaitstack.hookimpl
@@ -21,6 +30,8 @@ def gaitstack_planners():
         "rrt-connect", "Bidirectional RRT-Connect with shortcut smoothing", RRTConnect, RRTParams
     )
     yield gaitstack.PlannerSpec("rrt-star", "Anytime RRT* within a time budget", RRTStar, RRTStarParams)
+    for name, kind, text in OMPL_PLANNERS:
+        yield gaitstack.PlannerSpec(name, text, ompl_factory(kind, name), OMPLParams)
 
 
 @gaitstack.hookimpl
