@@ -111,6 +111,20 @@ def test_stride_law_scales_the_reference_to_walk_at_the_commanded_speed():
     assert np.allclose(at_clip.datas[0].ctrl[at_clip.ix.actuators], ref.q[at_clip._ref_index()[0]])
 
 
+def test_stride_law_on_chosen_joints_only():
+    """stride_joints: the hips' and shoulders' pitch excursions scale, every other joint is the clip's."""
+    law = {"cadence_exponent": 0.5, "stride_exponent": 0.5, "stride_joints": ("hip_pitch", "shoulder_pitch")}
+    batch = LocomotionBatch(_params(imitation=law, commands={"mode": "fixed", "fixed": (0.55, 0.0, 0.0)}), 1)
+    batch.reset()
+    ref, names = batch.reference, batch.robot.joint_names
+    s = (0.55 / ref.speed) ** 0.5
+    q = batch._ref_q(np.arange(ref.samples), np.full(ref.samples, s))
+    for j, name in enumerate(names):
+        want = s * np.ptp(ref.q[:, j]) if name.endswith(("hip_pitch", "shoulder_pitch")) else np.ptp(ref.q[:, j])
+        assert np.ptp(q[:, j]) == pytest.approx(want), name
+    assert sum(n.endswith(("hip_pitch", "shoulder_pitch")) for n in names) == 4
+
+
 @pytest.mark.filterwarnings("ignore:.*observation space (minimum|maximum) value is:UserWarning")
 def test_imitation_env_passes_check_env_with_the_methods_observation():
     env = LocomotionEnv(_params())

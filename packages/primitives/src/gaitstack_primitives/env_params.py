@@ -66,8 +66,10 @@ class ImitationParams(Params):
     walks at the commanded speed instead of asking for the clip's stride at a slower cadence;
     ``stride_exponent = 0`` keeps the clip's stride. Mind that the stride law scales the knees and
     ankles too: on humanoid22's walk at stride 0.76 the swing foot's clearance falls from 12 to 5 cm
-    and the stance foot reaches 2-3.5 cm under the floor; ``cadence_exponent = 1`` (the clip's own
-    poses, time-warped to the commanded speed) is the kinematically exact alternative."""
+    and the stance foot reaches 2-3.5 cm under the floor. ``stride_joints`` limits it to the joints
+    that set the stride (e.g. ``["hip_pitch", "shoulder_pitch"]``: clearance kept at 11.5 cm). Time-warping
+    the clip to the commanded speed (``cadence_exponent = 1``) is kinematically exact but asks for a
+    slow-motion walk, whose long single support a humanoid does not hold (48 of 48 falls at 0.55 m/s)."""
 
     residual: bool = Field(True, description="PD targets around the reference pose instead of the default pose")
     reference_init: float = Field(
@@ -81,6 +83,10 @@ class ImitationParams(Params):
     rate_range: tuple[float, float] = Field((0.5, 1.5), description="bounds of the phase rate [-]")
     stride_exponent: float = Field(0.0, ge=0, description="exponent of the command-to-stride law")
     stride_range: tuple[float, float] = Field((0.5, 1.2), description="bounds of the stride factor [-]")
+    stride_joints: tuple[str, ...] = Field(
+        (),
+        description="the joints the stride law scales: names or name endings (e.g. 'hip_pitch'); empty: all",
+    )
     contact_height: float = Field(
         0.03, gt=0, description="reference foot contact: sole within this of its lowest over the cycle [m]"
     )

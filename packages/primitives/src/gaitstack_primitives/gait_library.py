@@ -89,6 +89,7 @@ class Primitive:
                 "rate_range": tuple(ref["rate_range"]),
                 "stride_exponent": ref.get("stride_exponent", 0.0),  # primitives before it: the clip's stride
                 "stride_range": tuple(ref.get("stride_range", (0.5, 1.2))),
+                "stride_joints": tuple(ref.get("stride_joints", ())),
             }
         return LocomotionEnvParams(**(values | overrides))
 

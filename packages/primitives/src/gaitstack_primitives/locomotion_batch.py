@@ -108,6 +108,12 @@ class LocomotionBatch:
         self.control_dt = params.physics_dt * params.decimation  # = params.control_dt, on the physics grid
         self.reference = self._load_reference(params.reference) if params.reference else None
         self._q_mean = self.reference.q.mean(axis=0) if self.reference is not None else None  # (n,)
+        # (n,) 1 for the joints the stride law scales (ImitationParams.stride_joints; all when empty)
+        chosen = params.imitation.stride_joints
+        self._stride_mask = np.array(
+            [not chosen or any(name == c or name.endswith(c) for c in chosen) for name in self.robot.joint_names],
+            dtype=float,
+        )
         if params.observation == "imitation" and self.reference is None:
             raise GaitstackError(
                 "the 'imitation' observation carries the reference phase and needs a reference",
@@ -284,7 +290,8 @@ class LocomotionBatch:
         q = self.reference.q[k]
         if self.p.imitation.stride_exponent == 0.0:
             return q
-        return self._q_mean + stride[:, None] * (q - self._q_mean)
+        factor = 1.0 + (stride[:, None] - 1.0) * self._stride_mask  # (B, n): the stride on the chosen joints
+        return self._q_mean + factor * (q - self._q_mean)
 
     def _ref_index(self, ahead_s: float | np.ndarray = 0.0) -> np.ndarray:
         return self.reference.index(self.phase_s + ahead_s)
@@ -398,8 +405,9 @@ class LocomotionBatch:
             d.qpos[ix.joint_qpos] = ref.q[k]
             d.qvel[ix.joint_dof] = ref.qd[k]
         else:
-            d.qpos[ix.joint_qpos] = self._q_mean + stride * (ref.q[k] - self._q_mean)
-            d.qvel[ix.joint_dof] = stride * ref.qd[k]
+            factor = 1.0 + (stride - 1.0) * self._stride_mask  # (n,)
+            d.qpos[ix.joint_qpos] = self._q_mean + factor * (ref.q[k] - self._q_mean)
+            d.qvel[ix.joint_dof] = factor * ref.qd[k]
 
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         """Advance every environment one control period with actions (B, n); returns (obs (B, D),

@@ -118,6 +118,11 @@ class PrimitiveController(Controller):
         with np.load(path, allow_pickle=False) as z:
             self.reference = np.asarray(z["q"], dtype=float)  # (K, n) on the control grid
         self.reference_mean = self.reference.mean(axis=0)  # (n,) the stride law scales about it
+        chosen = info.get("stride_joints", []) if info else []
+        self.stride_mask = np.array(
+            [not chosen or any(n == c or n.endswith(c) for c in chosen) for n in prim.meta["action"]["joint_names"]],
+            dtype=float,
+        )
         self.ref_info = info
         self.phase_s = 0.0
 
@@ -160,7 +165,7 @@ class PrimitiveController(Controller):
         self.phase_s += self.control_dt * self._phase_rate(command.vx)
         stride, q_ref = self._stride(command.vx), self.reference[self._reference_index()]
         if stride != 1.0:
-            q_ref = self.reference_mean + stride * (q_ref - self.reference_mean)
+            q_ref = self.reference_mean + (1.0 + (stride - 1.0) * self.stride_mask) * (q_ref - self.reference_mean)
         base = q_ref if self.ref_info["residual"] else self.q_default
         q = base + self.scale * a
         zeros = np.zeros_like(q)

@@ -395,6 +395,7 @@ class TrainPrimitive(Job):
             "rate_range": list(im.rate_range),
             "stride_exponent": im.stride_exponent,
             "stride_range": list(im.stride_range),
+            "stride_joints": list(im.stride_joints),
         }
 
     def _export(
