@@ -54,10 +54,14 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|---|---|")
     for name, seed, m in rows:
         post = m["post"]
+
+        def fmt(value, spec: str, unit: str = "") -> str:  # a gait that completed no re-run has no SR
+            return "—" if value is None else f"{value:{spec}}{unit}"
+
         print(
-            f"| {name} | {seed} | {m['trials']} | {post['speed']:.3f} | {m['speed_ratio']:.2f}x | "
-            f"{post['specific_resistance']:.3f} | {m['sr_ratio']:.2f}x | {post['completed']}/{post['runs']} | "
-            f"{m['wall_s']:.0f} |"
+            f"| {name} | {seed} | {m['trials']} | {fmt(post['speed'], '.3f')} | {fmt(m['speed_ratio'], '.2f', 'x')} | "
+            f"{fmt(post['specific_resistance'], '.3f')} | {fmt(m['sr_ratio'], '.2f', 'x')} | "
+            f"{post['completed']}/{post['runs']} | {m['wall_s']:.0f} |"
         )
     hand = rows[0][2]["pre"] if rows else None
     if hand:
