@@ -125,6 +125,23 @@ def test_stride_law_on_chosen_joints_only():
     assert sum(n.endswith(("hip_pitch", "shoulder_pitch")) for n in names) == 4
 
 
+def test_reference_state_start_with_a_shorter_stride_keeps_the_feet_on_the_floor():
+    """A shorter stride with the clip's pelvis height would sink the stance foot (2-3.5 cm at 0.55 m/s):
+    the reference-state start lifts the body so that the feet reach as low as the clip's do."""
+    law = {"cadence_exponent": 0.5, "stride_exponent": 0.5, "stride_joints": ("hip_pitch",), "reference_init": 1.0}
+    for vx in (0.55, 0.96):
+        batch = LocomotionBatch(_params(imitation=law, commands={"mode": "fixed", "fixed": (vx, 0.0, 0.0)}), 8, seed=2)
+        batch.reset()
+        clip = LocomotionBatch(_params(imitation={"reference_init": 1.0}), 8, seed=2)
+        clip.reset()
+        for i in range(8):
+            low = batch._lowest_foot_point(batch.datas[i])
+            clip.phase_s[i] = batch.phase_s[i]
+            d = clip.datas[i]
+            clip._reference_state(d, int(clip.reference.index(batch.phase_s[i : i + 1])[0]))
+            assert low == pytest.approx(clip._lowest_foot_point(d), abs=1e-6), (vx, i)
+
+
 @pytest.mark.filterwarnings("ignore:.*observation space (minimum|maximum) value is:UserWarning")
 def test_imitation_env_passes_check_env_with_the_methods_observation():
     env = LocomotionEnv(_params())

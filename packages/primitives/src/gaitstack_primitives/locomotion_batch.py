@@ -108,6 +108,7 @@ class LocomotionBatch:
         self.control_dt = params.physics_dt * params.decimation  # = params.control_dt, on the physics grid
         self.reference = self._load_reference(params.reference) if params.reference else None
         self._q_mean = self.reference.q.mean(axis=0) if self.reference is not None else None  # (n,)
+        self._unit_corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=float)
         # (n,) 1 for the joints the stride law scales (ImitationParams.stride_joints; all when empty)
         chosen = params.imitation.stride_joints
         self._stride_mask = np.array(
@@ -401,13 +402,27 @@ class LocomotionBatch:
         d.qpos[ix.base_qpos + 3 : ix.base_qpos + 7] = ref.root_quat[k]
         d.qvel[ix.base_dof : ix.base_dof + 3] = ref.root_lin_vel[k]  # heading frame = world at reset
         d.qvel[ix.base_dof + 3 : ix.base_dof + 6] = ref.root_ang_vel[k]
-        if stride == 1.0:
-            d.qpos[ix.joint_qpos] = ref.q[k]
-            d.qvel[ix.joint_dof] = ref.qd[k]
-        else:
+        d.qpos[ix.joint_qpos] = ref.q[k]
+        d.qvel[ix.joint_dof] = ref.qd[k]
+        if stride != 1.0:
+            # a shorter stride with the clip's pelvis height puts the stance foot under the floor (the
+            # legs stand more upright): lift the body by how much lower the feet reach than the clip's
+            clip_low = self._lowest_foot_point(d)
             factor = 1.0 + (stride - 1.0) * self._stride_mask  # (n,)
             d.qpos[ix.joint_qpos] = self._q_mean + factor * (ref.q[k] - self._q_mean)
             d.qvel[ix.joint_dof] = factor * ref.qd[k]
+            d.qpos[ix.base_qpos + 2] += clip_low - self._lowest_foot_point(d)
+
+    def _lowest_foot_point(self, d: mujoco.MjData) -> float:
+        """The lowest corner of the feet's bounding boxes [m] at ``d``'s configuration."""
+        mujoco.mj_kinematics(self.model, d)
+        low = np.inf
+        for g in self.ix.foot_geoms:
+            centre, half = self.model.geom_aabb[g, :3], self.model.geom_aabb[g, 3:]
+            corners = centre + half * self._unit_corners  # (8, 3) in the geom frame
+            z = d.geom_xpos[g, 2] + corners @ d.geom_xmat[g].reshape(3, 3)[2]
+            low = min(low, float(z.min()))
+        return low
 
     def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, Any]]:
         """Advance every environment one control period with actions (B, n); returns (obs (B, D),
