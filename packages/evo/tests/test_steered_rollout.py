@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from gaitstack import ControlContext, RobotDescription, build_world
 from gaitstack.sim.state_reader import StateReader
-from gaitstack_evo.clock_gait import ClockGait, ClockGaitParams
+from gaitstack.world.flat import FlatGround, FlatParams
+from gaitstack_evo.clock_gait import ClockGait, ClockGaitParams, ClockReference
 from gaitstack_evo.rhex_trials import RhexTrialRunner, TrialParams
-from gaitstack_evo.steered_rollout import ClockReference
 from gaitstack_robots import robot_folder
 
 
@@ -18,20 +18,35 @@ def rhex():
     return RobotDescription.from_folder(robot_folder("rhex"))
 
 
-def test_clock_reference_equals_the_gaits(rhex):
-    from gaitstack.world.flat import FlatGround, FlatParams
+def test_clock_reference_follows_the_gait_law_leg_by_leg(rhex):
+    """The vectorised reference (ClockGait's and the fast path's) against the module docstring's law
+    worked out one leg and one time at a time with clock_angle: tripod B half a cycle behind, the
+    left stride shortened and the right lengthened by the turn command, no motion before start_time."""
+    import math
 
-    world = build_world(rhex, [("flat", FlatGround(FlatParams()))])
+    from gaitstack_evo.clock_gait import TRIPOD_B, clock_angle
+
     gait = ClockGaitParams(period=0.7, duty=0.45, sweep=1.1, offset=0.2, trim=0.1, start_time=0.3)
-    controller = ClockGait(gait)
-    controller.reset(ControlContext(rhex, world, 0.001, 0.002), StateReader(world).read(world.make_data()))
     reference = ClockReference(gait, rhex.joint_names)
     times = np.linspace(0.0, 3.0, 157)
     for yaw_rate in (0.0, 0.4, -1.3):
         theta, rate = reference.at(times, yaw_rate)
-        for k, t in enumerate(times):
-            want_theta, want_rate = controller.reference(float(t), yaw_rate)
-            assert np.allclose(theta[k], want_theta, atol=1e-12) and np.allclose(rate[k], want_rate, atol=1e-12)
+        for j, name in enumerate(rhex.joint_names):
+            leg = name.split("_")[0]
+            side = 1.0 if leg.startswith("L") else -1.0
+            sweep = min(
+                gait.sweep * min(max(1.0 - side * (gait.trim / 2 + gait.k_turn * yaw_rate), 0.2), 1.8),
+                2 * math.pi - 0.1,
+            )
+            for k, t in enumerate(times):
+                cycles = max(t - gait.start_time, 0.0) / gait.period + (0.5 if leg in TRIPOD_B else 0.0)
+                th, r = clock_angle(np.array([cycles % 1.0]), gait.duty, sweep, gait.offset)
+                assert theta[k, j] == pytest.approx(th[0] + 2 * math.pi * math.floor(cycles), abs=1e-12)
+                assert rate[k, j] == pytest.approx(0.0 if t < gait.start_time else r[0] / gait.period, abs=1e-12)
+    controller = ClockGait(gait)
+    world = build_world(rhex, [("flat", FlatGround(FlatParams()))])
+    controller.reset(ControlContext(rhex, world, 0.001, 0.002), StateReader(world).read(world.make_data()))
+    assert np.array_equal(controller.reference(1.234, 0.4)[0], reference.at(np.array([1.234]), 0.4)[0][0])
 
 
 @pytest.mark.slow

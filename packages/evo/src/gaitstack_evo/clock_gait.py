@@ -52,8 +52,9 @@ class ClockGaitParams(Params):
         return cls(**dict(zip(GENES, genes.tolist())), **extra)
 
 
-def clock_angle(s: np.ndarray, duty: float, sweep: float, offset: float) -> tuple[np.ndarray, np.ndarray]:
-    """(theta [rad], dtheta/ds [rad per cycle]) at clock phases s in [0, 1) (no full turns added)."""
+def clock_angle(s: np.ndarray, duty: float, sweep: float | np.ndarray, offset: float) -> tuple[np.ndarray, np.ndarray]:
+    """(theta [rad], dtheta/ds [rad per cycle]) at clock phases s in [0, 1) (no full turns added);
+    ``sweep`` a number or one per leg, broadcast against ``s`` (..., legs)."""
     stance = s < duty
     theta = np.where(
         stance,
@@ -62,6 +63,30 @@ def clock_angle(s: np.ndarray, duty: float, sweep: float, offset: float) -> tupl
     )
     rate = np.where(stance, sweep / duty, (2 * math.pi - sweep) / (1 - duty))
     return theta, rate
+
+
+class ClockReference:
+    """The clock reference over many times at once: ``at(t (T,), yaw_rate) -> (theta (T, 6),
+    theta_dot (T, 6))`` [rad, rad/s], unfiltered, for hips named as rhex's (``L1_hip`` ...): the tripod
+    shifts and the per-side stride of the module docstring. :class:`ClockGait` reads it one time at a
+    time; the corridor trial's fast path (``steered_rollout.py``) tabulates a whole chunk."""
+
+    def __init__(self, gait: ClockGaitParams, joint_names: tuple[str, ...] | list[str]) -> None:
+        names = [n.split("_")[0] for n in joint_names]  # "L1_hip" -> "L1"
+        self.p = gait
+        self.shift = np.array([0.5 if n in TRIPOD_B else 0.0 for n in names])  # (6,)
+        self.side = np.array([1.0 if n.startswith("L") else -1.0 for n in names])  # (6,)
+
+    def at(self, t: np.ndarray, yaw_rate: float) -> tuple[np.ndarray, np.ndarray]:
+        p = self.p
+        t = np.asarray(t, dtype=float)
+        cycles = np.maximum(t - p.start_time, 0.0)[:, None] / p.period + self.shift  # (T, 6)
+        s, turns = np.mod(cycles, 1.0), np.floor(cycles)
+        scale = np.clip(1.0 - self.side * (p.trim / 2 + p.k_turn * yaw_rate), 0.2, 1.8)
+        sweep = np.minimum(p.sweep * scale, 2 * math.pi - 0.1)  # (6,)
+        theta, rate = clock_angle(s, p.duty, sweep, p.offset)
+        rate = np.where((t < p.start_time)[:, None], 0.0, rate / p.period)
+        return theta + 2 * math.pi * turns, rate
 
 
 class ClockGait(Controller):
@@ -75,8 +100,7 @@ class ClockGait(Controller):
             raise GaitstackError(
                 f"rhex-clock drives 6 hips, robot '{robot.name}' has {len(names)} joints", where="controller"
             )
-        self._shift = np.array([0.5 if n in TRIPOD_B else 0.0 for n in names])
-        self._side = np.array([1.0 if n.startswith("L") else -1.0 for n in names])
+        self._reference = ClockReference(self.p, robot.joint_names)
         self._t0 = state.t
         self._filtered = state.q.copy()
         self._n = len(names)
@@ -84,19 +108,8 @@ class ClockGait(Controller):
 
     def reference(self, t: float, yaw_rate: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
         """Unfiltered (theta (6,), theta_dot (6,)) at time t after the start [s]."""
-        p = self.p
-        cycles = max(t - p.start_time, 0.0) / p.period + self._shift
-        s, turns = np.mod(cycles, 1.0), np.floor(cycles)
-        scale = np.clip(1.0 - self._side * (p.trim / 2 + p.k_turn * yaw_rate), 0.2, 1.8)
-        sweep = np.minimum(p.sweep * scale, 2 * math.pi - 0.1)
-        theta = np.empty(self._n)
-        rate = np.empty(self._n)
-        for i in range(self._n):
-            th, r = clock_angle(np.array([s[i]]), p.duty, float(sweep[i]), p.offset)
-            theta[i], rate[i] = th[0] + 2 * math.pi * turns[i], r[0] / p.period
-        if t < p.start_time:
-            rate[:] = 0.0
-        return theta, rate
+        theta, rate = self._reference.at(np.array([t]), yaw_rate)
+        return theta[0], rate[0]
 
     def compute(self, state: RobotState, command: VelocityCommand) -> JointCommand:
         theta, rate = self.reference(state.t - self._t0, command.yaw_rate)

@@ -27,37 +27,10 @@ import numpy as np
 from gaitstack import JointCommand, PDServo, World, steps_per_tick
 from mujoco import rollout as mj_rollout
 
-from gaitstack_evo.clock_gait import TRIPOD_B, ClockGaitParams
+from gaitstack_evo.clock_gait import ClockGaitParams, ClockReference
 from gaitstack_evo.rhex_trials import Situation, TrialParams, TrialState, next_state
 
 STATE_SPEC = mujoco.mjtState.mjSTATE_FULLPHYSICS
-
-
-class ClockReference:
-    """The ``rhex-clock`` reference of :class:`~gaitstack_evo.clock_gait.ClockGait`, vectorised over
-    times: ``at(t (T,), yaw_rate) -> (theta (T, 6), theta_dot (T, 6))`` [rad, rad/s]."""
-
-    def __init__(self, gait: ClockGaitParams, joint_names: tuple[str, ...]) -> None:
-        names = [n.split("_")[0] for n in joint_names]
-        self.p = gait
-        self.shift = np.array([0.5 if n in TRIPOD_B else 0.0 for n in names])  # (6,)
-        self.side = np.array([1.0 if n.startswith("L") else -1.0 for n in names])  # (6,)
-
-    def at(self, t: np.ndarray, yaw_rate: float) -> tuple[np.ndarray, np.ndarray]:
-        p = self.p
-        cycles = np.maximum(t - p.start_time, 0.0)[:, None] / p.period + self.shift  # (T, 6)
-        s, turns = np.mod(cycles, 1.0), np.floor(cycles)
-        scale = np.clip(1.0 - self.side * (p.trim / 2 + p.k_turn * yaw_rate), 0.2, 1.8)
-        sweep = np.minimum(p.sweep * scale, 2 * math.pi - 0.1)  # (6,)
-        stance = s < p.duty
-        theta = np.where(
-            stance,
-            p.offset - sweep / 2 + sweep * s / p.duty,
-            p.offset + sweep / 2 + (2 * math.pi - sweep) * (s - p.duty) / (1 - p.duty),
-        )
-        rate = np.where(stance, sweep / p.duty, (2 * math.pi - sweep) / (1 - p.duty)) / p.period
-        rate = np.where((t < p.start_time)[:, None], 0.0, rate)
-        return theta + 2 * math.pi * turns, rate
 
 
 class SteeredChunkTrial:
