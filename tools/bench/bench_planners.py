@@ -51,33 +51,16 @@ def queries(inflated, graph, rng, n):
 
 
 def ompl_planner(kind: str):
-    from ompl import base as ob
+    from gaitstack_planner_rrt.ompl_planners import grid_setup
     from ompl import geometric as og
     from ompl import util as ou
 
     ou.setLogLevel(ou.LogLevel.LOG_ERROR)
 
     def plan(inflated, start, goal, budget=1.0):
-        rows, cols = inflated.blocked.shape
-        space = ob.RealVectorStateSpace(2)
-        bounds = ob.RealVectorBounds(2)
-        bounds.setLow(0, 0.0)
-        bounds.setHigh(0, float(cols))
-        bounds.setLow(1, 0.0)
-        bounds.setHigh(1, float(rows))
-        space.setBounds(bounds)
-        ss = og.SimpleSetup(space)
-        blocked = inflated.blocked
-
-        def valid(state):
-            u, v = state[0], state[1]
-            return 0 <= u < cols and 0 <= v < rows and not blocked[int(v), int(u)]
-
-        ss.setStateValidityChecker(valid)
+        # OMPL's own motion checks: a Python state callback every 0.5 cells along each motion
+        space, ss = grid_setup(inflated, start, goal)
         ss.getSpaceInformation().setStateValidityCheckingResolution(0.5 / space.getMaximumExtent())
-        a, b = space.allocState(), space.allocState()
-        a[0], a[1], b[0], b[1] = float(start[0]), float(start[1]), float(goal[0]), float(goal[1])
-        ss.setStartAndGoalStates(a, b)
         planner = (og.RRTConnect if kind == "RRTConnect" else og.RRT)(ss.getSpaceInformation())
         planner.setRange(10.0)
         ss.setPlanner(planner)

@@ -27,6 +27,11 @@ OPTIMIZERS = {
 }
 
 
+def fmt(value, spec: str, unit: str = "") -> str:
+    """A figure for the table; a dash for none (a gait that completed no re-run has no SR)."""
+    return "—" if value is None else f"{value:{spec}}{unit}"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--manifest", default="integration/manifests/tune-rhex-nelder-mead.toml")
@@ -54,10 +59,6 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|---|---|")
     for name, seed, m in rows:
         post = m["post"]
-
-        def fmt(value, spec: str, unit: str = "") -> str:  # a gait that completed no re-run has no SR
-            return "—" if value is None else f"{value:{spec}}{unit}"
-
         print(
             f"| {name} | {seed} | {m['trials']} | {fmt(post['speed'], '.3f')} | {fmt(m['speed_ratio'], '.2f', 'x')} | "
             f"{fmt(post['specific_resistance'], '.3f')} | {fmt(m['sr_ratio'], '.2f', 'x')} | "

@@ -163,6 +163,7 @@ class SparseMPCSolver:
         diagonal = a_rank[np.eye(N_STATE, dtype=bool)]
         self._ax[csc_of_slot[(a_steps[:, :, 0] + diagonal).ravel()]] = -1.0  # -A_k's identity part
         self._constants: tuple[float, float] | None = None  # (dt, mass) the constant entries hold
+        self._inverse: tuple[np.ndarray, np.ndarray] | None = None  # (body inertia, its inverse)
 
     def _update_values(self, inst: MPCInstance) -> np.ndarray:
         """``Ax`` for ``inst``: the same values as the blocks of :func:`discrete_blocks` would give
@@ -181,10 +182,10 @@ class SparseMPCSolver:
         return ax
 
     def _inertia_inv(self, inertia: np.ndarray) -> np.ndarray:
-        cached = getattr(self, "_inv_cache", None)
-        if cached is None or not np.array_equal(cached[0], inertia):
-            cached = self._inv_cache = (inertia.copy(), np.linalg.inv(inertia))
-        return cached[1]
+        """I^-1 of the body inertia (3, 3), inverted again only when the instance's inertia changes."""
+        if self._inverse is None or not np.array_equal(self._inverse[0], inertia):
+            self._inverse = (inertia.copy(), np.linalg.inv(inertia))
+        return self._inverse[1]
 
     def solve(self, inst: MPCInstance) -> SolveResult:
         start = time.perf_counter()

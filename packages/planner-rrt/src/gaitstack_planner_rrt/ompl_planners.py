@@ -94,22 +94,7 @@ class OMPLPlanner:
             ou.RNG.setSeed(int(rng.integers(1, 2**31 - 1)))
             _SEEDED = True
         t0 = time.perf_counter()
-        rows, cols = grid.blocked.shape
-        space = ob.RealVectorStateSpace(2)
-        bounds = ob.RealVectorBounds(2)
-        bounds.setLow(0, 0.0)
-        bounds.setHigh(0, float(cols))
-        bounds.setLow(1, 0.0)
-        bounds.setHigh(1, float(rows))
-        space.setBounds(bounds)
-        setup = og.SimpleSetup(space)
-        blocked = grid.blocked
-
-        def state_valid(state) -> bool:  # single states (samples, the start and goal)
-            u, v = state[0], state[1]
-            return 0 <= u < cols and 0 <= v < rows and not blocked[int(v), int(u)]
-
-        setup.setStateValidityChecker(state_valid)
+        space, setup = grid_setup(grid, start, goal)
         info = setup.getSpaceInformation()
         checked = [0]
 
@@ -122,9 +107,6 @@ class OMPLPlanner:
 
         validator = GridMotionValidator(info)
         info.setMotionValidator(validator)
-        a, b = space.allocState(), space.allocState()
-        a[0], a[1], b[0], b[1] = float(start[0]), float(start[1]), float(goal[0]), float(goal[1])
-        setup.setStartAndGoalStates(a, b)
         planner = getattr(og, self.kind)(info)
         if hasattr(planner, "setRange"):
             planner.setRange(p.range)
@@ -178,6 +160,32 @@ class OMPLPlanner:
             checked[0],
             stats={"ompl_planner": self.kind, "motions_checked": checked[0]},
         )
+
+
+def grid_setup(grid: InflatedGrid, start: np.ndarray, goal: np.ndarray):
+    """(space, SimpleSetup) of a plan on ``grid``: OMPL's 2-D real vector space over the grid's
+    coordinates [cells], a state valid where its cell is free on the inflated grid, the query set."""
+    ob, og, _ = import_ompl()
+    rows, cols = grid.blocked.shape
+    space = ob.RealVectorStateSpace(2)
+    bounds = ob.RealVectorBounds(2)
+    bounds.setLow(0, 0.0)
+    bounds.setHigh(0, float(cols))
+    bounds.setLow(1, 0.0)
+    bounds.setHigh(1, float(rows))
+    space.setBounds(bounds)
+    setup = og.SimpleSetup(space)
+    blocked = grid.blocked
+
+    def state_valid(state) -> bool:  # single states (samples, the start and goal; OMPL's own motion checks)
+        u, v = state[0], state[1]
+        return 0 <= u < cols and 0 <= v < rows and not blocked[int(v), int(u)]
+
+    setup.setStateValidityChecker(state_valid)
+    a, b = space.allocState(), space.allocState()
+    a[0], a[1], b[0], b[1] = float(start[0]), float(start[1]), float(goal[0]), float(goal[1])
+    setup.setStartAndGoalStates(a, b)
+    return space, setup
 
 
 def _path_array(path) -> np.ndarray:

@@ -44,6 +44,7 @@ from gaitstack_primitives.observation import (
     quat_to_rotation,
 )
 from gaitstack_primitives.reference_motion import ReferenceMotion
+from gaitstack_primitives.reference_speed_law import scaled_reference, speed_law, stride_mask
 
 
 def load_machine(ref, robot: RobotDescription, where: str = "env.reward_machine"):
@@ -109,12 +110,7 @@ class LocomotionBatch:
         self.reference = self._load_reference(params.reference) if params.reference else None
         self._q_mean = self.reference.q.mean(axis=0) if self.reference is not None else None  # (n,)
         self._unit_corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=float)
-        # (n,) 1 for the joints the stride law scales (ImitationParams.stride_joints; all when empty)
-        chosen = params.imitation.stride_joints
-        self._stride_mask = np.array(
-            [not chosen or any(name == c or name.endswith(c) for c in chosen) for name in self.robot.joint_names],
-            dtype=float,
-        )
+        self._stride_mask = stride_mask(self.robot.joint_names, params.imitation.stride_joints)  # (n,)
         if params.observation == "imitation" and self.reference is None:
             raise GaitstackError(
                 "the 'imitation' observation carries the reference phase and needs a reference",
@@ -270,20 +266,14 @@ class LocomotionBatch:
         return self.reference.phase_angle(self.phase_s)
 
     def _phase_rate(self) -> np.ndarray:
-        """(B,) reference cycles per cycle period: the cadence law of ImitationParams."""
-        im, ref = self.p.imitation, self.reference
-        if im.cadence_exponent == 0.0 or ref.speed < 0.05:
-            return np.ones(self.num_envs)
-        ratio = np.maximum(self.command[:, 0], 0.0) / ref.speed
-        return np.clip(ratio**im.cadence_exponent, *im.rate_range)
+        """(B,) reference cycles per cycle period: the cadence law (reference_speed_law.py)."""
+        im = self.p.imitation
+        return speed_law(self.command[:, 0], self.reference.speed, im.cadence_exponent, im.rate_range)
 
     def _stride(self) -> np.ndarray:
-        """(B,) stride factor of the reference for each environment's command (ImitationParams)."""
-        im, ref = self.p.imitation, self.reference
-        if im.stride_exponent == 0.0 or ref.speed < 0.05:
-            return np.ones(self.num_envs)
-        ratio = np.maximum(self.command[:, 0], 0.0) / ref.speed
-        return np.clip(ratio**im.stride_exponent, *im.stride_range)
+        """(B,) stride factor of the reference for each environment's command (reference_speed_law.py)."""
+        im = self.p.imitation
+        return speed_law(self.command[:, 0], self.reference.speed, im.stride_exponent, im.stride_range)
 
     def _ref_q(self, k: np.ndarray, stride: np.ndarray) -> np.ndarray:
         """(B, n) reference joint positions at samples k (B,) with each environment's stride (B,):
@@ -291,8 +281,7 @@ class LocomotionBatch:
         q = self.reference.q[k]
         if self.p.imitation.stride_exponent == 0.0:
             return q
-        factor = 1.0 + (stride[:, None] - 1.0) * self._stride_mask  # (B, n): the stride on the chosen joints
-        return self._q_mean + factor * (q - self._q_mean)
+        return scaled_reference(q, self._q_mean, stride[:, None], self._stride_mask)
 
     def _ref_index(self, ahead_s: float | np.ndarray = 0.0) -> np.ndarray:
         return self.reference.index(self.phase_s + ahead_s)
@@ -408,9 +397,8 @@ class LocomotionBatch:
             # a shorter stride with the clip's pelvis height puts the stance foot under the floor (the
             # legs stand more upright): lift the body by how much lower the feet reach than the clip's
             clip_low = self._lowest_foot_point(d)
-            factor = 1.0 + (stride - 1.0) * self._stride_mask  # (n,)
-            d.qpos[ix.joint_qpos] = self._q_mean + factor * (ref.q[k] - self._q_mean)
-            d.qvel[ix.joint_dof] = factor * ref.qd[k]
+            d.qpos[ix.joint_qpos] = scaled_reference(ref.q[k], self._q_mean, stride, self._stride_mask)
+            d.qvel[ix.joint_dof] = (1.0 + (stride - 1.0) * self._stride_mask) * ref.qd[k]  # its derivative
             d.qpos[ix.base_qpos + 2] += clip_low - self._lowest_foot_point(d)
 
     def _lowest_foot_point(self, d: mujoco.MjData) -> float:

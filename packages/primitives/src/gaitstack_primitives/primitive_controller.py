@@ -31,6 +31,7 @@ from gaitstack_primitives.observation import (
     build_observation,
     observed_command,
 )
+from gaitstack_primitives.reference_speed_law import scaled_reference, speed_law, stride_mask
 
 
 class PrimitiveParams(Params):
@@ -118,29 +119,19 @@ class PrimitiveController(Controller):
         with np.load(path, allow_pickle=False) as z:
             self.reference = np.asarray(z["q"], dtype=float)  # (K, n) on the control grid
         self.reference_mean = self.reference.mean(axis=0)  # (n,) the stride law scales about it
-        chosen = info.get("stride_joints", []) if info else []
-        self.stride_mask = np.array(
-            [not chosen or any(n == c or n.endswith(c) for c in chosen) for n in prim.meta["action"]["joint_names"]],
-            dtype=float,
-        )
+        self.stride_mask = stride_mask(prim.meta["action"]["joint_names"], info.get("stride_joints", []))
         self.ref_info = info
         self.phase_s = 0.0
 
     def _phase_rate(self, vx: float) -> float:
         info = self.ref_info
-        if info["cadence_exponent"] == 0.0 or info["speed"] < 0.05:
-            return 1.0
-        lo, hi = info["rate_range"]
-        return float(np.clip((max(vx, 0.0) / info["speed"]) ** info["cadence_exponent"], lo, hi))
+        return float(speed_law(vx, info["speed"], info["cadence_exponent"], tuple(info["rate_range"])))
 
     def _stride(self, vx: float) -> float:
-        """The training's stride law (ImitationParams); 1 for primitives trained without one."""
+        """The training's stride law; 1 for primitives trained without one."""
         info = self.ref_info
         exponent = info.get("stride_exponent", 0.0)
-        if exponent == 0.0 or info["speed"] < 0.05:
-            return 1.0
-        lo, hi = info["stride_range"]
-        return float(np.clip((max(vx, 0.0) / info["speed"]) ** exponent, lo, hi))
+        return float(speed_law(vx, info["speed"], exponent, tuple(info.get("stride_range", (1.0, 1.0)))))
 
     def _reference_index(self) -> int:
         period, k = self.ref_info["period_s"], len(self.reference)
@@ -165,7 +156,7 @@ class PrimitiveController(Controller):
         self.phase_s += self.control_dt * self._phase_rate(command.vx)
         stride, q_ref = self._stride(command.vx), self.reference[self._reference_index()]
         if stride != 1.0:
-            q_ref = self.reference_mean + (1.0 + (stride - 1.0) * self.stride_mask) * (q_ref - self.reference_mean)
+            q_ref = scaled_reference(q_ref, self.reference_mean, stride, self.stride_mask)
         base = q_ref if self.ref_info["residual"] else self.q_default
         q = base + self.scale * a
         zeros = np.zeros_like(q)

@@ -113,7 +113,6 @@ class StateReader:
         self._qvel_index = np.concatenate([base_v, idx.joint_dof]).astype(np.intp)  # (6 + n,)
         self._force_index = np.asarray(idx.actuators, dtype=np.intp)  # (n,)
         self._site_index = (3 * np.asarray(idx.foot_sites)[:, None] + np.arange(3)).reshape(-1).astype(np.intp)
-        self._n_feet = n_feet
         # geom id -> foot index (or -1), -> terrain feature (or -1), is a robot geom: Python lists,
         # since a legged robot has a handful of contacts, where numpy's per-call cost dominates. One
         # entry more than ngeom: a contact's geom -1 (a flex) reads that last, neutral entry.
