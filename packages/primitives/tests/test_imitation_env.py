@@ -142,6 +142,28 @@ def test_reference_state_start_with_a_shorter_stride_keeps_the_feet_on_the_floor
             assert low == pytest.approx(clip._lowest_foot_point(d), abs=1e-6), (vx, i)
 
 
+def test_reference_state_start_moves_at_the_commanded_speed():
+    """At a slow command the reference-state start has the speed laws' velocities, not the clip's: the
+    pelvis forward at cadence x stride x the clip's (the command), the joints at the cadence."""
+    law = {"cadence_exponent": 0.5, "stride_exponent": 0.5, "stride_joints": ("hip_pitch",), "reference_init": 1.0}
+    batch = LocomotionBatch(_params(imitation=law, commands={"mode": "fixed", "fixed": (0.55, 0.0, 0.0)}), 8, seed=3)
+    batch.reset()
+    ref, ix = batch.reference, batch.ix
+    rate, stride = batch._phase_rate()[0], batch._stride()[0]
+    assert rate * stride * ref.speed == pytest.approx(0.55)
+    knees = [j for j, name in enumerate(batch.robot.joint_names) if name.endswith("knee")]
+    for i in range(8):
+        k = int(ref.index(batch.phase_s[i : i + 1])[0])
+        v = batch.datas[i].qvel
+        assert v[ix.base_dof] == pytest.approx(rate * stride * ref.root_lin_vel[k, 0])
+        assert v[ix.base_dof + 1 : ix.base_dof + 6] == pytest.approx(
+            rate * np.concatenate([ref.root_lin_vel[k, 1:], ref.root_ang_vel[k]])
+        )
+        assert v[ix.joint_dof][knees] == pytest.approx(rate * ref.qd[k][knees])
+    forward = [batch.datas[i].qvel[ix.base_dof] for i in range(8)]
+    assert np.mean(forward) == pytest.approx(0.55, abs=0.15)  # the clip's 0.96 before
+
+
 @pytest.mark.filterwarnings("ignore:.*observation space (minimum|maximum) value is:UserWarning")
 def test_imitation_env_passes_check_env_with_the_methods_observation():
     env = LocomotionEnv(_params())

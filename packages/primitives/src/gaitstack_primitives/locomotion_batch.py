@@ -335,13 +335,16 @@ class LocomotionBatch:
         if ref is not None:
             rsi = self.rng.random(len(index)) < self.p.imitation.reference_init
             self.phase_s[index] = np.where(rsi, self.rng.uniform(0.0, ref.period_s, len(index)), 0.0)
-        stride = np.ones(self.num_envs)
-        if ref is not None and self.p.imitation.stride_exponent != 0.0:
-            # the first command sets the starting stride: drawn before the states (only then, so that
-            # the random stream of references without stride scaling stays as it was)
+        stride = rate = np.ones(self.num_envs)
+        command_first = ref is not None and (
+            self.p.imitation.stride_exponent != 0.0 or self.p.imitation.cadence_exponent != 0.0
+        )
+        if command_first:
+            # the first command sets the starting cadence and stride: drawn before the states (only with
+            # a speed law, so that the random stream of the other references stays as it was)
             self.commands.reset(index, self.rng)
             self.command[index] = self.commands.at(np.zeros(self.num_envs))[index]
-            stride = self._stride()
+            stride, rate = self._stride(), self._phase_rate()
         self.randomizer.reset(index, self.rng, ix.base_body, ix.actuators)
         self.randomizer.clear_delay(index)
         if self.grid is not None:
@@ -361,7 +364,7 @@ class LocomotionBatch:
                 d.qpos[ix.base_qpos : ix.base_qpos + 2] = (x, y)
                 d.qpos[ix.base_qpos + 2] += self.world.ground_height(float(x), float(y))
             if ref is not None and rsi[j]:
-                self._reference_state(d, int(ref.index(self.phase_s[i : i + 1])[0]), float(stride[i]))
+                self._reference_state(d, int(ref.index(self.phase_s[i : i + 1])[0]), float(stride[i]), float(rate[i]))
             d.qpos[ix.joint_qpos] += self.rng.normal(0.0, self.p.init_noise, self.n)
             d.ctrl[ix.actuators] = (
                 d.qpos[ix.joint_qpos] if ref is not None and self.p.imitation.residual else self.q_default
@@ -374,31 +377,34 @@ class LocomotionBatch:
         self.steps[index] = 0
         self.yaw_error[index] = 0.0
         self.heading[index] = quat_to_rpy(self.qpos[index][:, ix.base_qpos + 3 : ix.base_qpos + 7])[:, 2]
-        if ref is None or self.p.imitation.stride_exponent == 0.0:
+        if not command_first:
             self.commands.reset(index, self.rng)
             self.command[index] = self.commands.at(np.zeros(self.num_envs))[index]
         if self.vrm is not None:
             self.vrm.reset(mask)
         return self.randomizer.noisy(self.observe(), self.rng)
 
-    def _reference_state(self, d: mujoco.MjData, k: int, stride: float = 1.0) -> None:
+    def _reference_state(self, d: mujoco.MjData, k: int, stride: float = 1.0, rate: float = 1.0) -> None:
         """Put one environment in the reference's state at sample k (reference state initialisation):
-        joints and their velocities (their excursions scaled by ``stride``), pelvis height,
-        orientation and velocity, at the world origin."""
+        joints (their excursions scaled by ``stride``), pelvis height and orientation, at the world
+        origin, and the velocities of the reference as the speed laws play it at ``rate`` clip cycles per
+        cycle: the root's forward velocity times ``rate * stride`` (the commanded speed), its sideways,
+        vertical and angular velocities times ``rate``, the joints' times ``rate`` and their stride factor."""
         ref, ix = self.reference, self.ix
         ground = self.world.ground_height(float(d.qpos[ix.base_qpos]), float(d.qpos[ix.base_qpos + 1]))
         d.qpos[ix.base_qpos + 2] = ground + ref.root_height[k]
         d.qpos[ix.base_qpos + 3 : ix.base_qpos + 7] = ref.root_quat[k]
-        d.qvel[ix.base_dof : ix.base_dof + 3] = ref.root_lin_vel[k]  # heading frame = world at reset
-        d.qvel[ix.base_dof + 3 : ix.base_dof + 6] = ref.root_ang_vel[k]
+        # heading frame = world at reset: forward (x) at the commanded speed, the sway and bob at the cadence
+        d.qvel[ix.base_dof : ix.base_dof + 3] = rate * np.array([stride, 1.0, 1.0]) * ref.root_lin_vel[k]
+        d.qvel[ix.base_dof + 3 : ix.base_dof + 6] = rate * ref.root_ang_vel[k]
         d.qpos[ix.joint_qpos] = ref.q[k]
-        d.qvel[ix.joint_dof] = ref.qd[k]
+        d.qvel[ix.joint_dof] = rate * ref.qd[k]
         if stride != 1.0:
             # a shorter stride with the clip's pelvis height puts the stance foot under the floor (the
             # legs stand more upright): lift the body by how much lower the feet reach than the clip's
             clip_low = self._lowest_foot_point(d)
             d.qpos[ix.joint_qpos] = scaled_reference(ref.q[k], self._q_mean, stride, self._stride_mask)
-            d.qvel[ix.joint_dof] = (1.0 + (stride - 1.0) * self._stride_mask) * ref.qd[k]  # its derivative
+            d.qvel[ix.joint_dof] = rate * (1.0 + (stride - 1.0) * self._stride_mask) * ref.qd[k]  # its derivative
             d.qpos[ix.base_qpos + 2] += clip_low - self._lowest_foot_point(d)
 
     def _lowest_foot_point(self, d: mujoco.MjData) -> float:
