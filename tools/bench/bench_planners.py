@@ -2,7 +2,8 @@
 
 Maps: the three real maps in $GAITSTACK_DATA/maps (when set) and 5 generated ones; 10 start/goal
 queries per map, drawn among free cells with a grid path between them (so every query is solvable).
-Robot radius 0.1 m (the maps' own scale). OMPL plans in a 2-D real vector space over the map with a
+Robot radius 0.1 m (the maps' own scale). Then the growth of the RRT-Connects' median time to first
+path with the map's size (generated maps of 1 to 8 times the cells, clutter of the same density). OMPL plans in a 2-D real vector space over the map with a
 validity checker on the *same* inflated grid (a Python callback), checking resolution equal to our
 0.5-cell check step, range equal to our 10-cell step; its paths are simplified with
 ``simplifySolution``. Beside them the registered ``ompl-rrt-connect`` and ``ompl-rrt`` planners
@@ -30,7 +31,7 @@ from gaitstack_planner_rrt.grid_shortest_path import grid_graph, shortest_length
 from gaitstack_planner_rrt.planning_result import PlanningError
 from gaitstack_planner_rrt.ros_map import load_map
 from gaitstack_planner_rrt.rrt import RRT
-from gaitstack_planner_rrt.rrt_connect import RRTConnect
+from gaitstack_planner_rrt.rrt_connect import RRTConnect, RRTConnectParams
 from gaitstack_planner_rrt.rrt_star import RRTStar, RRTStarParams
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -76,6 +77,43 @@ def ompl_planner(kind: str):
     return plan
 
 
+def growth(ours: dict, theirs: dict, n_queries: int) -> None:
+    """Median time to first path on generated maps of 1, 2, 4 and 8 times 200 x 200 cells (boxes in
+    proportion to the area, so the clutter's density stays), and its growth per doubling of cells."""
+    names = [n for n in ours if "rrt-connect" in n] + [n for n in theirs if "RRTConnect" in n]
+    sides = [200, 283, 400, 566]
+    medians: dict[str, list[float]] = {name: [] for name in names}
+    for side in sides:
+        times: dict[str, list[float]] = {name: [] for name in names}
+        for k in range(3):
+            grid = random_rooms_map(np.random.default_rng(200 + k), side, side, n_boxes=int(25 * (side / 200) ** 2))
+            inflated = grid.inflate(RADIUS)
+            graph = grid_graph(inflated)
+            for q, (s, g, _ref) in enumerate(queries(inflated, graph, np.random.default_rng(7), n_queries)):
+                for name in names:
+                    if name in ours:
+                        try:
+                            times[name].append(
+                                ours[name].plan(inflated, s, g, np.random.default_rng(q)).time_to_first_path_s
+                            )
+                        except PlanningError:
+                            times[name].append(np.inf)
+                    else:
+                        out = theirs[name](inflated, s, g)
+                        times[name].append(np.inf if out is None else out[0])
+        for name in names:
+            medians[name].append(float(np.median(times[name])) * 1e3)
+    print(
+        f"\nGrowth with the map: generated rooms maps, 3 maps x {n_queries} queries per size, median time to first path [ms]\n"
+    )
+    print("| planner | " + " | ".join(f"{s} x {s}" for s in sides) + " | growth per doubling of cells |")
+    print("|---|" + "---|" * (len(sides) + 1))
+    for name in names:
+        m = np.array(medians[name])
+        per_doubling = float(np.exp(np.polyfit(np.arange(len(sides)), np.log(m), 1)[0]))
+        print(f"| {name} | " + " | ".join(f"{v:.2f}" for v in m) + f" | {per_doubling:.2f}x |")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--queries", type=int, default=10)
@@ -88,7 +126,9 @@ def main() -> None:
     for k in range(5):
         maps.append((f"generated-{k}", random_rooms_map(np.random.default_rng(100 + k))))
     ours = {
-        "gaitstack rrt-connect": RRTConnect(),
+        "gaitstack rrt-connect (32 classic samples, then rounds of 8 -> 128)": RRTConnect(),
+        # every sample the classic way: the implementation before the batched rounds (issue 21)
+        "gaitstack rrt-connect (classic only)": RRTConnect(RRTConnectParams(classic_samples=10**9)),
         "gaitstack rrt": RRT(),
         "gaitstack rrt-star (0.2 s)": RRTStar(RRTStarParams(time_budget=0.2)),
     }
@@ -149,6 +189,7 @@ def main() -> None:
             f"| {name} | {st['ok']}/{st['n']} | {np.median(t):.2f} / {np.percentile(t, 95):.2f} | "
             f"{np.median(ratio):.3f} / {np.percentile(ratio, 95):.3f} | {st['invalid']} |"
         )
+    growth(ours, theirs, args.queries)
     # DWA step time on the TurtleBot3 map (or the first map), random free poses
     grid = maps[0][1].inflate(0.1)
     dwa = DWA()

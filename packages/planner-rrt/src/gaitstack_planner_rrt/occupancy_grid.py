@@ -28,6 +28,13 @@ def _unit_steps(n: int) -> np.ndarray:
     return t
 
 
+def segment_lengths(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(k,) lengths of the segments a[i] -> b[i] (k, 2): the one formula ``free_length`` returns for a free
+    segment, so that ``free_length(a, b) >= segment_lengths(a, b)`` tests freedom exactly."""
+    d = b - a
+    return np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
+
+
 @dataclass(frozen=True)
 class OccupancyGrid:
     data: np.ndarray  # (rows, cols) int8
@@ -147,6 +154,89 @@ class InflatedGrid:
         if min(u[0], u[-1]) < 0 or min(v[0], v[-1]) < 0 or max(u[0], u[-1]) >= cols or max(v[0], v[-1]) >= rows:
             return False  # a straight segment stays inside the map iff both ends do
         return not self.blocked[v.astype(np.intp), u.astype(np.intp)].any()
+
+    def free_length(self, a: np.ndarray, b: np.ndarray, step: float, chunk: int = 64) -> np.ndarray:
+        """How far each segment a[i] -> b[i] (k, 2) [cells] runs free from a[i], sampled every ``step``
+        cells: (k,) [cells], the distance of the last free sample before the first blocked one, and
+        exactly the segment's length where the whole segment is free. Ends outside the map count as
+        blocked (a straight segment stays inside the map iff both ends do).
+
+        The batched planners' edge and ray check: the samples of all k segments are looked up together,
+        ``chunk`` per segment at first and twice as many each time after, only for the segments still
+        free (a maze's rays mostly stop within a few cells; the few long free ones go on)."""
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        d = b - a
+        length = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])  # segment_lengths, d reused
+        free = length.copy()
+        if len(a) == 0:
+            return free
+        n = np.maximum(np.ceil(length / step), 1.0)  # intervals per segment
+        inv_n = 1.0 / n
+        rows, cols = self.blocked.shape
+        flat = self._blocked_flat
+        ends = np.concatenate([a, b])
+        if ends.min() >= 0.0 and ends[:, 0].max() < cols and ends[:, 1].max() < rows:
+            active = np.arange(len(a))  # the planners' case: every end inside, no per-segment test
+        else:
+            inside = self.grid.contains(a) & self.grid.contains(b)
+            free[~inside] = 0.0
+            active = np.flatnonzero(inside)
+        start, size, last = 0, chunk, int(n.max())
+        while len(active) and start <= last:
+            j = np.arange(start, min(start + size, last + 1), dtype=float)
+            # (active, chunk) fractions as segment_free's linspace makes them (j * (1 / n), the end exactly 1):
+            # the same samples to the last bit; past the end repeats the end
+            t = np.where(j >= n[active, None], 1.0, j * inv_n[active, None])
+            u = (a[active, :1] + t * d[active, :1]).astype(np.intp)
+            v = (a[active, 1:] + t * d[active, 1:]).astype(np.intp)
+            np.minimum(u, cols - 1, out=u)  # between inside ends every sample is inside, but for rounding
+            np.minimum(v, rows - 1, out=v)  # at the map's far edges
+            hit_table = flat[v * cols + u]
+            hit = hit_table.any(axis=1)
+            if hit.any():
+                first = start + np.argmax(hit_table[hit], axis=1)  # the first blocked sample
+                stopped = active[hit]
+                free[stopped] = np.maximum(first - 1, 0) * length[stopped] * inv_n[stopped]
+                active = active[~hit]
+            start, size = start + size, 2 * size
+            active = active[n[active] >= start]  # the segments with samples left
+        return free
+        n = np.maximum(np.ceil(length / step), 1.0)  # intervals per segment
+        rows, cols = self.blocked.shape
+        flat = self._blocked_flat
+        inside = self.grid.contains(a) & self.grid.contains(b)
+        free[~inside] = 0.0
+        active = np.flatnonzero(inside)
+        start, size, last = 0, chunk, int(n.max())
+        while len(active) and start <= last:
+            j = np.arange(start, min(start + size, last + 1), dtype=float)
+            # (active, chunk) fractions as segment_free's linspace makes them (j * (1 / n), the end exactly 1):
+            # the same samples to the last bit; past the end repeats the end
+            t = np.where(j[None, :] >= n[active, None], 1.0, j[None, :] * (1.0 / n[active, None]))
+            u = (a[active, :1] + t * d[active, :1]).astype(np.intp)
+            v = (a[active, 1:] + t * d[active, 1:]).astype(np.intp)
+            np.clip(u, 0, cols - 1, out=u)  # rounding at the far edge of the map
+            np.clip(v, 0, rows - 1, out=v)
+            hit_table = flat[v * cols + u]
+            hit = hit_table.any(axis=1)
+            if hit.any():
+                first = start + np.argmax(hit_table[hit], axis=1)  # the first blocked sample
+                stopped = active[hit]
+                free[stopped] = np.maximum(first - 1, 0) * length[stopped] / n[stopped]
+                active = active[~hit]
+            active = active[n[active] > start + size - 1]  # the segments with samples left
+            start, size = start + size, 2 * size
+        return free
+
+    @cached_property
+    def _blocked_flat(self) -> np.ndarray:
+        return self.blocked.ravel()
+
+    def segments_free(self, a: np.ndarray, b: np.ndarray, step: float) -> np.ndarray:
+        """(k,) bool: whether each segment a[i] -> b[i] (k, 2) is free: ``segment_free`` for k at once, at
+        the same samples."""
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        return self.is_free_uv(a) & (self.free_length(a, b, step) >= segment_lengths(a, b))
 
     def path_free(self, uv_path: np.ndarray, step: float) -> bool:
         return all(self.segment_free(p, q, step) for p, q in zip(uv_path[:-1], uv_path[1:]))

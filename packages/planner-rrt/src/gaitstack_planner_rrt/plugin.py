@@ -11,7 +11,7 @@ from gaitstack_planner_rrt.navigate_task import Navigate, NavigateParams
 from gaitstack_planner_rrt.occupancy_map_terrain import MapParams, OccupancyMapTerrain
 from gaitstack_planner_rrt.ompl_planners import OMPLParams, ompl_factory
 from gaitstack_planner_rrt.rrt import RRT
-from gaitstack_planner_rrt.rrt_connect import RRTConnect
+from gaitstack_planner_rrt.rrt_connect import RRTConnect, RRTConnectParams
 from gaitstack_planner_rrt.rrt_params import RRTParams
 from gaitstack_planner_rrt.rrt_star import RRTStar, RRTStarParams
 
@@ -27,7 +27,10 @@ OMPL_PLANNERS = (
 def gaitstack_planners():
     yield gaitstack.PlannerSpec("rrt", "RRT with goal bias and shortcut smoothing", RRT, RRTParams)
     yield gaitstack.PlannerSpec(
-        "rrt-connect", "Bidirectional RRT-Connect with shortcut smoothing", RRTConnect, RRTParams
+        "rrt-connect",
+        "Bidirectional RRT-Connect in batched rounds, with shortcut smoothing",
+        RRTConnect,
+        RRTConnectParams,
     )
     yield gaitstack.PlannerSpec("rrt-star", "Anytime RRT* within a time budget", RRTStar, RRTStarParams)
     for name, kind, text in OMPL_PLANNERS:

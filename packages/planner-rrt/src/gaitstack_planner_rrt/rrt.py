@@ -23,6 +23,21 @@ def sample_free(grid: InflatedGrid, rng: np.random.Generator) -> np.ndarray:
     return grid.free_cell(rng.integers(len(grid.free_index))) + rng.random(2)
 
 
+def sample_free_many(grid: InflatedGrid, rng: np.random.Generator, k: int) -> np.ndarray:
+    """k samples (k, 2) [cells] of the free space at once, drawn as ``sample_free`` draws one."""
+    row, col = np.divmod(grid.free_index[rng.integers(len(grid.free_index), size=k)], grid.blocked.shape[1])
+    return np.column_stack([col, row]) + rng.random((k, 2))
+
+
+def steer_many(a: np.ndarray, b: np.ndarray, step: float) -> np.ndarray:
+    """``steer`` for k pairs of points (k, 2): b[i] where it is within ``step`` of a[i], else the point
+    ``step`` along a[i] -> b[i]."""
+    d = b - a
+    n = np.hypot(d[:, 0], d[:, 1])
+    scale = np.minimum(1.0, step / np.maximum(n, 1e-12))
+    return a + d * scale[:, None]
+
+
 def steer(a: np.ndarray, b: np.ndarray, step: float) -> np.ndarray:
     d = b - a
     n = math.hypot(d[0], d[1])
