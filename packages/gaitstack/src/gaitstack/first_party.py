@@ -28,6 +28,7 @@ FIRST_PARTY: dict[str, dict[str, str]] = {
         "navigate": "gaitstack-planner-rrt",
         "train-primitive": "gaitstack-primitives",
         "perceive-course": "gaitstack-perception",
+        "tvae-dataset": "gaitstack-tvae",
     },
     "gaits": {name: "gaitstack-mpc" for name in ("bound", "crawl", "gallop", "pace", "stand", "trot")},
     "planners": {

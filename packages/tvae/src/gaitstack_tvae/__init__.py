@@ -1,0 +1,1 @@
+"""gaitstack-tvae: action-pretrained gait skills (trajectory optimisation -> transformer VAE -> latent PPO -> student)."""

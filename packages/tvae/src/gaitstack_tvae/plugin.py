@@ -1,0 +1,34 @@
+"""Registers task ``tvae-dataset`` and the ``gaitstack tvae dataset`` command."""
+
+from __future__ import annotations
+
+import gaitstack
+
+
+@gaitstack.hookimpl
+def gaitstack_tasks():
+    from gaitstack_tvae.dataset_job import TrajectoryDatasetJob
+    from gaitstack_tvae.dataset_params import TrajectoryDatasetParams
+
+    yield gaitstack.TaskSpec(
+        "tvae-dataset",
+        "Long job: trot and bound trajectories of the sagittal single rigid body by successive OSQP QPs",
+        TrajectoryDatasetJob,
+        TrajectoryDatasetParams,
+    )
+
+
+@gaitstack.hookimpl
+def gaitstack_cli(app):
+    import typer
+    from gaitstack import add_job_command
+
+    group = typer.Typer(help="Action-pretrained gait skills: the trajectory data factory.", no_args_is_help=True)
+    add_job_command(
+        group,
+        "dataset",
+        ("tvae-dataset",),
+        "Plan the trajectory data set (task tvae-dataset): progress, a chunk file every `chunk` trajectories, "
+        "resume after a kill, trajectories.npz + dataset.json in the result folder.",
+    )
+    app.add_typer(group, name="tvae")
