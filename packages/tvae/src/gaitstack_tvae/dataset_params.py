@@ -61,7 +61,9 @@ class TrajectoryDatasetParams(Params):
     mu: float = Field(0.6, gt=0.0, le=2.0, description="friction coefficient of the force pyramid")
     u_max: float = Field(2.0, gt=0.0, description="largest normal force of one foot [m g]")
     successive_qps: int = Field(4, ge=1, le=20, description="most successive QPs per trajectory")
-    tol: float = Field(1e-3, gt=0.0, description="successive QPs stop when the CoM path moves less [m, m/s]")
+    tol: float = Field(
+        1e-3, gt=0.0, description="successive QPs stop once the bound on the final pitch's defect is below it [rad]"
+    )
     chunk: int = Field(500, ge=1, description="trajectories per chunk file (a killed job resumes at the next chunk)")
     seed: int = Field(0, ge=0, description="random seed (each chunk draws from (seed, chunk index))")
 

@@ -105,6 +105,64 @@ def discrete_blocks(
     return a, b, c
 
 
+def pitch_coupling(
+    body: SagittalBody, path: np.ndarray, forces: np.ndarray, dt: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """The first-order terms of the pitch rows in the CoM, about a planned path (H + 1, 6) and planned
+    forces (H, 2 n): (E (H, 2, 4), d (H, 2)) such that the pitch and pitch-rate rows read
+
+        [theta, thetadot]_{k+1} = (A s_k)[2, 5] + B_k[2, 5] u_k + E_k [x, z, xdot, zdot]_k + d_k + c[2, 5].
+
+    The torque sum_i (-z u_xi + (x - p_i) u_zi) is bilinear in the CoM and the forces; B_k (``discrete_blocks``)
+    holds the forces' part at the path's CoM, E_k and d_k the CoM's part at the planned forces
+    (z u ~ z_bar u + z u_bar - z_bar u_bar, the same for x): a Gauss-Newton step of the bilinear term, so
+    that successive QPs converge quadratically instead of by re-freezing lever arms. Zero forces give
+    zero terms (the first QP of a trajectory, which has none planned yet)."""
+    ux, uz = forces[:, 0::2].sum(axis=1), forces[:, 1::2].sum(axis=1)  # (H,)
+    pos, vel = path[:-1, 0:2], path[:-1, 3:5]
+    acc = (path[1:, 3:5] - vel) / dt
+    k = body.mass * GRAVITY / body.inertia_yy
+    e = np.zeros((len(forces), 2, 4))
+    d = np.zeros((len(forces), 2))
+    # (row, weight of the row, lever = position + velocity * tau_v + acceleration * tau_a)
+    for row, scale, tau_v, tau_a in ((0, 0.5 * dt * dt, dt / 3, dt * dt / 12), (1, dt, dt / 2, dt * dt / 6)):
+        lever = pos + vel * tau_v + acc * tau_a  # (H, 2) the path's effective x, z
+        e[:, row, 0] = scale * k * uz  # x_k
+        e[:, row, 1] = -scale * k * ux  # z_k
+        e[:, row, 2] = scale * k * uz * tau_v  # xdot_k
+        e[:, row, 3] = -scale * k * ux * tau_v  # zdot_k
+        # the frozen acceleration's part of the lever, minus the product at the planned point
+        d[:, row] = (
+            scale * k * (uz * acc[:, 0] * tau_a - ux * acc[:, 1] * tau_a - (uz * lever[:, 0] - ux * lever[:, 1]))
+        )
+    return e, d
+
+
+def exact_step(body: SagittalBody, s: np.ndarray, u: np.ndarray, footholds: np.ndarray, dt: float) -> np.ndarray:
+    """The state after one step of ``dt`` from s (..., 6) under scaled forces u (..., 2 n) held on
+    footholds (..., n): the continuous dynamics in closed form (see ``rollout``)."""
+    k = body.mass * GRAVITY / body.inertia_yy
+    ux, uz = u[..., 0::2].sum(axis=-1), u[..., 1::2].sum(axis=-1)
+    moment = (u[..., 1::2] * footholds).sum(axis=-1)
+    ax, az = GRAVITY * ux, GRAVITY * uz - GRAVITY
+    x, z, th, xd, zd, thd = (s[..., j] for j in range(N_STATE))
+    h = dt
+    c0 = uz * x - ux * z - moment
+    c1 = uz * xd - ux * zd
+    c2 = 0.5 * (uz * ax - ux * az)
+    return np.stack(
+        [
+            x + xd * h + 0.5 * ax * h * h,
+            z + zd * h + 0.5 * az * h * h,
+            th + thd * h + k * (c0 * h**2 / 2 + c1 * h**3 / 6 + c2 * h**4 / 12),
+            xd + ax * h,
+            zd + az * h,
+            thd + k * (c0 * h + c1 * h**2 / 2 + c2 * h**3 / 3),
+        ],
+        axis=-1,
+    )
+
+
 def rollout(body: SagittalBody, s0: np.ndarray, u: np.ndarray, footholds: np.ndarray, dt: float) -> np.ndarray:
     """States (..., H + 1, 6) from s0 (..., 6) under scaled forces u (..., H, 2 n) held over each step on
     footholds (..., H, n) [m]: the continuous dynamics integrated exactly, for a batch of trajectories
@@ -119,19 +177,6 @@ def rollout(body: SagittalBody, s0: np.ndarray, u: np.ndarray, footholds: np.nda
     horizon = u.shape[-2]
     out = np.empty((*u.shape[:-2], horizon + 1, N_STATE))
     out[..., 0, :] = s0
-    k = body.mass * GRAVITY / body.inertia_yy
-    ux, uz = u[..., 0::2].sum(axis=-1), u[..., 1::2].sum(axis=-1)  # (..., H)
-    moment = (u[..., 1::2] * footholds).sum(axis=-1)  # P (..., H)
-    ax, az = GRAVITY * ux, GRAVITY * uz - GRAVITY
-    h = dt
-    x, z, th, xd, zd, thd = (s0[..., j].copy() for j in range(N_STATE))
     for t in range(horizon):
-        c0 = uz[..., t] * x - ux[..., t] * z - moment[..., t]
-        c1 = uz[..., t] * xd - ux[..., t] * zd
-        c2 = 0.5 * (uz[..., t] * ax[..., t] - ux[..., t] * az[..., t])
-        th = th + thd * h + k * (c0 * h**2 / 2 + c1 * h**3 / 6 + c2 * h**4 / 12)
-        thd = thd + k * (c0 * h + c1 * h**2 / 2 + c2 * h**3 / 3)
-        x, xd = x + xd * h + 0.5 * ax[..., t] * h * h, xd + ax[..., t] * h
-        z, zd = z + zd * h + 0.5 * az[..., t] * h * h, zd + az[..., t] * h
-        out[..., t + 1, :] = np.stack([x, z, th, xd, zd, thd], axis=-1)
+        out[..., t + 1, :] = exact_step(body, out[..., t, :], u[..., t, :], footholds[..., t, :], dt)
     return out

@@ -3,7 +3,8 @@
 ``write_dataset`` draws each trajectory's gait parameters and initial state (``TrajectoryDatasetParams``),
 plans it (``trajectory_planner``, one QP object per gait, set up once), integrates every chunk's planned
 forces exactly in one batched rollout, and writes ``<out>/chunks/chunk_NNNN.npz`` as it goes (a killed job
-resumes at the first missing chunk: each chunk draws from (seed, chunk index), so the result is the same)
+resumes at the first missing chunk: each chunk draws from (seed, chunk index) and plans on fresh QPs, so
+the result is the same)
 and at the end ``<out>/trajectories.npz`` with ``<out>/dataset.json``:
 
 =================  =====================  =====================================================
@@ -111,13 +112,15 @@ def write_dataset(
         for old in chunks_dir.glob("chunk_*.npz"):
             old.unlink()
     stamp.write_text(json.dumps(fingerprint, indent=1))
-    qps = {g: SagittalTrajectoryQP(body, p.horizon, p.dt, p.mu, p.u_max, p.r_weights) for g in GAIT_IDS}
     n_chunks = -(-p.total // p.chunk)
     planned_s, planned = 0.0, 0
     for index in range(n_chunks):
         path = chunks_dir / f"chunk_{index:04d}.npz"
         if not path.is_file():
             start = time.perf_counter()
+            # fresh QPs per chunk: OSQP's warm starts make a solution depend on the trajectories before
+            # it, so that a chunk planned again after a kill is the same only if it starts as fresh
+            qps = {g: SagittalTrajectoryQP(body, p.horizon, p.dt, p.mu, p.u_max, p.r_weights) for g in GAIT_IDS}
             arrays = plan_chunk(p, body, qps, index)
             planned_s += time.perf_counter() - start
             planned += len(arrays["gait"])
@@ -137,7 +140,12 @@ def write_dataset(
     meta = {
         "format": FORMAT,
         "robot": robot,
-        "body": {"mass": body.mass, "inertia_yy": body.inertia_yy, "hip_x": body.hip_x.tolist(), "feet": body.feet},
+        "body": {
+            "mass": body.mass,
+            "inertia_yy": body.inertia_yy,
+            "hip_x": body.hip_x.tolist(),
+            "feet": list(body.feet),
+        },
         "params": p.model_dump(mode="json"),
         "trajectories": {g: int((data["gait"] == i).sum()) for g, i in GAIT_IDS.items()},
         "unsolved": int((~data["solved"]).sum()),

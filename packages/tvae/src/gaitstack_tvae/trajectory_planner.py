@@ -5,8 +5,10 @@ planned as:
 
 1. the lever arms and footholds from the reference (CoM at ``x_0 + v t``, height h, no pitch);
 2. solve the QP (``trajectory_qp``); re-place every stance's foothold at its hip's *neutral point*,
-   where the hip is at mid-stance on the new CoM path (x + cos(theta) hip_x), and take the new CoM
-   path as the lever arms; repeat ``iterations`` times or until the CoM moves less than ``tol``;
+   where the hip is at mid-stance on the new CoM path (x + cos(theta) hip_x), and linearise the pitch
+   about the new path and forces (``sagittal_srb.pitch_coupling``); repeat ``iterations`` times or until
+   ``defect_estimate`` is below ``tol``; a trajectory still above it gets one more QP at OSQP tolerance
+   ``REFINE_EPS`` (warm-started QPs stop at their tolerance, and the pitch integrates the residuals);
 3. integrate the planned forces exactly (``sagittal_srb.rollout``): the stored states. The largest
    gap between the QP's states and these is the trajectory's *dynamics defect*.
 
@@ -21,8 +23,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from gaitstack_tvae.contact_schedule import contact_schedule, stance_intervals
-from gaitstack_tvae.sagittal_srb import SagittalBody, rollout
+from gaitstack_tvae.sagittal_srb import SagittalBody, exact_step, pitch_coupling, rollout
 from gaitstack_tvae.trajectory_qp import SagittalTrajectoryQP
+
+REFINE_EPS = 1e-7
+"""OSQP's tolerance of the one extra QP a trajectory gets when its defect estimate stays above ``tol``."""
 
 
 @dataclass(frozen=True)
@@ -90,6 +95,28 @@ def neutral_footholds(
     return out
 
 
+def defect_estimate(
+    body: SagittalBody, states: np.ndarray, forces: np.ndarray, footholds: np.ndarray, dt: float
+) -> float:
+    """How far [m or rad] the exact rollout of ``forces`` will stray from the QP's ``states`` (H + 1, 6),
+    without rolling out: each step's exact one-step error from the QP's own state, carried to the end
+    through the error's (linear) dynamics, A + the pitch's coupling to the CoM at these forces
+    (``pitch_coupling``; the pitch is sensitive: a lever-arm error of 0.25 mm at a trot's forces turns
+    into 0.04 rad over a second)."""
+    step = exact_step(body, states[:-1], forces, footholds, dt) - states[1:]  # (H, 6) one-step errors
+    e, _ = pitch_coupling(body, states, forces, dt)
+    horizon = len(forces)
+    zero = np.zeros((1, 2))
+    # x and z: a double integrator, blind to the pitch (errors e_j before step j, j = 0 .. H)
+    vel = np.vstack([zero, np.cumsum(step[:, 3:5], axis=0)])
+    pos = np.vstack([zero, np.cumsum(dt * vel[:-1] + step[:, 0:2], axis=0)])
+    w = np.concatenate([pos[:-1], vel[:-1]], axis=1)  # (H, 4) [x, z, xdot, zdot] errors entering step k
+    rate = np.concatenate([[0.0], np.cumsum((e[:, 1] * w).sum(axis=1) + step[:, 5])])
+    pitch = np.concatenate([[0.0], np.cumsum(dt * rate[:-1] + (e[:, 0] * w).sum(axis=1) + step[:, 2])])
+    assert len(pitch) == horizon + 1
+    return float(max(np.abs(pos).max(), np.abs(pitch).max()))
+
+
 def plan_trajectory(
     qp: SagittalTrajectoryQP,
     spec: TrajectorySpec,
@@ -110,15 +137,20 @@ def plan_trajectory(
     solution = None
     footholds = neutral_footholds(body, path, contact, spec, dt)
     for it in range(iterations):
-        solution = qp.solve(spec.s0, s_ref, q_weights, contact, path, footholds)
+        planned = None if solution is None else solution.forces
+        solution = qp.solve(spec.s0, s_ref, q_weights, contact, path, footholds, planned)
         qp_iterations += solution.iterations
         solved += 1
-        moved = float(np.abs(solution.states[:, [0, 1, 3, 4]] - path[:, [0, 1, 3, 4]]).max())
         path = solution.states
-        if moved < tol or it == iterations - 1:
+        estimate = defect_estimate(body, solution.states, solution.forces, footholds, dt)
+        if estimate < tol or it == iterations - 1:
             break  # the footholds stay those of the last QP: its forces act there
         footholds = neutral_footholds(body, path, contact, spec, dt)
     assert solution is not None
+    if estimate >= tol:  # converged but not accurate enough (a warm start stops OSQP at its tolerance)
+        solution = qp.solve(spec.s0, s_ref, q_weights, contact, path, footholds, solution.forces, accuracy=REFINE_EPS)
+        qp_iterations += solution.iterations
+        solved += 1
     if not exact:
         return PlannedTrajectory(
             spec, solution.states, solution.forces, footholds, contact, np.nan, qp_iterations, solved, solution.status

@@ -21,13 +21,16 @@ import numpy as np
 import osqp
 import scipy.sparse as sp
 
-from gaitstack_tvae.sagittal_srb import N_STATE, SagittalBody, discrete_blocks
+from gaitstack_tvae.sagittal_srb import N_STATE, SagittalBody, discrete_blocks, pitch_coupling
 
+# loose tolerances, checked every 10 iterations: the planner refines the few trajectories whose defect
+# estimate stays above its tol (1e-4 and 10: 152 trajectories/s; 1e-5 and 25: 122/s; the same defects)
 OSQP_SETTINGS = {
     "verbose": False,
-    "eps_abs": 1e-5,
-    "eps_rel": 1e-5,
-    "polish": False,
+    "eps_abs": 1e-4,
+    "eps_rel": 1e-4,
+    "check_termination": 10,
+    "polishing": False,
     "warm_starting": True,
     "max_iter": 4000,
 }
@@ -63,6 +66,12 @@ class SagittalTrajectoryQP:
                 rows += list(r0 + ar)
                 cols += list(N_STATE * (k - 1) + ac)
                 vals += list(-a[ar, ac])
+        self._coupling_start = len(rows)
+        for k in range(1, h):  # -E_k: the pitch rows on s_k's x, z, xdot, zdot (pitch_coupling; changes)
+            for r in (2, 5):
+                rows += [N_STATE * k + r] * 4
+                cols += list(N_STATE * (k - 1) + np.array([0, 1, 3, 4]))
+                vals += [1.0] * 4
         self._pitch_start = len(rows)
         pitch_rows = np.array([2, 5])
         for k in range(h):  # -B_k's pitch rows (every force column): the entries that change
@@ -91,9 +100,11 @@ class SagittalTrajectoryQP:
         slot_pos = np.empty_like(perm)
         slot_pos[perm] = np.arange(len(perm))
         self._pitch_pos = slot_pos[self._pitch_start : self._pitch_start + 2 * 2 * n * h].reshape(h, 2, 2 * n)
+        self._coupling_pos = slot_pos[self._coupling_start : self._pitch_start].reshape(h - 1, 2, 4)
         self._A = sp.csc_matrix((np.asarray(vals)[perm], ids.indices, ids.indptr), shape=ids.shape)
         self._ax = self._A.data.copy()
-        self._pitch_flat = self._pitch_pos.ravel()  # what changes: updated alone (Ax_idx)
+        self._ax[self._coupling_pos] = 0.0
+        self._pitch_flat = np.concatenate([self._pitch_pos.ravel(), self._coupling_pos.ravel()])  # what changes
         self._r_diag = np.tile(np.asarray(r_weights, dtype=float), n * h)
         self._prob: osqp.OSQP | None = None
         self._q_diag: np.ndarray | None = None
@@ -112,14 +123,26 @@ class SagittalTrajectoryQP:
         contact: np.ndarray,
         path: np.ndarray,
         footholds: np.ndarray,
+        forces: np.ndarray | None = None,
+        accuracy: float | None = None,
     ) -> QPSolution:
         """s0 (6,), references s_ref (H, 6) of s_1 .. s_H, state weights Q (6,), contact (H, n) bool,
-        the planned path (H + 1, 6) the lever arms are taken from, footholds (H, n) [m]."""
+        the planned path (H + 1, 6) the lever arms are taken from, footholds (H, n) [m], and the planned
+        forces (H, 2 n) the pitch rows' CoM terms are taken from (``pitch_coupling``; None: none);
+        ``accuracy``: OSQP's absolute and relative tolerance for this solve only."""
         n, h = self.body.n_feet, self.horizon
         a, b, c = discrete_blocks(self.body, path, footholds, self.dt)
         self._ax[self._pitch_pos] = -b[:, [2, 5], :]
         dyn = np.tile(c, h)
         dyn[:N_STATE] += a @ s0
+        if forces is not None:
+            e, d = pitch_coupling(self.body, path, forces, self.dt)
+            self._ax[self._coupling_pos] = -e[1:]
+            pitch = (N_STATE * np.arange(h)[:, None] + np.array([2, 5])).ravel()
+            dyn[pitch] += d.ravel()
+            dyn[[2, 5]] += e[0] @ s0[[0, 1, 3, 4]]
+        else:
+            self._ax[self._coupling_pos] = 0.0
         self._lo[: self.ns] = dyn
         self._hi[: self.ns] = dyn
         self._hi[self._normal_rows] = np.where(contact, self.u_max, 0.0)
@@ -133,7 +156,11 @@ class SagittalTrajectoryQP:
             self._prob.setup(p, q, self._A, self._lo, self._hi, **OSQP_SETTINGS)
         else:
             self._prob.update(q=q, l=self._lo, u=self._hi, Ax=self._ax[self._pitch_flat], Ax_idx=self._pitch_flat)
+        if accuracy is not None:
+            self._prob.update_settings(eps_abs=accuracy, eps_rel=accuracy)
         res = self._prob.solve(raise_error=False)
+        if accuracy is not None:
+            self._prob.update_settings(eps_abs=OSQP_SETTINGS["eps_abs"], eps_rel=OSQP_SETTINGS["eps_rel"])
         z = res.x
         states = np.vstack([s0, z[: self.ns].reshape(h, N_STATE)])
         return QPSolution(states, z[self.ns :].reshape(h, 2 * n), int(res.info.iter), str(res.info.status))
