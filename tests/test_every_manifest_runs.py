@@ -20,7 +20,12 @@ MANIFESTS = sorted((ROOT / "integration/manifests").glob("*.toml"))
 
 # the job command for each job task; any other task is a stack for `gaitstack run`
 CLI = "import sys; from gaitstack.cli import main; sys.exit(main(sys.argv[1:]))"
-JOB_COMMANDS = {"evolve-gait": "evolve", "tune-gait": "tune", "train-primitive": "train"}
+JOB_COMMANDS = {
+    "evolve-gait": "evolve",
+    "tune-gait": "tune",
+    "train-primitive": "train",
+    "tvae-dataset": "tvae dataset",
+}
 
 
 def short_duration(manifest: dict) -> float:
@@ -54,6 +59,8 @@ def short_run_arguments(manifest: dict, out: Path) -> list[str]:
             "--set",
             "task.params.ppo.n_epochs=1",
         ]
+    elif command == "tvae dataset":  # a few trajectories, one replayed per gait
+        args += ["--budget", "4", "--set", "task.params.replay=1"]
     else:  # evolve and tune: a handful of evaluations of short episodes
         args += ["--budget", "4", "--set", "task.params.executor.workers=1"]
         params = task.get("params", {})
@@ -77,7 +84,7 @@ def test_manifest_runs_from_the_cli(path, tmp_path):
     out = tmp_path / "out"
     args = short_run_arguments(manifest, out)
     result = subprocess.run(
-        [sys.executable, "-c", CLI, args[0], str(path), *args[1:]],
+        [sys.executable, "-c", CLI, *args[0].split(), str(path), *args[1:]],  # "tvae dataset": two words
         capture_output=True,
         text=True,
         timeout=600,

@@ -1,14 +1,46 @@
-"""Task ``tvae-dataset``: the trajectory data factory as a long job (``gaitstack tvae dataset MANIFEST``)."""
+"""Task ``tvae-dataset``: the trajectory data factory as a long job (``gaitstack tvae dataset MANIFEST``).
+
+Plans the data set (``trajectory_dataset``) lifted onto the robot (``robot_lift``), then replays
+``replay`` trajectories of each gait on the robot in MuJoCo (``torque_replay``: planned torques + PD)
+and records their falls and speed error in ``dataset.json`` under ``replay``.
+"""
 
 from __future__ import annotations
 
+import json
 from typing import Any
 
+import numpy as np
 from gaitstack import Job, JobContext, RobotDescription
 
 from gaitstack_tvae.body_from_robot import sagittal_body
 from gaitstack_tvae.dataset_params import TrajectoryDatasetParams
-from gaitstack_tvae.trajectory_dataset import write_dataset
+from gaitstack_tvae.robot_lift import robot_lift
+from gaitstack_tvae.torque_replay import TorqueReplay
+from gaitstack_tvae.trajectory_dataset import GAIT_IDS, load_dataset, write_dataset
+
+
+def replay_check(robot: RobotDescription, folder, per_gait: int) -> dict[str, dict[str, float]]:
+    """Falls and speed error of ``per_gait`` trajectories of each gait (evenly spaced through the set)."""
+    _, data = load_dataset(folder)
+    replay = TorqueReplay(robot)
+    dt = float(json.loads((folder / "dataset.json").read_text())["params"]["dt"])
+    out = {}
+    for gait, gid in GAIT_IDS.items():
+        index = np.flatnonzero(data["gait"] == gid)
+        if len(index) == 0 or per_gait == 0:
+            continue
+        chosen = index[np.linspace(0, len(index) - 1, min(per_gait, len(index))).astype(int)]
+        runs = [replay.run(data["q"][i], data["qd"][i], data["tau"][i], data["base"][i], dt) for i in chosen]
+        up = [r for r in runs if not r.fell]
+        out[gait] = {
+            "runs": len(runs),
+            "falls": sum(r.fell for r in runs),
+            "fall_share": sum(r.fell for r in runs) / len(runs),
+            "vx_error": float(np.mean([abs(r.vx_mean - r.vx_plan) for r in up])) if up else float("nan"),
+            "height_error": float(np.mean([r.height_error for r in up])) if up else float("nan"),
+        }
+    return out
 
 
 class TrajectoryDatasetJob(Job):
@@ -35,8 +67,11 @@ class TrajectoryDatasetJob(Job):
                 context.out_dir,
                 context.resume,
                 progress=lambda done, total: bar.update(task, completed=done),
+                lift=robot_lift(robot),
             )
-        return {
+        meta["replay"] = replay_check(robot, context.out_dir, p.replay)
+        (context.out_dir / "dataset.json").write_text(json.dumps(meta, indent=1))
+        metrics: dict[str, Any] = {
             "name": manifest.name,
             "out_dir": str(context.out_dir),
             "trot": meta["trajectories"]["trot"],
@@ -46,3 +81,7 @@ class TrajectoryDatasetJob(Job):
             "defect_max": meta["defect"]["max"],
             "trajectories_per_s": meta["trajectories_per_s"] or 0.0,
         }
+        for gait, r in meta["replay"].items():
+            metrics[f"replay_{gait}_falls"] = f"{r['falls']}/{r['runs']}"
+            metrics[f"replay_{gait}_vx_error"] = r["vx_error"]
+        return metrics

@@ -64,6 +64,12 @@ class TrajectoryDatasetParams(Params):
     tol: float = Field(
         1e-3, gt=0.0, description="successive QPs stop once the bound on the final pitch's defect is below it [rad]"
     )
+    clearance: float = Field(0.08, ge=0.0, le=0.3, description="swing foot's highest point above its stance height [m]")
+    replay: int = Field(
+        30,
+        ge=0,
+        description="trajectories per gait replayed on the robot in MuJoCo (planned torques + PD) to count falls",
+    )
     chunk: int = Field(500, ge=1, description="trajectories per chunk file (a killed job resumes at the next chunk)")
     seed: int = Field(0, ge=0, description="random seed (each chunk draws from (seed, chunk index))")
 

@@ -19,6 +19,11 @@ contact            (N, H, n) bool         stance
 defect             (N,) float32           max |QP state - exact rollout| [m or rad]
 qp_iterations      (N,) int32             OSQP iterations of all successive QPs
 solved             (N,) bool              the last QP solved (a trajectory that did not is kept but flagged)
+q, qd              (N, H, J) float32      joint angles [rad] and rates [rad/s] (``robot_lift``; frame k
+                                          at the start of step k)
+tau                (N, H, J) float32      joint torques [N m] the planned forces ask for
+proprio            (N, H, 23) float32     the proprioceptive frames (``robot_lift``)
+base               (N, H, 6) float32      the trunk origin's x, z, pitch and their rates
 =================  =====================  =====================================================
 
 ``dataset.json`` holds the format version, the robot and its body, every parameter, the counts, the
@@ -36,6 +41,7 @@ import numpy as np
 from gaitstack import GaitstackError
 
 from gaitstack_tvae.dataset_params import TrajectoryDatasetParams
+from gaitstack_tvae.robot_lift import RobotLift, lift_trajectory
 from gaitstack_tvae.sagittal_srb import SagittalBody, rollout
 from gaitstack_tvae.trajectory_planner import TrajectorySpec, plan_trajectory
 from gaitstack_tvae.trajectory_qp import SagittalTrajectoryQP
@@ -43,6 +49,7 @@ from gaitstack_tvae.trajectory_qp import SagittalTrajectoryQP
 FORMAT = "gaitstack-tvae-trajectories/1"
 GAIT_IDS = {"trot": 0, "bound": 1}
 ARRAYS = ("gait", "spec", "states", "forces", "footholds", "contact", "defect", "qp_iterations", "solved")
+LIFTED = ("q", "qd", "tau", "proprio", "base")
 
 
 def draw_specs(p: TrajectoryDatasetParams, first: int, count: int, rng: np.random.Generator) -> list[TrajectorySpec]:
@@ -60,9 +67,13 @@ def draw_specs(p: TrajectoryDatasetParams, first: int, count: int, rng: np.rando
 
 
 def plan_chunk(
-    p: TrajectoryDatasetParams, body: SagittalBody, qps: dict[str, SagittalTrajectoryQP], index: int
+    p: TrajectoryDatasetParams,
+    body: SagittalBody,
+    qps: dict[str, SagittalTrajectoryQP],
+    index: int,
+    lift: RobotLift | None = None,
 ) -> dict[str, np.ndarray]:
-    """The arrays (module docstring) of chunk ``index``."""
+    """The arrays (module docstring) of chunk ``index``, with ``lift`` the robot's too."""
     first = index * p.chunk
     count = min(p.chunk, p.total - first)
     specs = draw_specs(p, first, count, np.random.default_rng([p.seed, index]))
@@ -76,7 +87,14 @@ def plan_chunk(
     footholds = np.stack([t.footholds for t in plans])
     states = rollout(body, np.stack([s.s0 for s in specs]), forces, footholds, p.dt)
     qp_states = np.stack([t.states for t in plans])
-    return {
+    lifted = {}
+    if lift is not None:
+        frames = [
+            lift_trajectory(lift, body.hip_x, s, states[j], t.forces, t.contact, t.footholds, p.dt, p.clearance)
+            for j, (s, t) in enumerate(zip(specs, plans, strict=True))
+        ]
+        lifted = {k: np.stack([f[k] for f in frames]).astype(np.float32) for k in LIFTED}
+    return lifted | {
         "gait": np.array([GAIT_IDS[s.gait] for s in specs], np.int8),
         "spec": np.array([[s.speed, s.height, s.period, s.duty, s.phase0] for s in specs], np.float32),
         "states": states.astype(np.float32),
@@ -96,11 +114,12 @@ def write_dataset(
     out: Path,
     resume: bool = True,
     progress: Callable[[int, int], None] | None = None,
+    lift: RobotLift | None = None,
 ) -> dict:
     """Plan the data set into ``out`` (module docstring); returns what ``dataset.json`` records."""
     chunks_dir = out / "chunks"
     chunks_dir.mkdir(parents=True, exist_ok=True)
-    fingerprint = {"format": FORMAT, "robot": robot, "params": p.model_dump(mode="json")}
+    fingerprint = {"format": FORMAT, "robot": robot, "params": p.model_dump(mode="json"), "lifted": lift is not None}
     stamp = chunks_dir / "params.json"
     if resume and stamp.is_file() and json.loads(stamp.read_text()) != fingerprint:
         raise GaitstackError(
@@ -121,7 +140,7 @@ def write_dataset(
             # fresh QPs per chunk: OSQP's warm starts make a solution depend on the trajectories before
             # it, so that a chunk planned again after a kill is the same only if it starts as fresh
             qps = {g: SagittalTrajectoryQP(body, p.horizon, p.dt, p.mu, p.u_max, p.r_weights) for g in GAIT_IDS}
-            arrays = plan_chunk(p, body, qps, index)
+            arrays = plan_chunk(p, body, qps, index, lift)
             planned_s += time.perf_counter() - start
             planned += len(arrays["gait"])
             tmp = path.with_suffix(".tmp.npz")
@@ -129,10 +148,11 @@ def write_dataset(
             tmp.replace(path)
         if progress is not None:
             progress(min((index + 1) * p.chunk, p.total), p.total)
-    merged: dict[str, list[np.ndarray]] = {k: [] for k in ARRAYS}
+    names = ARRAYS + (LIFTED if lift is not None else ())
+    merged: dict[str, list[np.ndarray]] = {k: [] for k in names}
     for index in range(n_chunks):
         with np.load(chunks_dir / f"chunk_{index:04d}.npz") as z:
-            for k in ARRAYS:
+            for k in names:
                 merged[k].append(z[k])
     data = {k: np.concatenate(v) for k, v in merged.items()}
     np.savez(out / "trajectories.npz", **data)
@@ -156,6 +176,7 @@ def write_dataset(
             "max": float(defect.max()),
         },
         "qp_iterations_median": float(np.median(data["qp_iterations"])),
+        "lifted": lift is not None,
         "planned_this_run": planned,
         "planning_s_this_run": planned_s,
         "trajectories_per_s": planned / planned_s if planned_s > 0 else None,
@@ -187,4 +208,4 @@ def load_dataset(folder: Path, robot: str | None = None) -> tuple[dict, dict[str
             fix=f"Make one for '{robot}' (robot.name = \"{robot}\" in the data set's manifest)",
         )
     with np.load(data_path) as z:
-        return meta, {k: z[k] for k in ARRAYS}
+        return meta, {k: z[k] for k in z.files}
