@@ -25,6 +25,7 @@ JOB_COMMANDS = {
     "tune-gait": "tune",
     "train-primitive": "train",
     "tvae-dataset": "tvae dataset",
+    "tvae-train": "tvae train",
 }
 
 
@@ -61,6 +62,9 @@ def short_run_arguments(manifest: dict, out: Path) -> list[str]:
         ]
     elif command == "tvae dataset":  # a few trajectories, one replayed per gait
         args += ["--budget", "4", "--set", "task.params.replay=1"]
+    elif command == "tvae train":  # a few hundred samples on a data set of a few trajectories, made first
+        args += ["--budget", "512", "--set", f"task.params.dataset={out.parent / 'dataset'}"]
+        args += ["--set", "task.params.eval_every=256"]
     else:  # evolve and tune: a handful of evaluations of short episodes
         args += ["--budget", "4", "--set", "task.params.executor.workers=1"]
         params = task.get("params", {})
@@ -83,6 +87,16 @@ def test_manifest_runs_from_the_cli(path, tmp_path):
     manifest = tomllib.loads(text)
     out = tmp_path / "out"
     args = short_run_arguments(manifest, out)
+    if manifest["task"]["name"] == "tvae-train":  # its input: a small lifted data set
+        made = subprocess.run(
+            [sys.executable, "-c", CLI, "tvae", "dataset", str(ROOT / "integration/manifests/tvae-dataset-a1.toml")]
+            + ["--budget", "8", "--out", str(tmp_path / "dataset"), "-q", "--set", "task.params.replay=0"],
+            capture_output=True,
+            text=True,
+            timeout=600,
+            cwd=ROOT,
+        )
+        assert made.returncode == 0, made.stderr[-2000:]
     result = subprocess.run(
         [sys.executable, "-c", CLI, *args[0].split(), str(path), *args[1:]],  # "tvae dataset": two words
         capture_output=True,

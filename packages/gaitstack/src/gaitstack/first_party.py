@@ -29,6 +29,7 @@ FIRST_PARTY: dict[str, dict[str, str]] = {
         "train-primitive": "gaitstack-primitives",
         "perceive-course": "gaitstack-perception",
         "tvae-dataset": "gaitstack-tvae",
+        "tvae-train": "gaitstack-tvae",
     },
     "gaits": {name: "gaitstack-mpc" for name in ("bound", "crawl", "gallop", "pace", "stand", "trot")},
     "planners": {

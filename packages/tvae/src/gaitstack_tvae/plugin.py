@@ -1,4 +1,4 @@
-"""Registers task ``tvae-dataset`` and the ``gaitstack tvae dataset`` command."""
+"""Registers tasks ``tvae-dataset`` and ``tvae-train`` and the ``gaitstack tvae dataset | train`` commands."""
 
 from __future__ import annotations
 
@@ -9,7 +9,14 @@ import gaitstack
 def gaitstack_tasks():
     from gaitstack_tvae.dataset_job import TrajectoryDatasetJob
     from gaitstack_tvae.dataset_params import TrajectoryDatasetParams
+    from gaitstack_tvae.tvae_training import TVAETraining, TVAETrainParams
 
+    yield gaitstack.TaskSpec(
+        "tvae-train",
+        "Long job: the transformer VAE on a lifted trajectory data set; ONNX encoder and one decoder per gait",
+        TVAETraining,
+        TVAETrainParams,
+    )
     yield gaitstack.TaskSpec(
         "tvae-dataset",
         "Long job: trot and bound trajectories of the sagittal single rigid body by successive OSQP QPs",
@@ -30,5 +37,12 @@ def gaitstack_cli(app):
         ("tvae-dataset",),
         "Plan the trajectory data set (task tvae-dataset): progress, a chunk file every `chunk` trajectories, "
         "resume after a kill, trajectories.npz + dataset.json in the result folder.",
+    )
+    add_job_command(
+        group,
+        "train",
+        ("tvae-train",),
+        "Train the TVAE (task tvae-train): progress, a checkpoint every eval_every samples, resume after a kill, "
+        "ONNX encoder and decoders + tvae.json in the result folder.",
     )
     app.add_typer(group, name="tvae")
