@@ -20,6 +20,7 @@ FIRST_PARTY: dict[str, dict[str, str]] = {
         "rhex-clock": "gaitstack-evo",
         "primitive": "gaitstack-primitives",
         "scheduled": "gaitstack-scheduler",
+        "tvae-decoder": "gaitstack-tvae",
     },
     "tasks": {
         "evolve-gait": "gaitstack-evo",

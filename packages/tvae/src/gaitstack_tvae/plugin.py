@@ -1,4 +1,4 @@
-"""Registers tasks ``tvae-dataset`` and ``tvae-train`` and the ``gaitstack tvae dataset | train`` commands."""
+"""Registers tasks ``tvae-dataset`` and ``tvae-train``, controller ``tvae-decoder`` and the ``gaitstack tvae dataset | train`` commands."""
 
 from __future__ import annotations
 
@@ -22,6 +22,18 @@ def gaitstack_tasks():
         "Long job: trot and bound trajectories of the sagittal single rigid body by successive OSQP QPs",
         TrajectoryDatasetJob,
         TrajectoryDatasetParams,
+    )
+
+
+@gaitstack.hookimpl
+def gaitstack_controllers():
+    from gaitstack_tvae.tvae_decoder_controller import TVAEDecoderController, TVAEDecoderParams
+
+    yield gaitstack.ControllerSpec(
+        "tvae-decoder",
+        "A trained TVAE in closed loop: the encoder's mu of the last 3 proprioceptive frames, the gait's decoded torques + PD",
+        TVAEDecoderController,
+        TVAEDecoderParams,
     )
 
 

@@ -7,9 +7,11 @@ plus a learned position per frame; 4 pre-norm encoder layers (nhead 3, feed-forw
 default 2048 is 2.6x slower for no gain, shared/notes/tvae.md), the 3 tokens flattened to mu and log
 sigma^2 (16 each); decoder g: MLP 16 -> 256 -> 256 -> 12 (ELU). Loss, per sample:
 
-    L = |tau_hat - tau|^2 / 12 + beta * KL(N(mu, sigma^2) || N(0, I)),   beta = 0.1 (the paper's)
+    L = |tau_hat - tau|^2 + beta * KL(N(mu, sigma^2) || N(0, I)),   beta = 0.1 (the paper's)
 
-with torques normalised per joint (so the first term is the normalised MSE).
+with torques normalised per joint, the squared error summed over the 12 joints as the KL is over the
+16 latent dimensions (averaged instead, the KL weighs 12x more: validation NMSE 0.086 with 3 active
+dimensions after 1 M samples).
 """
 
 from __future__ import annotations
@@ -73,8 +75,13 @@ class TVAE(nn.Module):
         return self.decode(z, gait), mu, logvar
 
 
-def tvae_loss(tau_hat, tau, mu, logvar, beta: float) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-    """(loss, reconstruction MSE, KL) averaged over the batch (torques normalised)."""
-    reconstruction = ((tau_hat - tau) ** 2).mean(dim=1)
+def tvae_loss(
+    tau_hat, tau, mu, logvar, beta: float, joint_sum: bool = True
+) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+    """(loss, reconstruction MSE per joint, KL) averaged over the batch (torques normalised). The loss's
+    reconstruction term sums the squared errors over the joints (a Gaussian likelihood's, as the KL sums
+    over the latent dimensions); ``joint_sum=False`` averages them, a 12x heavier KL."""
+    squared = (tau_hat - tau) ** 2
+    reconstruction = squared.sum(dim=1) if joint_sum else squared.mean(dim=1)
     kl = 0.5 * (mu**2 + logvar.exp() - 1.0 - logvar).sum(dim=1)
-    return (reconstruction + beta * kl).mean(), reconstruction.mean(), kl.mean()
+    return (reconstruction + beta * kl).mean(), squared.mean(), kl.mean()

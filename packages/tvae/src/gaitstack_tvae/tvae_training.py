@@ -38,6 +38,9 @@ class TVAETrainParams(Params):
     learning_rate: float = Field(1e-3, gt=0.0, description="AdamW's peak learning rate (cosine to 5 % of it)")
     weight_decay: float = Field(1e-4, ge=0.0, description="AdamW's weight decay")
     beta: float = Field(0.1, ge=0.0, description="KL weight (the paper's 0.1)")
+    joint_sum: bool = Field(
+        True, description="reconstruction summed over the joints (False: averaged, a 12x heavier KL)"
+    )
     validation_share: float = Field(0.1, gt=0.0, lt=0.5, description="share of trajectories held out")
     eval_every: int = Field(500_000, ge=1, description="samples between validations and checkpoints")
     d_model: int = Field(69, ge=3, description="embedding width of a frame (a multiple of nhead)")
@@ -201,7 +204,7 @@ class TVAETraining(Job):
                     for group in optimiser.param_groups:
                         group["lr"] = lr_at(step)
                     tau_hat, mu, logvar = model(x_train[index], g_train[index])
-                    loss, _, _ = tvae_loss(tau_hat, y_train[index], mu, logvar, p.beta)
+                    loss, _, _ = tvae_loss(tau_hat, y_train[index], mu, logvar, p.beta, p.joint_sum)
                     optimiser.zero_grad(set_to_none=True)
                     loss.backward()
                     optimiser.step()
@@ -227,6 +230,7 @@ class TVAETraining(Job):
             "robot": robot,
             "dataset": str(folder),
             "dataset_format": meta["format"],
+            "frame_dt": float(meta["params"]["dt"]),
             "gaits": p.gaits,
             "params": p.model_dump(mode="json"),
             "parameters": sum(t.numel() for t in model.parameters()),
