@@ -77,3 +77,27 @@ def test_another_robots_data_set_and_a_missing_gait_are_refused(lifted, tmp_path
         api.run_job(_manifest(tmp_path, lifted / "both", robot="aliengo"), out=tmp_path / "a")
     with pytest.raises(GaitstackError, match="decoder for gait 'bound'.* has no 'bound' trajectories .*\\['trot'\\]"):
         api.run_job(_manifest(tmp_path, lifted / "trot"), out=tmp_path / "b")
+
+
+@pytest.mark.slow
+def test_the_decoder_controller_runs_a_trained_model_and_refuses_a_mismatch(lifted, tmp_path):
+    import gaitstack
+
+    api.run_job(_manifest(tmp_path, lifted / "both", samples=640), out=tmp_path / "model")
+    text = (
+        'name = "decoder-test"\n[run]\nphysics_dt = 0.002\ncontrol_dt = 0.02\n[robot]\nname = "a1"\n'
+        f'[controller]\nname = "tvae-decoder"\nparams = {{ model = "{tmp_path / "model"}", gait = "trot" }}\n'
+        '[task]\nname = "stand"\nparams = { duration = 1.0, max_drift = 10.0, height_tolerance = 1.0 }\n'
+    )
+    path = tmp_path / "decoder.toml"
+    path.write_text(text)
+    result = gaitstack.build(gaitstack.load_manifest(path)).run(write=False)
+    assert result.metrics["duration_s"] == pytest.approx(1.0, abs=0.03)
+    decoded = np.array(result.recording.extra["tau_decoded"])
+    assert decoded.shape[1] == 12 and np.abs(decoded).max() > 0.0
+    path.write_text(text.replace("control_dt = 0.02", "control_dt = 0.01"))
+    with pytest.raises(GaitstackError, match="frames are 0.02 s apart.*control period is 0.01 s"):
+        gaitstack.build(gaitstack.load_manifest(path)).run(write=False)
+    path.write_text(text.replace('gait = "trot"', 'gait = "gallop"'))
+    with pytest.raises(GaitstackError, match="no decoder for gait 'gallop'"):
+        gaitstack.build(gaitstack.load_manifest(path)).run(write=False)
