@@ -95,8 +95,8 @@ def test_the_decoder_controller_runs_a_trained_model_and_refuses_a_mismatch(lift
     assert result.metrics["duration_s"] == pytest.approx(1.0, abs=0.03)
     decoded = np.array(result.recording.extra["tau_decoded"])
     assert decoded.shape[1] == 12 and np.abs(decoded).max() > 0.0
-    path.write_text(text.replace("control_dt = 0.02", "control_dt = 0.01"))
-    with pytest.raises(GaitstackError, match="frames are 0.02 s apart.*control period is 0.01 s"):
+    path.write_text(text.replace("control_dt = 0.02", "control_dt = 0.006"))
+    with pytest.raises(GaitstackError, match="frames are 0.02 s apart.*control period 0.006 s does not divide"):
         gaitstack.build(gaitstack.load_manifest(path)).run(write=False)
     path.write_text(text.replace('gait = "trot"', 'gait = "gallop"'))
     with pytest.raises(GaitstackError, match="no decoder for gait 'gallop'"):

@@ -20,7 +20,7 @@ from gaitstack_tvae.torque_replay import TorqueReplay
 from gaitstack_tvae.trajectory_dataset import GAIT_IDS, load_dataset, write_dataset
 
 
-def replay_check(robot: RobotDescription, folder, per_gait: int) -> dict[str, dict[str, float]]:
+def replay_check(robot: RobotDescription, folder, per_gait: int, pose: np.ndarray) -> dict[str, dict[str, float]]:
     """Falls and speed error of ``per_gait`` trajectories of each gait (evenly spaced through the set)."""
     _, data = load_dataset(folder)
     replay = TorqueReplay(robot)
@@ -32,6 +32,11 @@ def replay_check(robot: RobotDescription, folder, per_gait: int) -> dict[str, di
             continue
         chosen = index[np.linspace(0, len(index) - 1, min(per_gait, len(index))).astype(int)]
         runs = [replay.run(data["q"][i], data["qd"][i], data["tau"][i], data["base"][i], dt) for i in chosen]
+        # the decoder's targets under the policy's torque law (PD toward the default pose): its ceiling
+        law = [
+            replay.run_law(data["q"][i], data["qd"][i], data["tau_policy"][i], data["base"][i], dt, pose)
+            for i in chosen
+        ]
         up = [r for r in runs if not r.fell]
         out[gait] = {
             "runs": len(runs),
@@ -39,6 +44,8 @@ def replay_check(robot: RobotDescription, folder, per_gait: int) -> dict[str, di
             "fall_share": sum(r.fell for r in runs) / len(runs),
             "vx_error": float(np.mean([abs(r.vx_mean - r.vx_plan) for r in up])) if up else float("nan"),
             "height_error": float(np.mean([r.height_error for r in up])) if up else float("nan"),
+            "law_falls": sum(r.fell for r in law),
+            "law_vx_error": float(np.mean([abs(r.vx_mean - r.vx_plan) for r in law if not r.fell] or [np.nan])),
         }
     return out
 
@@ -67,9 +74,9 @@ class TrajectoryDatasetJob(Job):
                 context.out_dir,
                 context.resume,
                 progress=lambda done, total: bar.update(task, completed=done),
-                lift=robot_lift(robot),
+                lift=robot_lift(robot, p.law_kp, p.law_kd, p.law_pose),
             )
-        meta["replay"] = replay_check(robot, context.out_dir, p.replay)
+        meta["replay"] = replay_check(robot, context.out_dir, p.replay, robot.pose(p.law_pose))
         (context.out_dir / "dataset.json").write_text(json.dumps(meta, indent=1))
         metrics: dict[str, Any] = {
             "name": manifest.name,
@@ -84,4 +91,5 @@ class TrajectoryDatasetJob(Job):
         for gait, r in meta["replay"].items():
             metrics[f"replay_{gait}_falls"] = f"{r['falls']}/{r['runs']}"
             metrics[f"replay_{gait}_vx_error"] = r["vx_error"]
+            metrics[f"replay_{gait}_law_falls"] = f"{r['law_falls']}/{r['runs']}"
         return metrics

@@ -65,6 +65,11 @@ class TrajectoryDatasetParams(Params):
         1e-3, gt=0.0, description="successive QPs stop once the bound on the final pitch's defect is below it [rad]"
     )
     clearance: float = Field(0.08, ge=0.0, le=0.3, description="swing foot's highest point above its stance height [m]")
+    law_kp: float = Field(
+        80.0, ge=0.0, description="the latent policy's torque law: PD stiffness toward law_pose [N m/rad]"
+    )
+    law_kd: float = Field(2.0, ge=0.0, description="its damping [N m s/rad]")
+    law_pose: str = Field("stand", description="robot.toml pose the torque law's PD pulls toward")
     replay: int = Field(
         30,
         ge=0,

@@ -12,6 +12,9 @@ For each frame k of a trajectory (states (H + 1, 6), forces (H, 2 n), contact (H
   differences;
 - joint torques ``tau = J^T (-f)`` in stance (f the ground's force on the foot, m g (u_x, 0, u_z)), and
   ``tau = J^T m_swing (a_foot - g)`` in swing (shared/notes/tvae.md), J the foot's Jacobian in the world;
+- the decoder's target ``tau_policy = tau + kp (q - q_default) + kd qdot``: what the latent policy's
+  torque law ``tau_dec + kp (q_default - q) - kd qdot`` (kp 80, kd 2) needs from the decoder to apply
+  ``tau`` on the plan (the swing's motion comes from it: the swing feed-forward alone is a few N m);
 - the proprioceptive frame (23,): joint angles (12), the base's velocity (3) and angular velocity (3) in
   its frame, gravity in its frame (3), the gait clock (sin, cos of 2 pi phase). The TVAE's input is three
   consecutive frames, 3 x 23 = 69 (the issue's "69" read as the paper's code sketch reads it).
@@ -40,9 +43,12 @@ class RobotLift:
     swing_mass: float  # [kg] effective mass of a swinging foot (calf and foot)
     torque_limits: np.ndarray  # (n_joints,) [N m]
     n_joints: int
+    q_default: np.ndarray  # (n_joints,) the torque law's pose [rad]
+    law_kp: float  # the torque law's stiffness [N m/rad]
+    law_kd: float  # its damping [N m s/rad]
 
 
-def robot_lift(robot: RobotDescription) -> RobotLift:
+def robot_lift(robot: RobotDescription, kp: float = 80.0, kd: float = 2.0, pose: str = "stand") -> RobotLift:
     model = mujoco.MjModel.from_xml_path(str(robot.mjcf_path))
     data = mujoco.MjData(model)
     stand = robot.pose("stand")
@@ -55,7 +61,17 @@ def robot_lift(robot: RobotDescription) -> RobotLift:
     offset = data.xmat[base].reshape(3, 3).T @ (com - data.xpos[base])
     knee = model.jnt_bodyid[model.joint(robot.joint_names[robot.group_indices(robot.foot_names[0])[2]]).id]
     swing = float(model.body_subtreemass[knee])
-    return RobotLift(leg_geometry(robot), offset, float(masses.sum()), swing, robot.torque_limits, robot.n_joints)
+    return RobotLift(
+        leg_geometry(robot),
+        offset,
+        float(masses.sum()),
+        swing,
+        robot.torque_limits,
+        robot.n_joints,
+        robot.pose(pose),
+        kp,
+        kd,
+    )
 
 
 def _ry(theta: np.ndarray) -> np.ndarray:
@@ -119,7 +135,7 @@ def lift_trajectory(
     clearance: float,
 ) -> dict[str, np.ndarray]:
     """The robot's frames of one trajectory, H of them (frame k at the start of step k): ``q`` (H, J),
-    ``qd`` (H, J), ``tau`` (H, J) [N m], ``proprio`` (H, 23), ``base`` (H, 6) = the trunk origin's
+    ``qd`` (H, J), ``tau``, ``tau_policy`` (H, J) [N m], ``proprio`` (H, 23), ``base`` (H, 6) = the trunk origin's
     (x, z, pitch, xdot, zdot, pitch rate)."""
     g = lift.geometry
     horizon, n = contact.shape
@@ -175,4 +191,14 @@ def lift_trajectory(
         ],
         axis=1,
     )
-    return {"q": q[:horizon], "qd": qd[:horizon], "tau": tau, "proprio": proprio, "base": base_out}
+    # what a policy's torque law tau = tau_dec + kp (q_default - q) - kd qdot must add to hold the plan:
+    # at the plan it then applies tau, the PD's pull toward the default pose cancelled
+    tau_policy = tau + lift.law_kp * (q[:horizon] - lift.q_default) + lift.law_kd * qd[:horizon]
+    return {
+        "q": q[:horizon],
+        "qd": qd[:horizon],
+        "tau": tau,
+        "tau_policy": tau_policy,
+        "proprio": proprio,
+        "base": base_out,
+    }

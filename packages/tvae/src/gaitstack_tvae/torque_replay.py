@@ -39,7 +39,18 @@ class TorqueReplay:
         self.fall = robot.config.fall
 
     def run(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray, base: np.ndarray, frame_dt: float) -> ReplayResult:
-        """One trajectory's frames: q, qd, tau (H, J), base (H, 6) (x, z, pitch, xdot, zdot, pitch rate)."""
+        """One trajectory's frames: q, qd, tau (H, J), base (H, 6) (x, z, pitch, xdot, zdot, pitch rate);
+        the PD tracks the planned joint angles."""
+        return self._run(q, qd, tau, base, frame_dt, None)
+
+    def run_law(
+        self, q: np.ndarray, qd: np.ndarray, tau_policy: np.ndarray, base: np.ndarray, frame_dt: float, pose: np.ndarray
+    ) -> ReplayResult:
+        """The policy's torque law instead: ``tau_policy + kp (pose - q) - kd qdot``, the PD toward a fixed pose
+        (what a decoder that reproduced its targets exactly would do)."""
+        return self._run(q, qd, tau_policy, base, frame_dt, pose)
+
+    def _run(self, q, qd, tau, base, frame_dt, pose) -> ReplayResult:
         m, d, ix = self.model, self.data, self.world.indices
         mujoco.mj_resetData(m, d)
         d.qpos[ix.base_qpos : ix.base_qpos + 3] = (base[0, 0], 0.0, base[0, 1])
@@ -57,7 +68,10 @@ class TorqueReplay:
             t = step * self.dt
             k = min(int(t / frame_dt), frames - 1)
             w = t / frame_dt - k
-            target = q[k] if k + 1 >= frames else (1 - w) * q[k] + w * q[k + 1]
+            if pose is not None:
+                target = pose
+            else:
+                target = q[k] if k + 1 >= frames else (1 - w) * q[k] + w * q[k + 1]
             torque = tau[k] + self.kp * (target - d.qpos[ix.joint_qpos]) - self.kd * d.qvel[ix.joint_dof]
             d.ctrl[ix.actuators] = np.clip(torque, -self.limits, self.limits)
             mujoco.mj_step(m, d)

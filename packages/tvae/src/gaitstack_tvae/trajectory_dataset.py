@@ -22,6 +22,7 @@ solved             (N,) bool              the last QP solved (a trajectory that 
 q, qd              (N, H, J) float32      joint angles [rad] and rates [rad/s] (``robot_lift``; frame k
                                           at the start of step k)
 tau                (N, H, J) float32      joint torques [N m] the planned forces ask for
+tau_policy         (N, H, J) float32      the decoder's target under the policy's torque law (``robot_lift``)
 proprio            (N, H, 23) float32     the proprioceptive frames (``robot_lift``)
 base               (N, H, 6) float32      the trunk origin's x, z, pitch and their rates
 =================  =====================  =====================================================
@@ -49,7 +50,7 @@ from gaitstack_tvae.trajectory_qp import SagittalTrajectoryQP
 FORMAT = "gaitstack-tvae-trajectories/1"
 GAIT_IDS = {"trot": 0, "bound": 1}
 ARRAYS = ("gait", "spec", "states", "forces", "footholds", "contact", "defect", "qp_iterations", "solved")
-LIFTED = ("q", "qd", "tau", "proprio", "base")
+LIFTED = ("q", "qd", "tau", "tau_policy", "proprio", "base")
 
 
 def draw_specs(p: TrajectoryDatasetParams, first: int, count: int, rng: np.random.Generator) -> list[TrajectorySpec]:

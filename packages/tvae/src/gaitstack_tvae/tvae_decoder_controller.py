@@ -1,6 +1,7 @@
 """Controller ``tvae-decoder``: a trained TVAE drives the robot in closed loop, no policy.
 
-Every control tick (at the data set's frame rate, 50 Hz) the controller builds the proprioceptive frame
+At the data set's frame rate (50 Hz; a control period dividing the frames' holds the torque between) the
+controller builds the proprioceptive frame
 the data set's frames are (``robot_lift``: joint angles, the base's velocity and angular velocity in
 its frame, gravity in its frame, the gait clock ``2 pi (t / period + phase0)``), encodes the last three
 frames to mu (``encoder.onnx``, the normaliser and the mask of unexcited channels inside) and decodes
@@ -33,9 +34,11 @@ class TVAEDecoderParams(Params):
     gait: str = Field("trot", description="whose decoder drives the robot")
     period: float = Field(0.4, gt=0.0, description="gait clock period [s]")
     phase0: float = Field(0.0, description="gait clock at t = 0 [cycles]")
-    kp: float = Field(80.0, ge=0.0, description="PD stiffness toward the pose [N m/rad]")
-    kd: float = Field(2.0, ge=0.0, description="PD damping [N m s/rad]")
-    pose: str = Field("stand", description="robot.toml pose the PD holds")
+    kp: float | None = Field(
+        None, ge=0.0, description="PD stiffness toward the pose [N m/rad]; default the model's torque law's"
+    )
+    kd: float | None = Field(None, ge=0.0, description="PD damping [N m s/rad]; default the model's torque law's")
+    pose: str | None = Field(None, description="robot.toml pose the PD holds; default the model's torque law's")
 
 
 def _session(path: Path):
@@ -85,15 +88,20 @@ class TVAEDecoderController(Controller):
                 fix="Train one on a data set of this robot, or name that robot in the manifest",
             )
         frame_dt = float(self.record.get("frame_dt", 0.02))
-        if abs(context.control_dt - frame_dt) > 1e-9:
+        ratio = frame_dt / context.control_dt
+        if abs(ratio - round(ratio)) > 1e-6 or round(ratio) < 1:
             raise GaitstackError(
-                f"the TVAE's frames are {frame_dt} s apart; the run's control period is {context.control_dt} s",
+                f"the TVAE's frames are {frame_dt} s apart; the run's control period {context.control_dt} s does "
+                "not divide that",
                 where="run.control_dt",
-                fix=f"Set run.control_dt = {frame_dt}",
+                fix=f"Set run.control_dt = {frame_dt} (or {frame_dt} / k)",
             )
-        self.pose = robot.pose(self.p.pose)
-        self.kp = np.full(robot.n_joints, self.p.kp)
-        self.kd = np.full(robot.n_joints, self.p.kd)
+        self.ticks_per_frame = round(ratio)  # a new frame (and torque) every this many ticks, held between
+        self.tick = 0
+        law = self.record.get("law") or {"kp": 80.0, "kd": 2.0, "pose": "stand"}
+        self.pose = robot.pose(self.p.pose or law["pose"])
+        self.kp = np.full(robot.n_joints, law["kp"] if self.p.kp is None else self.p.kp)
+        self.kd = np.full(robot.n_joints, law["kd"] if self.p.kd is None else self.p.kd)
         self.zeros = np.zeros(robot.n_joints)
         frame = self._frame(state)
         self.frames[0, :] = frame  # the window starts filled with the first frame
@@ -113,10 +121,12 @@ class TVAEDecoderController(Controller):
         ).astype(np.float32)
 
     def compute(self, state: RobotState, command: VelocityCommand) -> JointCommand:
-        self.frames[0, :-1] = self.frames[0, 1:]
-        self.frames[0, -1] = self._frame(state)
-        mu = self.encoder.run(None, {"window": self.frames})[0]
-        self._tau = self.decoder.run(None, {"z": mu})[0][0].astype(float)
+        if self.tick % self.ticks_per_frame == 0:
+            self.frames[0, :-1] = self.frames[0, 1:]
+            self.frames[0, -1] = self._frame(state)
+            mu = self.encoder.run(None, {"window": self.frames})[0]
+            self._tau = self.decoder.run(None, {"z": mu})[0][0].astype(float)
+        self.tick += 1
         return JointCommand(self.pose, self.zeros, self.kp, self.kd, self._tau)
 
     def signals(self) -> dict:

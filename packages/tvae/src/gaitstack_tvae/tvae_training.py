@@ -38,6 +38,11 @@ class TVAETrainParams(Params):
     learning_rate: float = Field(1e-3, gt=0.0, description="AdamW's peak learning rate (cosine to 5 % of it)")
     weight_decay: float = Field(1e-4, ge=0.0, description="AdamW's weight decay")
     beta: float = Field(0.1, ge=0.0, description="KL weight (the paper's 0.1)")
+    target: str = Field(
+        "tau_policy",
+        description="what the decoders learn: tau_policy (the torques under the policy's torque law, PD toward the "
+        "default pose) or tau (the planned joint torques)",
+    )
     joint_sum: bool = Field(
         True, description="reconstruction summed over the joints (False: averaged, a 12x heavier KL)"
     )
@@ -109,7 +114,15 @@ class TVAETraining(Job):
         decoder_of = {gid: k for k, gid in enumerate(ids)}
         keep = np.flatnonzero(np.isin(data["gait"], ids))
         train_t, val_t = split(len(keep), p.validation_share, p.seed)
-        train, val = windows_of(data, keep[train_t]), windows_of(data, keep[val_t])
+        if p.target not in ("tau_policy", "tau") or p.target not in data:
+            raise GaitstackError(
+                f"the data set in '{folder}' has no '{p.target}' torques",
+                where="task.params.target",
+                choices=[k for k in ("tau_policy", "tau") if k in data],
+                got=p.target,
+                fix="Re-make the data set with this version of `gaitstack tvae dataset`",
+            )
+        train, val = windows_of(data, keep[train_t], p.target), windows_of(data, keep[val_t], p.target)
         norm = fit_normaliser(train, tuple(p.gaits))
         x_train, y_train = torch.from_numpy(norm.inputs(train.windows)), torch.from_numpy(norm.torques(train.torques))
         g_train = torch.from_numpy(np.array([decoder_of[g] for g in train.gait]))
@@ -231,6 +244,8 @@ class TVAETraining(Job):
             "dataset": str(folder),
             "dataset_format": meta["format"],
             "frame_dt": float(meta["params"]["dt"]),
+            "target": p.target,
+            "law": {k: meta["params"][f"law_{k}"] for k in ("kp", "kd", "pose")} if p.target == "tau_policy" else None,
             "gaits": p.gaits,
             "params": p.model_dump(mode="json"),
             "parameters": sum(t.numel() for t in model.parameters()),

@@ -65,8 +65,8 @@ class WindowSet:
     trajectory: np.ndarray  # (S,) which trajectory
 
 
-def windows_of(data: dict[str, np.ndarray], trajectories: np.ndarray) -> WindowSet:
-    proprio, tau = data["proprio"][trajectories], data["tau"][trajectories]  # (T, H, 23), (T, H, 12)
+def windows_of(data: dict[str, np.ndarray], trajectories: np.ndarray, target: str = "tau_policy") -> WindowSet:
+    proprio, tau = data["proprio"][trajectories], data[target][trajectories]  # (T, H, 23), (T, H, 12)
     horizon = proprio.shape[1]
     frames = np.arange(FIRST_FRAME, horizon)
     index = frames[:, None] + np.arange(-FRAMES + 1, 1)[None, :]  # (F, 3)
