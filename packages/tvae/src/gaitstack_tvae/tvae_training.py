@@ -67,7 +67,9 @@ class TVAETrainParams(Params):
 def _torch():
     import torch
 
-    torch.set_num_threads(1)  # small networks: two threads are 6-8x slower here (shared/notes/tvae.md)
+    # one thread: the machine's other core trains beside it (bench_tvae.py: two threads 1.13x one on an idle
+    # machine; the prototype measured them 6-8x slower, shared/notes/tvae.md)
+    torch.set_num_threads(1)
     return torch
 
 
