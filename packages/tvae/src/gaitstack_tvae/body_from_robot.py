@@ -20,6 +20,18 @@ def robot_description(name: str, where: str = "robot") -> RobotDescription:
     return RobotDescription.from_folder(get_registry().get("robots", name, where=where).folder)
 
 
+def standing(robot: RobotDescription) -> tuple[mujoco.MjModel, mujoco.MjData, np.ndarray]:
+    """(model, data, whole-body CoM (3,) [m]) of the robot's MJCF at its ``stand`` pose, forward-computed."""
+    model = mujoco.MjModel.from_xml_path(str(robot.mjcf_path))
+    data = mujoco.MjData(model)
+    stand = robot.pose("stand")
+    for j, name in enumerate(robot.joint_names):
+        data.qpos[model.jnt_qposadr[model.joint(name).id]] = stand[j]
+    mujoco.mj_forward(model, data)
+    masses = model.body_mass[1:]
+    return model, data, (masses[:, None] * data.xipos[1:]).sum(axis=0) / masses.sum()
+
+
 def sagittal_body(robot: RobotDescription) -> SagittalBody:
     feet = tuple(robot.foot_names)
     if feet != FEET:
@@ -29,14 +41,8 @@ def sagittal_body(robot: RobotDescription) -> SagittalBody:
             where="robot",
             fix="Use a quadruped whose robot.toml names its feet FR, FL, RR, RL in that order (a1, aliengo)",
         )
-    model = mujoco.MjModel.from_xml_path(str(robot.mjcf_path))
-    data = mujoco.MjData(model)
-    stand = robot.pose("stand")
-    for j, name in enumerate(robot.joint_names):
-        data.qpos[model.jnt_qposadr[model.joint(name).id]] = stand[j]
-    mujoco.mj_forward(model, data)
+    model, data, com = standing(robot)
     masses = model.body_mass[1:]
-    com = (masses[:, None] * data.xipos[1:]).sum(axis=0) / masses.sum()
     inertia_yy = 0.0
     for b in range(1, model.nbody):
         rot = data.ximat[b].reshape(3, 3)

@@ -24,10 +24,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import mujoco
 import numpy as np
 from gaitstack import RobotDescription
 
+from gaitstack_tvae.body_from_robot import standing
 from gaitstack_tvae.leg_kinematics import LegGeometry, inverse, jacobian, leg_geometry
 from gaitstack_tvae.sagittal_srb import GRAVITY
 from gaitstack_tvae.trajectory_planner import TrajectorySpec
@@ -49,14 +49,8 @@ class RobotLift:
 
 
 def robot_lift(robot: RobotDescription, kp: float = 80.0, kd: float = 2.0, pose: str = "stand") -> RobotLift:
-    model = mujoco.MjModel.from_xml_path(str(robot.mjcf_path))
-    data = mujoco.MjData(model)
-    stand = robot.pose("stand")
-    for j, name in enumerate(robot.joint_names):
-        data.qpos[model.jnt_qposadr[model.joint(name).id]] = stand[j]
-    mujoco.mj_forward(model, data)
+    model, data, com = standing(robot)
     masses = model.body_mass[1:]
-    com = (masses[:, None] * data.xipos[1:]).sum(axis=0) / masses.sum()
     base = model.body(robot.config.base_body).id
     offset = data.xmat[base].reshape(3, 3).T @ (com - data.xpos[base])
     knee = model.jnt_bodyid[model.joint(robot.joint_names[robot.group_indices(robot.foot_names[0])[2]]).id]
