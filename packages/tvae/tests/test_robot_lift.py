@@ -102,3 +102,11 @@ def test_the_planned_trot_replays_on_a1_and_its_torques_help(a1, trot):
     assert not with_plan.fell
     assert with_plan.height_error < 0.01 and with_plan.height_error < pd_only.height_error
     assert abs(with_plan.vx_mean - with_plan.vx_plan) < 0.2
+
+
+def test_the_decoders_target_under_the_policys_torque_law_applies_the_planned_torques(trot):
+    """tau = tau_dec + kp (q_default - q) - kd qdot with tau_dec = tau_policy gives the planned torques on the plan."""
+    body, lift, plan, frames = trot
+    applied = frames["tau_policy"] + lift.law_kp * (lift.q_default - frames["q"]) - lift.law_kd * frames["qd"]
+    assert applied == pytest.approx(frames["tau"], abs=1e-9)
+    assert np.abs(frames["tau_policy"] - frames["tau"]).max() > 10.0  # the posture term is most of it
