@@ -201,32 +201,6 @@ class InflatedGrid:
             start, size = start + size, 2 * size
             active = active[n[active] >= start]  # the segments with samples left
         return free
-        n = np.maximum(np.ceil(length / step), 1.0)  # intervals per segment
-        rows, cols = self.blocked.shape
-        flat = self._blocked_flat
-        inside = self.grid.contains(a) & self.grid.contains(b)
-        free[~inside] = 0.0
-        active = np.flatnonzero(inside)
-        start, size, last = 0, chunk, int(n.max())
-        while len(active) and start <= last:
-            j = np.arange(start, min(start + size, last + 1), dtype=float)
-            # (active, chunk) fractions as segment_free's linspace makes them (j * (1 / n), the end exactly 1):
-            # the same samples to the last bit; past the end repeats the end
-            t = np.where(j[None, :] >= n[active, None], 1.0, j[None, :] * (1.0 / n[active, None]))
-            u = (a[active, :1] + t * d[active, :1]).astype(np.intp)
-            v = (a[active, 1:] + t * d[active, 1:]).astype(np.intp)
-            np.clip(u, 0, cols - 1, out=u)  # rounding at the far edge of the map
-            np.clip(v, 0, rows - 1, out=v)
-            hit_table = flat[v * cols + u]
-            hit = hit_table.any(axis=1)
-            if hit.any():
-                first = start + np.argmax(hit_table[hit], axis=1)  # the first blocked sample
-                stopped = active[hit]
-                free[stopped] = np.maximum(first - 1, 0) * length[stopped] / n[stopped]
-                active = active[~hit]
-            active = active[n[active] > start + size - 1]  # the segments with samples left
-            start, size = start + size, 2 * size
-        return free
 
     @cached_property
     def _blocked_flat(self) -> np.ndarray:

@@ -229,16 +229,16 @@ class TVAETraining(Job):
                 checkpoint()
                 bar.update(task, completed=step, description=f"validation NMSE {history[-1]['validation_nmse']:.4f}")
         final = history[-1] if history else evaluate()
+        metrics: dict[str, Any] = {
+            "name": context.manifest.name,
+            "out_dir": str(out),
+            "validation_nmse": final["validation_nmse"],
+            "active_dims": final["active_dims"],
+            "samples": step * p.batch,
+            "trained_s": trained_s,
+        }
         if step < steps or not p.export:
-            return {
-                "name": context.manifest.name,
-                "out_dir": str(out),
-                "validation_nmse": final["validation_nmse"],
-                "active_dims": final["active_dims"],
-                "samples": step * p.batch,
-                "trained_s": trained_s,
-                "paused": step < steps,
-            }
+            return metrics | {"paused": step < steps}
         norm.save(out / "normaliser")
         onnx_error = export_models(model, norm, out, val.windows[:64])
         record = {
@@ -262,16 +262,7 @@ class TVAETraining(Job):
         }
         (out / "tvae.json").write_text(json.dumps(record, indent=1))
         (out / "history.json").write_text(json.dumps(history, indent=1))
-        return {
-            "name": context.manifest.name,
-            "out_dir": str(out),
-            "validation_nmse": final["validation_nmse"],
-            "active_dims": final["active_dims"],
-            "samples": step * p.batch,
-            "trained_s": trained_s,
-            "samples_per_s": record["samples_per_s"] or 0.0,
-            "onnx_vs_torch": onnx_error,
-        }
+        return metrics | {"samples_per_s": record["samples_per_s"] or 0.0, "onnx_vs_torch": onnx_error}
 
 
 def export_models(model, norm: Normaliser, out: Path, windows: np.ndarray) -> float:
