@@ -26,6 +26,7 @@ JOB_COMMANDS = {
     "train-primitive": "train",
     "tvae-dataset": "tvae dataset",
     "tvae-train": "tvae train",
+    "tvae-latent-ppo": "tvae latent-ppo",
 }
 
 
@@ -45,7 +46,7 @@ def short_run_arguments(manifest: dict, out: Path) -> list[str]:
     if command == "run":
         duration = short_duration(manifest)
         args += ["--set", f"task.params.duration={duration}", "--set", "run.video=false"]
-    elif command == "train":
+    elif command in ("train", "tvae latent-ppo"):
         args += [
             "--set",
             f"task.params.state_dir={out / 'state'}",

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 from gaitstack.errors import GaitstackError
-from gaitstack_primitives.curriculum_grid import CurriculumGrid, CurriculumGridParams
+from gaitstack_primitives.curriculum_grid import TYPES, CurriculumGrid, CurriculumGridParams
 from gaitstack_primitives.env_params import LocomotionEnvParams
 from gaitstack_primitives.locomotion_batch import LocomotionBatch
 
@@ -33,6 +33,11 @@ def test_the_tiles_have_their_shapes_and_the_hardest_level_its_sizes():
     cx, cy = grid.spawn_point(top, t["rough"])
     patch = [grid.height_at(cx + dx, cy + dy) for dx in np.linspace(-2.5, 2.5, 40) for dy in np.linspace(-2.5, 2.5, 40)]
     assert 0.03 < np.ptp(patch) <= 0.05 + 1e-9
+    cx, cy = grid.spawn_point(top, t["hurdles"])  # bars of 12 cm, 0.1 m wide, every 1 m from 0.5 m off the platform
+    profile = np.array([grid.height_at(cx + d, cy) for d in np.arange(1.0, 2.95, 0.05)]) - grid.height_at(cx, cy)
+    assert profile.max() == pytest.approx(0.12, abs=1e-6) and profile.min() == pytest.approx(0.0, abs=1e-9)
+    on = np.arange(1.0, 2.95, 0.05)[profile > 0.06]
+    assert 1.4 < on.min() < 1.6 and np.all((np.abs(on - 1.55) < 0.1) | (np.abs(on - 2.55) < 0.1))
 
 
 def test_unknown_types_are_refused():
@@ -49,7 +54,7 @@ def curriculum_batch(n: int = 12, **curriculum) -> LocomotionBatch:
 
 def test_episodes_start_on_their_tiles_platform_and_levels_follow_the_distance_walked():
     b = curriculum_batch(start_level_max=2)
-    assert set(b.level) <= {0, 1, 2} and len(set(b.terrain_type)) == 6
+    assert set(b.level) <= {0, 1, 2} and len(set(b.terrain_type)) == len(TYPES)
     for i in range(len(b.level)):
         cx, cy = b.grid.spawn_point(int(b.level[i]), int(b.terrain_type[i]))
         assert np.abs(b.spawn_xy[i] - (cx, cy)).max() <= 0.5

@@ -21,6 +21,7 @@ FIRST_PARTY: dict[str, dict[str, str]] = {
         "primitive": "gaitstack-primitives",
         "scheduled": "gaitstack-scheduler",
         "tvae-decoder": "gaitstack-tvae",
+        "latent-policy": "gaitstack-tvae",
     },
     "tasks": {
         "evolve-gait": "gaitstack-evo",
@@ -31,6 +32,7 @@ FIRST_PARTY: dict[str, dict[str, str]] = {
         "perceive-course": "gaitstack-perception",
         "tvae-dataset": "gaitstack-tvae",
         "tvae-train": "gaitstack-tvae",
+        "tvae-latent-ppo": "gaitstack-tvae",
     },
     "gaits": {name: "gaitstack-mpc" for name in ("bound", "crawl", "gallop", "pace", "stand", "trot")},
     "planners": {

@@ -14,9 +14,13 @@ slope-up       ``tan(theta) s``  (the robot climbs away from the centre)        
 slope-down     ``tan(theta) (s_max - s)``  (the centre is the top)             20 deg
 stairs-up      ``step floor(s / step_depth)``                                  10 cm steps
 stairs-down    ``step (n_max - floor(s / step_depth))``                        10 cm steps
+hurdles        ``hurdle`` on bars ``hurdle_width`` wide every ``hurdle_spacing``  12 cm bars
+               (square rings about the platform), 0 between
 =============  =============================================================  =================
 
-with ``theta = d max_slope_deg`` and ``step = min_step + d (max_step - min_step)``. The grid is one
+with ``theta = d max_slope_deg``, ``step = min_step + d (max_step - min_step)`` and
+``hurdle = min_hurdle + d (max_hurdle - min_hurdle)``; a hurdle bar covers
+``(s - hurdle_spacing / 2) mod hurdle_spacing < hurdle_width`` (the first half a spacing past the platform's edge). The grid is one
 MuJoCo heightfield (``resolution`` m cells), its lowest point at z = 0; ``height_at`` samples the
 same surface bilinearly. ``spawn_point(level, type_index)`` is a tile's centre.
 """
@@ -31,7 +35,7 @@ import numpy as np
 from gaitstack import Params, Terrain, add_heightfield
 from pydantic import Field
 
-TYPES = ("flat", "rough", "slope-up", "slope-down", "stairs-up", "stairs-down")
+TYPES = ("flat", "rough", "slope-up", "slope-down", "stairs-up", "stairs-down", "hurdles")
 
 
 class CurriculumGridParams(Params):
@@ -45,6 +49,10 @@ class CurriculumGridParams(Params):
     min_step: float = Field(0.02, ge=0, description="stairs: riser at level 0 [m]")
     max_step: float = Field(0.10, gt=0, description="stairs: riser at the hardest level [m]")
     step_depth: float = Field(0.3, gt=0.05, description="stairs: tread depth [m]")
+    min_hurdle: float = Field(0.03, ge=0, description="hurdles: bar height at level 0 [m]")
+    max_hurdle: float = Field(0.12, ge=0, description="hurdles: bar height at the hardest level [m]")
+    hurdle_width: float = Field(0.1, gt=0, description="hurdles: bar width along the way [m]")
+    hurdle_spacing: float = Field(1.0, gt=0, description="hurdles: distance between bars [m]")
     friction: float = Field(1.0, gt=0, description="sliding friction [-]")
 
 
@@ -102,6 +110,11 @@ class CurriculumGrid(Terrain):
             return step * np.floor(s / p.step_depth)
         if kind == "stairs-down":
             return step * (np.floor(s_max / p.step_depth) - np.floor(s / p.step_depth))
+        if kind == "hurdles":
+            hurdle = p.min_hurdle + d * (p.max_hurdle - p.min_hurdle)
+            bar = (s > 0) & (np.mod(s - p.hurdle_spacing / 2, p.hurdle_spacing) < p.hurdle_width)
+            bar &= s > p.hurdle_spacing / 2 - 1e-9
+            return np.where(bar, hurdle, 0.0)
         return np.zeros((n, n))
 
     def heights(self, rng: np.random.Generator) -> np.ndarray:

@@ -117,8 +117,14 @@ class LocomotionBatch:
                 where="env.observation",
                 fix="Set env.reference, or use the 'locomotion' layout",
             )
+        self.action_dim = self._action_size()
         self.obs_spec = ObservationSpec(
-            self.n, len(self.machine.states) if self.machine else 0, self.reference is not None, params.observation
+            self.n,
+            len(self.machine.states) if self.machine else 0,
+            self.reference is not None,
+            params.observation,
+            action_dim=self.action_dim,
+            extra=self._extra_observation_blocks(),
         )
         # after the PD gains are in the model: a randomised batch copies it per environment
         self.randomizer = DomainRandomizer(params.randomization, self.model, num_envs, self.obs_spec.blocks)
@@ -148,8 +154,8 @@ class LocomotionBatch:
         self.feet_prev = np.zeros((B, f, 3))
         self.contact = np.zeros((B, f), bool)
         self.forbidden = np.zeros(B, bool)
-        self.a1 = np.zeros((B, n))
-        self.a2 = np.zeros((B, n))
+        self.a1 = np.zeros((B, self.action_dim))
+        self.a2 = np.zeros((B, self.action_dim))
         self.steps = np.zeros(B, dtype=np.int64)
         self.heading = np.zeros(B)  # commanded heading psi_d [rad]
         self.yaw_error = np.zeros(B)  # psi_d - psi after the last step [rad]
@@ -166,6 +172,21 @@ class LocomotionBatch:
                 0, min(params.curriculum.start_level_max, self.grid.params.levels - 1) + 1, B
             )
         self._first_level = self.level.copy()
+
+    # -- what a subclass changes: the action's size and meaning, extra observation blocks ------------
+    def _action_size(self) -> int:
+        """Size of the action vector: one PD target offset per joint."""
+        return self.n
+
+    def _extra_observation_blocks(self) -> tuple[tuple[str, int], ...]:
+        """(name, size) blocks a subclass appends to the observation (its ``observe`` appends them)."""
+        return ()
+
+    def _actuator_targets(self, a: np.ndarray, base: np.ndarray) -> np.ndarray:
+        """(B, n) actuator ctrl of actions a (B, action_dim) in [-1, 1] about the pose ``base`` (B, n) or
+        (n,): the PD target ``base + action_scale a``. With the world's PD servo actuators a ctrl c gives
+        ``tau = kp (c - q) - kd qdot``, so a subclass adds a feed-forward torque as ``tau_ff / kp``."""
+        return base + self.p.action_scale * a
 
     # -- helpers -----------------------------------------------------------------------------
     def _curriculum_grid(self, terrains):
@@ -422,7 +443,7 @@ class LocomotionBatch:
         """Advance every environment one control period with actions (B, n); returns (obs (B, D),
         reward (B,), terminated (B,), truncated (B,), info) with info['terms'] the weighted reward
         terms (B,) each, info['foot_contact'] (B, f)."""
-        a = np.clip(np.asarray(actions, dtype=float).reshape(self.num_envs, self.n), -1.0, 1.0)
+        a = np.clip(np.asarray(actions, dtype=float).reshape(self.num_envs, self.action_dim), -1.0, 1.0)
         ref = self.reference
         if ref is not None:
             self.q_prev[:] = self.qpos[:, self.ix.joint_qpos]
@@ -432,7 +453,7 @@ class LocomotionBatch:
             stride = self._stride()
             q_ref = self._ref_q(k_now, stride)
         base = q_ref if ref is not None and self.p.imitation.residual else self.q_default
-        target = base + self.p.action_scale * self.randomizer.delayed(a)
+        target = self._actuator_targets(self.randomizer.delayed(a), base)
         act, nsub = self.ix.actuators, self.p.decimation
         self.randomizer.push(self.datas, self.ix.base_dof, self.control_dt, self.rng)
         geoms = []

@@ -60,6 +60,12 @@ class ObservationSpec:
     machine_states: int = 0  # U, 0 without a machine
     phase: bool = False
     layout: str = "locomotion"  # or "imitation"
+    action_dim: int = 0  # size of the action blocks; 0: one per joint
+    extra: tuple[tuple[str, int], ...] = ()  # (name, size) blocks a subclass of the batch appends
+
+    @property
+    def action_size(self) -> int:
+        return self.action_dim or self.n_joints
 
     @property
     def blocks(self) -> dict[str, int]:
@@ -69,7 +75,7 @@ class ObservationSpec:
                 "command": 2,
                 "joint_pos": n,
                 "joint_vel": n,
-                "last_action": n,
+                "last_action": self.action_size,
                 "base_ang_vel": 3,
                 "base_quat": 4,
                 "phase": 2,
@@ -81,14 +87,16 @@ class ObservationSpec:
             "gravity": 3,
             "base_lin_vel": 3,
             "base_ang_vel": 3,
-            "last_action": n,
-            "last_action2": n,
+            "last_action": self.action_size,
+            "last_action2": self.action_size,
             "command": 3,
         }
         if self.machine_states:
             out["machine"] = self.machine_states + 1
         if self.phase:
             out["phase"] = 2
+        for name, size in self.extra:
+            out[name] = size
         return out
 
     @property

@@ -56,6 +56,13 @@ class PrimitiveController(Controller):
                 where="controller.params.name",
                 fix=f"Use a primitive trained for '{robot.name}', or set robot.name = \"{meta['robot']}\"",
             )
+        if meta.get("latent"):
+            raise GaitstackError(
+                f"'{prim.name}' is a latent-action policy (tvae-latent-ppo): its actions drive a TVAE's decoders, "
+                "not joint targets",
+                where="controller.name",
+                fix='Play it with controller name = "latent-policy" (gaitstack-tvae)',
+            )
         obs = meta["observation"]
         self.spec = ObservationSpec(
             obs["n_joints"], obs["machine_states"], obs["phase"], obs.get("layout", "locomotion")

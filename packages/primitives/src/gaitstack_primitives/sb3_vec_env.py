@@ -26,13 +26,18 @@ from gaitstack_primitives.locomotion_batch import LocomotionBatch
 class LocomotionVecEnv(VecEnv):
     render_mode = None
 
-    def __init__(self, params: LocomotionEnvParams, num_envs: int, seed: int = 0) -> None:
-        self.batch = LocomotionBatch(params, num_envs, seed)
-        d = self.batch.obs_spec.size
+    def __init__(
+        self, params: LocomotionEnvParams, num_envs: int, seed: int = 0, batch: LocomotionBatch | None = None
+    ) -> None:
+        """A VecEnv over a new LocomotionBatch(params, num_envs, seed), or over ``batch`` (e.g. a subclass with
+        another action: its params, size and seed are then the batch's)."""
+        self.batch = batch if batch is not None else LocomotionBatch(params, num_envs, seed)
+        num_envs = self.batch.num_envs
+        d, m = self.batch.obs_spec.size, self.batch.action_dim
         super().__init__(
-            num_envs, spaces.Box(-np.inf, np.inf, (d,), np.float32), spaces.Box(-1.0, 1.0, (self.batch.n,), np.float32)
+            num_envs, spaces.Box(-np.inf, np.inf, (d,), np.float32), spaces.Box(-1.0, 1.0, (m,), np.float32)
         )
-        self._actions = np.zeros((num_envs, self.batch.n))
+        self._actions = np.zeros((num_envs, m))
         self._returns = np.zeros(num_envs)
         self._lengths = np.zeros(num_envs, dtype=np.int64)
         self._term_sums: dict[str, np.ndarray] = {}

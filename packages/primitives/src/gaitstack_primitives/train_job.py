@@ -227,8 +227,20 @@ ACTIVATIONS = {"leaky_relu": "LeakyReLU", "elu": "ELU", "tanh": "Tanh", "relu": 
 
 
 class TrainPrimitive(Job):
+    controller_name = "primitive"  # the controller that plays what this job writes
+
     def __init__(self, params: TrainPrimitiveParams) -> None:
         self.p = params
+
+    def make_vec_env(self, env_params: LocomotionEnvParams, num_envs: int, seed: int):
+        """The training (and evaluation) environments; a subclass returns one over another batch."""
+        from gaitstack_primitives.sb3_vec_env import LocomotionVecEnv
+
+        return LocomotionVecEnv(env_params, num_envs, seed)
+
+    def export_extra(self, folder: Path, batch) -> dict[str, Any]:
+        """Entries a subclass adds to primitive.json (and files it writes into the library entry)."""
+        return {}
 
     def run_job(self, context: JobContext) -> dict[str, Any]:
         from gaitstack_primitives.torch_setup import import_torch
@@ -236,24 +248,23 @@ class TrainPrimitive(Job):
         torch = import_torch()
         from stable_baselines3.common.vec_env import VecNormalize
 
-        from gaitstack_primitives.sb3_vec_env import LocomotionVecEnv
         from gaitstack_primitives.training_callback import TrainingCallback
 
         p, manifest, out = self.p, context.manifest, context.out_dir
-        if manifest.controller.spec.name != "primitive":
+        if manifest.controller.spec.name != self.controller_name:
             raise GaitstackError(
-                "train-primitive writes the primitive the controller names; the manifest's "
+                f"{manifest.task.spec.name} writes the policy the controller names; the manifest's "
                 f"controller is '{manifest.controller.spec.name}'",
                 where="controller.name",
-                choices=["primitive"],
-                fix='Set [controller] name = "primitive", params = { name = "..." }',
+                choices=[self.controller_name],
+                fix=f'Set [controller] name = "{self.controller_name}", params = {{ name = "..." }}',
             )
         name = manifest.controller.params.name
         env_params = p.env.model_copy(update={"robot": manifest.robot.spec.name})
         seed = manifest.model.seed
         total = context.budget or p.total_timesteps
         torch.set_num_threads(p.ppo.torch_threads)
-        venv = LocomotionVecEnv(env_params, p.ppo.n_envs, seed)
+        venv = self.make_vec_env(env_params, p.ppo.n_envs, seed)
         state_dir = Path(p.state_dir) if p.state_dir else out / "checkpoint"
         if not context.resume:
             for suffix in ("", ".old", ".tmp"):
@@ -300,7 +311,7 @@ class TrainPrimitive(Job):
 
         evaluation = p.evaluation
         eval_env = (
-            LocomotionVecEnv(env_params, evaluation.episodes, evaluation.seed) if evaluation is not None else None
+            self.make_vec_env(env_params, evaluation.episodes, evaluation.seed) if evaluation is not None else None
         )
 
         def evaluate() -> None:
@@ -466,6 +477,7 @@ class TrainPrimitive(Job):
         }
         if batch.reference is not None:
             meta["reference"] = self._write_reference(batch, env_params, folder)
+        meta.update(self.export_extra(folder, batch))
         (folder / "primitive.json").write_text(json.dumps(meta, indent=1) + "\n")
         (folder / "train.toml").write_text(manifest.text or "")
         write_learning_curve(state["curve"], folder / "learning_curve.csv")

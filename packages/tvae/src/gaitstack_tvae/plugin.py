@@ -1,4 +1,5 @@
-"""Registers tasks ``tvae-dataset`` and ``tvae-train``, controller ``tvae-decoder`` and the ``gaitstack tvae dataset | train`` commands."""
+"""Registers tasks ``tvae-dataset``, ``tvae-train`` and ``tvae-latent-ppo``, controllers ``tvae-decoder`` and
+``latent-policy`` and the ``gaitstack tvae dataset | train | latent-ppo`` commands."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ import gaitstack
 def gaitstack_tasks():
     from gaitstack_tvae.dataset_job import TrajectoryDatasetJob
     from gaitstack_tvae.dataset_params import TrajectoryDatasetParams
+    from gaitstack_tvae.latent_ppo_job import LatentPPOJob, LatentPPOParams
     from gaitstack_tvae.tvae_training import TVAETraining, TVAETrainParams
 
     yield gaitstack.TaskSpec(
@@ -16,6 +18,13 @@ def gaitstack_tasks():
         "Long job: the transformer VAE on a lifted trajectory data set; ONNX encoder and one decoder per gait",
         TVAETraining,
         TVAETrainParams,
+    )
+    yield gaitstack.TaskSpec(
+        "tvae-latent-ppo",
+        "Long job: latent-action PPO on the frozen TVAE (latent, auxiliary action, gait logit at 2 Hz); "
+        "fixed-gait baselines by gait_mode",
+        LatentPPOJob,
+        LatentPPOParams,
     )
     yield gaitstack.TaskSpec(
         "tvae-dataset",
@@ -27,6 +36,7 @@ def gaitstack_tasks():
 
 @gaitstack.hookimpl
 def gaitstack_controllers():
+    from gaitstack_tvae.latent_policy_controller import LatentPolicyController, LatentPolicyParams
     from gaitstack_tvae.tvae_decoder_controller import TVAEDecoderController, TVAEDecoderParams
 
     yield gaitstack.ControllerSpec(
@@ -35,6 +45,12 @@ def gaitstack_controllers():
         TVAEDecoderController,
         TVAEDecoderParams,
     )
+    yield gaitstack.ControllerSpec(
+        "latent-policy",
+        "A latent-action policy (tvae-latent-ppo): ONNX policy -> latent, auxiliary action and gait -> decoded torques + PD",
+        LatentPolicyController,
+        LatentPolicyParams,
+    )
 
 
 @gaitstack.hookimpl
@@ -42,7 +58,10 @@ def gaitstack_cli(app):
     import typer
     from gaitstack import add_job_command
 
-    group = typer.Typer(help="Action-pretrained gait skills: the trajectory data factory.", no_args_is_help=True)
+    group = typer.Typer(
+        help="Action-pretrained gait skills: the trajectory data factory, the TVAE and latent-action PPO.",
+        no_args_is_help=True,
+    )
     add_job_command(
         group,
         "dataset",
@@ -56,5 +75,12 @@ def gaitstack_cli(app):
         ("tvae-train",),
         "Train the TVAE (task tvae-train): progress, a checkpoint every eval_every samples, resume after a kill, "
         "ONNX encoder and decoders + tvae.json in the result folder.",
+    )
+    add_job_command(
+        group,
+        "latent-ppo",
+        ("tvae-latent-ppo",),
+        "Train a latent-action policy on the frozen TVAE (task tvae-latent-ppo): progress, a checkpoint every "
+        "checkpoint_every samples into state_dir, resume after a kill, a library entry for latent-policy.",
     )
     app.add_typer(group, name="tvae")

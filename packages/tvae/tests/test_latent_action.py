@@ -1,0 +1,213 @@
+"""Latent-action PPO: the torque law, the gait logit acting only at 2 Hz, pinned baselines, exact resume,
+bad input (a TVAE of another robot, a decoder the TVAE lacks), and a tiny training whose library entry the
+``latent-policy`` controller plays in the run loop exactly as the training environment stepped it."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import textwrap
+
+import mujoco
+import numpy as np
+import pytest
+from gaitstack import GaitstackError, api
+from gaitstack_primitives.env_params import CommandParams, LocomotionEnvParams
+from gaitstack_tvae.latent_action import MODELS, LatentActionParams
+from gaitstack_tvae.latent_action_batch import LatentActionBatch
+
+pytest.importorskip("stable_baselines3")
+
+ENV = LocomotionEnvParams(robot="a1", physics_dt=0.005, control_dt=0.02, init_noise=0.0)
+
+
+def _batch(num_envs=4, seed=0, **latent) -> LatentActionBatch:
+    return LatentActionBatch(ENV, LatentActionParams(**latent), num_envs, seed)
+
+
+def test_actuators_apply_the_torque_law():
+    """tau = tau_dec(z) + kp (q_stand - q + 0.2 a_aux) - kd qdot, with the decoder's torques and kp 80, kd 2."""
+    batch = _batch(2)
+    batch.reset()
+    rng = np.random.default_rng(3)
+    a = rng.uniform(-0.3, 0.3, (2, batch.action_dim))
+    a[:, -1] = [-1.0, 1.0]  # robot 0 trots, robot 1 bounds
+    for _ in range(5):  # move off the initial pose, so that q and qdot matter
+        batch.step(a)
+    m = batch.latent_map
+    ctrl = batch._actuator_targets(a, None)
+    assert list(m.gait) == [0, 1] and m.kp == 80.0 and m.kd == 2.0
+    for i, d in enumerate(batch.datas):
+        d.ctrl[batch.ix.actuators] = ctrl[i]
+        mujoco.mj_forward(batch.model, d)
+        q, qd = d.qpos[batch.ix.joint_qpos], d.qvel[batch.ix.joint_dof]
+        tau_dec = m.decoders[("trot", "bound")[i]].run(None, {"z": (3.0 * a[i : i + 1, :16]).astype(np.float32)})[0][0]
+        law = tau_dec + 80.0 * (m.q_pose - q + 0.2 * a[i, 16:28]) - 2.0 * qd
+        limit = batch.model.actuator_forcerange[batch.ix.actuators, 1]
+        assert np.allclose(d.actuator_force[batch.ix.actuators], np.clip(law, -limit, limit), atol=1e-4)
+        assert np.abs(tau_dec).max() > 1.0  # the decoder contributes
+
+
+def test_the_logit_changes_the_gait_only_every_half_second():
+    batch = _batch(4)
+    batch.reset()
+    rng = np.random.default_rng(0)
+    gaits, logits = [], []
+    for _ in range(100):  # 2 s at 50 Hz: decisions at steps 0, 25, 50, 75
+        a = np.zeros((4, batch.action_dim))
+        a[:, -1] = rng.normal(size=4)
+        logits.append(a[:, -1].copy())
+        gaits.append(batch.step(a)[4]["gait"])
+    gaits, logits = np.array(gaits), np.array(logits)
+    changed = np.flatnonzero(np.any(gaits[1:] != gaits[:-1], axis=1)) + 1
+    assert len(changed) > 0 and set(changed) <= {25, 50, 75}
+    for k in (0, 25, 50, 75):
+        assert np.array_equal(gaits[k], (logits[k] > 0).astype(int))
+        assert np.all(gaits[k : k + 25] == gaits[k])
+
+
+def test_a_pinned_gait_ignores_the_logit():
+    batch = _batch(2, gait_mode="bound")
+    batch.reset()
+    for _ in range(30):
+        a = np.zeros((2, batch.action_dim))
+        a[:, -1] = -1.0
+        assert np.all(batch.step(a)[4]["gait"] == 1)
+
+
+def test_observation_and_action_sizes():
+    batch = _batch(1)
+    obs = batch.reset()
+    assert batch.action_dim == 16 + 12 + 1
+    assert obs.shape == (1, batch.obs_spec.size) and list(batch.obs_spec.blocks)[-3:] == [
+        "gait",
+        "gait_clock",
+        "gait_hold",
+    ]
+    assert batch.obs_spec.blocks["last_action"] == 29
+
+
+def test_exact_resume_of_the_latent_batch():
+    rng = np.random.default_rng(1)
+    actions = rng.uniform(-1, 1, (60, 3, 29))
+    a, b = _batch(3, seed=5), _batch(3, seed=9)
+    a.reset()
+    for k in range(20):
+        a.step(actions[k])
+    b.set_state(a.get_state())
+    for k in range(20, 60):
+        oa, ra, *_ = a.step(actions[k])
+        ob, rb, *_ = b.step(actions[k])
+        assert np.array_equal(oa, ob) and np.array_equal(ra, rb)
+        assert np.array_equal(a.latent_map.gait, b.latent_map.gait)
+
+
+def test_a_tvae_of_another_robot_or_without_the_gait_is_refused(tmp_path):
+    folder = tmp_path / "tvae"
+    shutil.copytree(MODELS / "a1", folder)
+    record = json.loads((folder / "tvae.json").read_text())
+    (folder / "tvae.json").write_text(json.dumps(record | {"robot": "aliengo"}))
+    with pytest.raises(GaitstackError) as err:
+        _batch(1, model=str(folder))
+    assert "'aliengo'" in str(err.value) and "'a1'" in str(err.value)
+    (folder / "tvae.json").write_text(json.dumps(record | {"gaits": ["trot"]}))
+    with pytest.raises(GaitstackError) as err:
+        _batch(1, model=str(folder))
+    assert "bound" in str(err.value) and "trot" in str(err.value)
+    _batch(1, model=str(folder), gait_mode="trot")  # a trot-only TVAE still runs the trot baseline
+
+
+TRAIN = textwrap.dedent("""\
+    name = "train-latent-tiny"
+    seed = 2
+    [robot]
+    name = "a1"
+    [controller]
+    name = "latent-policy"
+    params = {{ name = "a1-latent-tiny" }}
+    [task]
+    name = "tvae-latent-ppo"
+    [task.params]
+    total_timesteps = 2048
+    checkpoint_every = 1024
+    library = "{library}"
+    [task.params.env]
+    episode_s = 2.0
+    init_noise = 0.0
+    [task.params.ppo]
+    n_envs = 8
+    n_steps = 64
+    batch_size = 256
+    n_epochs = 1
+    net_arch = [32, 32]
+    """)
+
+
+def test_tiny_training_and_the_latent_policy_controller_agree_with_the_environment(tmp_path):
+    from gaitstack_primitives.gait_library import find_primitive
+    from gaitstack_primitives.policy_export import OnnxPolicy
+
+    metrics = api.run_job(api.loads_manifest(TRAIN.format(library=tmp_path / "library")), out=tmp_path / "run")
+    folder = tmp_path / "library" / "a1-latent-tiny"
+    assert metrics["timesteps"] >= 2048
+    assert {p.name for p in folder.iterdir()} >= {
+        "policy.onnx",
+        "primitive.json",
+        "tvae.json",
+        "decoder_trot.onnx",
+        "decoder_bound.onnx",
+    }
+    meta = find_primitive(str(folder)).meta
+    assert meta["latent"]["gait_mode"] == "adaptive" and meta["latent"]["kp"] == 80.0
+    # the ONNX policy in the training environment and the controller in the run loop: the same path
+    policy = OnnxPolicy(folder / "policy.onnx")
+    env = ENV.model_copy(update={"commands": CommandParams(mode="fixed", fixed=(0.5, 0.0, 0.0))})
+    batch = LatentActionBatch(env, LatentActionParams(), 1, 0)
+    obs = batch.reset()
+    xs, gaits = [], []
+    for _ in range(50):
+        obs, _, term, _, info = batch.step(policy(obs))
+        xs.append(batch.qpos[0, :3].copy())
+        gaits.append(int(info["gait"][0]))
+        if term[0]:
+            break
+    run = api.run(
+        api.loads_manifest(
+            textwrap.dedent(f"""\
+            name = "latent-tiny"
+            [robot]
+            name = "a1"
+            [controller]
+            name = "latent-policy"
+            params = {{ name = "{folder}" }}
+            [task]
+            name = "track-velocity"
+            params = {{ duration = 1.0, stand_time = 0.0, command = [0.5, 0.0, 0.0] }}
+            [run]
+            physics_dt = 0.005
+            control_dt = 0.02
+            detect_falls = false
+            """)
+        ),
+        write=False,
+    )
+    walked = run.recording.base_pos[1 : len(xs) + 1]
+    assert len(walked) > 10
+    assert np.max(np.abs(walked - np.array(xs)[: len(walked)])) < 0.01
+    with pytest.raises(GaitstackError, match="latent-action policy"):
+        api.run(
+            api.loads_manifest(
+                textwrap.dedent("""\
+                name = "wrong"
+                [robot]
+                name = "a1"
+                [controller]
+                name = "latent-policy"
+                params = { name = "aliengo-trot-gated" }
+                [task]
+                name = "track-velocity"
+                params = { duration = 0.5, stand_time = 0.0 }
+                """)
+            ),
+            write=False,
+        )
