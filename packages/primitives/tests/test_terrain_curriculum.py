@@ -106,3 +106,14 @@ def test_evaluations_on_a_curriculum_start_the_same_every_time():
     assert first == second
     env.batch.rewind(3)
     assert np.array_equal(env.batch.level, levels)
+
+
+def test_batched_ground_heights_equal_the_pointwise_ones():
+    """The batch reads base heights with one vectorised lookup per terrain: the same numbers as ground_height."""
+    b = curriculum_batch(4)
+    rng = np.random.default_rng(0)
+    x = rng.uniform(-2.0, 5 * 6.0 + 2.0, 300)  # some points off the grid
+    y = rng.uniform(-2.0, len(TYPES) * 6.0 + 2.0, 300)
+    pointwise = np.array([b.world.ground_height(float(u), float(v)) for u, v in zip(x, y, strict=True)])
+    assert np.array_equal(b.world.ground_heights(x, y), pointwise)
+    assert np.ptp(pointwise) > 0.05  # the points do cross the grid's features

@@ -148,3 +148,15 @@ class CurriculumGrid(Terrain):
         if not (xs[0] <= x <= xs[-1] and ys[0] <= y <= ys[-1]):
             return -np.inf
         return float(self._interp((y, x)))
+
+    def heights_at(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """``height_at`` of N points in one interpolator call (N,) -> (N,) [m]."""
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        out = np.full(x.shape, -np.inf)
+        if self._heights is None:
+            return out
+        xs, ys = self._axes
+        inside = (xs[0] <= x) & (x <= xs[-1]) & (ys[0] <= y) & (y <= ys[-1])
+        if inside.any():
+            out[inside] = self._interp(np.stack([y[inside], x[inside]], axis=1))
+        return out

@@ -281,7 +281,7 @@ class LocomotionBatch:
         if self.flat:
             return z
         xy = self.qpos[:, self.ix.base_qpos : self.ix.base_qpos + 2]
-        return z - np.array([self.world.ground_height(float(x), float(y)) for x, y in xy])
+        return z - self.world.ground_heights(xy[:, 0], xy[:, 1])
 
     def _phase(self) -> np.ndarray:
         return self.reference.phase_angle(self.phase_s)

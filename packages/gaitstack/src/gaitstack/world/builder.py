@@ -59,6 +59,14 @@ class World:
         best = max(heights, default=-math.inf)
         return best if math.isfinite(best) else 0.0
 
+    def ground_heights(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """``ground_height`` of many points, x and y (N,) [m] -> (N,) [m], one lookup per feature."""
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        best = np.full(x.shape, -np.inf)
+        for _, t in self.terrains:
+            np.maximum(best, t.heights_at(x, y), out=best)
+        return np.where(np.isfinite(best), best, 0.0)
+
     def make_data(self) -> mujoco.MjData:
         data = mujoco.MjData(self.model)
         data.qpos[:] = self.initial_qpos

@@ -39,6 +39,11 @@ class Terrain(ABC):
     def height_at(self, x: float, y: float) -> float:
         return -math.inf
 
+    def heights_at(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """``height_at`` of many points, x and y (N,) [m] -> (N,) [m]: a loop here; a feature whose heights
+        come from one vectorised lookup (a heightfield) overrides it (batched environments call it every step)."""
+        return np.array([self.height_at(float(u), float(v)) for u, v in zip(x, y, strict=True)], dtype=float)
+
 
 TERRAIN_GEOM_DEFAULTS = dict(contype=1, conaffinity=1, condim=3, margin=0.0, gap=0.0, group=0)
 """Set on every terrain geom: geoms added to a spec inherit the robot MJCF's main default class,
