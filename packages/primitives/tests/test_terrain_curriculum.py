@@ -117,3 +117,25 @@ def test_batched_ground_heights_equal_the_pointwise_ones():
     pointwise = np.array([b.world.ground_height(float(u), float(v)) for u, v in zip(x, y, strict=True)])
     assert np.array_equal(b.world.ground_heights(x, y), pointwise)
     assert np.ptp(pointwise) > 0.05  # the points do cross the grid's features
+
+
+def test_the_height_scan_sees_the_stairs_ahead_and_turns_with_the_heading():
+    from gaitstack_primitives.observation import height_scan, scan_points
+
+    params = LocomotionEnvParams(
+        robot="aliengo", terrain=[GRID], curriculum={}, commands={"mode": "fixed"}, height_scan={"spacing": 0.1}
+    )
+    b = LocomotionBatch(params, 1, 0)
+    obs = b.reset()
+    blocks = b.obs_spec.blocks
+    assert blocks["height_scan"] == 12 * 7 and obs.shape[1] == b.obs_spec.size
+    t = b.grid.params.types.index("stairs-up")
+    cx, cy = b.grid.spawn_point(4, t)  # hardest stairs: 10 cm risers from the platform's edge (1 m off the centre)
+    points = scan_points((0.0, 2.0), (0.0, 0.0), 0.5)  # 0, 0.5, 1.0, 1.5, 2.0 m ahead
+    base = np.array([[cx, cy, 0.5 + b.world.ground_height(cx, cy)]])
+    ahead = height_scan(b.world, base, np.zeros(1), points)[0]
+    assert ahead[0] == pytest.approx(0.5) and ahead[1] == pytest.approx(0.5)  # on the platform
+    # 0.5 and 1.0 m past the edge: 1 and 3 treads of 0.3 m up (0.1 and 0.3 m)
+    assert ahead[3] == pytest.approx(0.4, abs=1e-6) and ahead[4] == pytest.approx(0.2, abs=1e-6)
+    turned = height_scan(b.world, base, np.array([np.pi / 2]), points)[0]  # facing +y: the same pyramid
+    assert np.allclose(turned, ahead, atol=1e-6)

@@ -12,7 +12,7 @@ import mujoco
 import numpy as np
 import pytest
 from gaitstack import GaitstackError, api
-from gaitstack_primitives.env_params import CommandParams, LocomotionEnvParams
+from gaitstack_primitives.env_params import CommandParams, HeightScanParams, LocomotionEnvParams
 from gaitstack_tvae.latent_action import MODELS, LatentActionParams
 from gaitstack_tvae.latent_action_batch import LatentActionBatch
 
@@ -134,6 +134,7 @@ TRAIN = textwrap.dedent("""\
     [task.params.env]
     episode_s = 2.0
     init_noise = 0.0
+    height_scan = {{ x_range = [-0.2, 0.4], y_range = [-0.1, 0.1], spacing = 0.2 }}
     [task.params.ppo]
     n_envs = 8
     n_steps = 64
@@ -159,9 +160,15 @@ def test_tiny_training_and_the_latent_policy_controller_agree_with_the_environme
     }
     meta = find_primitive(str(folder)).meta
     assert meta["latent"]["gait_mode"] == "adaptive" and meta["latent"]["kp"] == 80.0
+    assert meta["observation"]["height_scan"] == 4 * 2  # x -0.2, 0, 0.2, 0.4 by y -0.1, 0.1
     # the ONNX policy in the training environment and the controller in the run loop: the same path
     policy = OnnxPolicy(folder / "policy.onnx")
-    env = ENV.model_copy(update={"commands": CommandParams(mode="fixed", fixed=(0.5, 0.0, 0.0))})
+    env = ENV.model_copy(
+        update={
+            "commands": CommandParams(mode="fixed", fixed=(0.5, 0.0, 0.0)),
+            "height_scan": HeightScanParams(x_range=(-0.2, 0.4), y_range=(-0.1, 0.1), spacing=0.2),
+        }
+    )
     batch = LatentActionBatch(env, LatentActionParams(), 1, 0)
     obs = batch.reset()
     xs, gaits = [], []

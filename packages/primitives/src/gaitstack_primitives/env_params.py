@@ -110,6 +110,16 @@ class CurriculumParams(Params):
     spawn_jitter: float = Field(0.5, ge=0, description="start up to this far from the tile centre [m]")
 
 
+class HeightScanParams(Params):
+    """A privileged height scan in the observation (observation.py ``height_scan``): the base's height above
+    the terrain at a grid of points about the base, in its heading frame (legged_gym's measured heights). A
+    teacher's input; the run-loop controllers read the same world heights."""
+
+    x_range: tuple[float, float] = Field((-0.3, 0.8), description="scan grid along the heading [m]")
+    y_range: tuple[float, float] = Field((-0.3, 0.3), description="scan grid across the heading [m]")
+    spacing: float = Field(0.1, gt=0.01, description="grid spacing [m]")
+
+
 class LocomotionEnvParams(Params):
     robot: str = Field("aliengo", description="registered robot")
     terrain: list[TerrainRef] = Field(default_factory=lambda: [TerrainRef.of("flat")], description="terrain features")
@@ -180,6 +190,9 @@ class LocomotionEnvParams(Params):
     terminate_on_fall: bool = Field(True, description="also end an episode on robot.toml's fall thresholds")
     curriculum: CurriculumParams | None = Field(
         None, description="terrain curriculum on a curriculum-grid terrain; unset: every episode starts at the origin"
+    )
+    height_scan: HeightScanParams | None = Field(
+        None, description="privileged height scan in the observation (locomotion layout); unset: none (blind)"
     )
     randomization: RandomizationParams = Field(
         default_factory=RandomizationParams,

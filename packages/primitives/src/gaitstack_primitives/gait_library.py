@@ -79,6 +79,8 @@ class Primitive:
         }
         if rm:
             values["min_dwell"] = rm["min_dwell"]
+        if meta.get("height_scan"):
+            values["height_scan"] = meta["height_scan"]
         ref = meta.get("reference")
         if ref:
             values["reference"] = ref["source"]

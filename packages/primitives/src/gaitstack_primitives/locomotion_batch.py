@@ -40,8 +40,10 @@ from gaitstack_primitives.observation import (
     ObservationSpec,
     build_imitation_observation,
     build_observation,
+    height_scan,
     observed_command,
     quat_to_rotation,
+    scan_points,
 )
 from gaitstack_primitives.reference_motion import ReferenceMotion
 from gaitstack_primitives.reference_speed_law import scaled_reference, speed_law, stride_mask
@@ -118,6 +120,14 @@ class LocomotionBatch:
                 fix="Set env.reference, or use the 'locomotion' layout",
             )
         self.action_dim = self._action_size()
+        scan = params.height_scan
+        if scan is not None and params.observation != "locomotion":
+            raise GaitstackError(
+                "a height scan is a block of the 'locomotion' observation layout",
+                where="env.height_scan",
+                fix="Drop env.height_scan, or use observation = 'locomotion'",
+            )
+        self._scan_points = scan_points(scan.x_range, scan.y_range, scan.spacing) if scan is not None else None
         self.obs_spec = ObservationSpec(
             self.n,
             len(self.machine.states) if self.machine else 0,
@@ -125,6 +135,7 @@ class LocomotionBatch:
             params.observation,
             action_dim=self.action_dim,
             extra=self._extra_observation_blocks(),
+            height_scan=len(self._scan_points) if self._scan_points is not None else 0,
         )
         # after the PD gains are in the model: a randomised batch copies it per environment
         self.randomizer = DomainRandomizer(params.randomization, self.model, num_envs, self.obs_spec.blocks)
@@ -336,7 +347,14 @@ class LocomotionBatch:
             observed_command(self.command, self.yaw_error, self.p.heading_gain, self.p.heading_rate_limit),
             self.vrm.observation() if self.vrm else None,
             self._phase() if self.reference is not None else None,
+            self._height_scan() if self._scan_points is not None else None,
         )
+
+    def _height_scan(self) -> np.ndarray:
+        """(B, P) the privileged height scan (observation.height_scan) at the bases' positions and headings."""
+        ix = self.ix
+        yaw = quat_to_rpy(self.qpos[:, ix.base_qpos + 3 : ix.base_qpos + 7])[:, 2]
+        return height_scan(self.world, self.qpos[:, ix.base_qpos : ix.base_qpos + 3], yaw, self._scan_points)
 
     # -- episode -------------------------------------------------------------------------------
     def rewind(self, seed: int) -> None:

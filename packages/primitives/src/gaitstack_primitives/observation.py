@@ -19,7 +19,14 @@ block                       size       scale    meaning
 ``phase``                   2          1        sin, cos of the reference clip phase
 ==========================  =========  =======  ==================================================
 
-The last two blocks exist only with a reward machine / a reference motion.
+The last two blocks exist only with a reward machine / a reference motion. With a height scan
+(``env.height_scan``, privileged terrain information: what a teacher policy sees and a student does not)
+one more block follows:
+
+==========================  =========  =======  ==================================================
+``height_scan``             P          1        clip(z_base - h(p_k), -1, 1) [m] at the scan's P points
+                                                p_k, a grid about the base in its heading frame
+==========================  =========  =======  ==================================================
 
 The ``imitation`` layout (the humanoid method's observation, no linear velocity or height, which a
 real humanoid does not measure directly):
@@ -62,6 +69,7 @@ class ObservationSpec:
     layout: str = "locomotion"  # or "imitation"
     action_dim: int = 0  # size of the action blocks; 0: one per joint
     extra: tuple[tuple[str, int], ...] = ()  # (name, size) blocks a subclass of the batch appends
+    height_scan: int = 0  # points of the height scan, 0: none
 
     @property
     def action_size(self) -> int:
@@ -95,6 +103,8 @@ class ObservationSpec:
             out["machine"] = self.machine_states + 1
         if self.phase:
             out["phase"] = 2
+        if self.height_scan:
+            out["height_scan"] = self.height_scan
         for name, size in self.extra:
             out[name] = size
         return out
@@ -144,10 +154,11 @@ def build_observation(
     command: np.ndarray,
     machine: np.ndarray | None = None,
     phase: np.ndarray | None = None,
+    height_scan: np.ndarray | None = None,
 ) -> np.ndarray:
-    """(B, spec.size) float32. Shapes: q, qd, actions (B, n); base_height (B,); rotation (B, 3, 3)
-    world<-body; lin_vel_world (B, 3) [m/s]; ang_vel_body (B, 3) [rad/s]; command (B, 3);
-    machine (B, U + 1); phase (B,) [rad]."""
+    """(B, spec.size - extras) float32 (the blocks a subclass appends are its own). Shapes: q, qd, actions
+    (B, n); base_height (B,); rotation (B, 3, 3) world<-body; lin_vel_world (B, 3) [m/s]; ang_vel_body (B, 3)
+    [rad/s]; command (B, 3); machine (B, U + 1); phase (B,) [rad]; height_scan (B, P) (:func:`height_scan`)."""
     rt = np.transpose(rotation, (0, 2, 1))
     gravity = -rt[:, :, 2]  # body-frame image of world -z
     lin_body = np.einsum("bij,bj->bi", rt, lin_vel_world)
@@ -166,7 +177,30 @@ def build_observation(
         parts.append(machine)
     if spec.phase:
         parts += [np.stack([np.sin(phase), np.cos(phase)], -1)]
+    if spec.height_scan:
+        if height_scan is None or height_scan.shape[1] != spec.height_scan:
+            raise ValueError(f"the observation needs a height scan of {spec.height_scan} points")
+        parts.append(height_scan)
     return np.concatenate(parts, axis=1).astype(np.float32)
+
+
+def scan_points(x_range: tuple[float, float], y_range: tuple[float, float], spacing: float) -> np.ndarray:
+    """(P, 2) scan points [m] in the heading frame (x forward, y left): a grid over x_range x y_range at
+    ``spacing``, both ends included, x-major."""
+    xs = np.arange(x_range[0], x_range[1] + 1e-9, spacing)
+    ys = np.arange(y_range[0], y_range[1] + 1e-9, spacing)
+    return np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
+
+
+def height_scan(world, base_pos: np.ndarray, yaw: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """(B, P) ``clip(z_base - h(p), -1, 1)`` [m]: the base's height above the terrain at the scan points
+    ``points`` (P, 2) of the heading frame (yaw (B,) [rad]) about base_pos (B, 3) [m]; ``world`` answers
+    ``ground_heights(x, y)``."""
+    c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
+    x = base_pos[:, :1] + c * points[None, :, 0] - s * points[None, :, 1]  # (B, P)
+    y = base_pos[:, 1:2] + s * points[None, :, 0] + c * points[None, :, 1]
+    h = world.ground_heights(x.ravel(), y.ravel()).reshape(x.shape)
+    return np.clip(base_pos[:, 2:3] - h, -1.0, 1.0)
 
 
 def build_imitation_observation(

@@ -29,9 +29,19 @@ from gaitstack_primitives.observation import (
     ObservationSpec,
     build_imitation_observation,
     build_observation,
+    height_scan,
     observed_command,
+    scan_points,
 )
 from gaitstack_primitives.reference_speed_law import scaled_reference, speed_law, stride_mask
+
+
+def scan_points_of(meta: dict) -> np.ndarray | None:
+    """(P, 2) the height-scan points a primitive was trained with (primitive.json ``height_scan``), or None."""
+    scan = meta.get("height_scan")
+    if not scan:
+        return None
+    return scan_points(tuple(scan["x_range"]), tuple(scan["y_range"]), float(scan["spacing"]))
 
 
 class PrimitiveParams(Params):
@@ -64,8 +74,13 @@ class PrimitiveController(Controller):
                 fix='Play it with controller name = "latent-policy" (gaitstack-tvae)',
             )
         obs = meta["observation"]
+        self.scan = scan_points_of(meta)
         self.spec = ObservationSpec(
-            obs["n_joints"], obs["machine_states"], obs["phase"], obs.get("layout", "locomotion")
+            obs["n_joints"],
+            obs["machine_states"],
+            obs["phase"],
+            obs.get("layout", "locomotion"),
+            height_scan=0 if self.scan is None else len(self.scan),
         )
         self.policy = OnnxPolicy(prim.onnx_path)
         if self.policy.obs_size != self.spec.size:
@@ -198,6 +213,7 @@ class PrimitiveController(Controller):
             self.a2,
             cmd,
             self.vrm.observation() if self.vrm is not None else None,
+            height_scan=None if self.scan is None else self._height_scan(state),
         )
         a = np.clip(self.policy(obs)[0].astype(float), -1.0, 1.0)
         self.a2, self.a1 = self.a1, a[None, :]
@@ -205,6 +221,9 @@ class PrimitiveController(Controller):
         q = self.q_default + self.scale * a
         zeros = np.zeros_like(q)
         return JointCommand(q, zeros, self.kp, self.kd, zeros)
+
+    def _height_scan(self, state: RobotState) -> np.ndarray:
+        return height_scan(self.world, state.base_pos[None], np.array([state.rpy[2]]), self.scan)
 
     def signals(self) -> dict:
         out = {"action": self.last_action.copy()}

@@ -455,6 +455,7 @@ class TrainPrimitive(Job):
             "control_dt": batch.control_dt,
             "physics_dt": env_params.physics_dt,
             "heading": {"gain": env_params.heading_gain, "rate_limit": env_params.heading_rate_limit},
+            "height_scan": env_params.height_scan.model_dump(mode="json") if env_params.height_scan else None,
             "transition_pose": self.p.transition_pose,
             "discount": self._discount(batch.control_dt),
             "normalizer": {

@@ -34,6 +34,7 @@ class LatentPolicyController(Controller):
         from gaitstack_primitives.gait_library import find_primitive
         from gaitstack_primitives.observation import ObservationSpec
         from gaitstack_primitives.policy_export import OnnxPolicy
+        from gaitstack_primitives.primitive_controller import scan_points_of
 
         prim = find_primitive(self.p.name)
         meta, robot = prim.meta, context.robot
@@ -69,6 +70,7 @@ class LatentPolicyController(Controller):
         )
         self.map = LatentActionMap(params, robot, context.control_dt, 1, "controller.params.name", folder=prim.folder)
         obs = meta["observation"]
+        self.scan = scan_points_of(meta)
         self.spec = ObservationSpec(
             obs["n_joints"],
             obs["machine_states"],
@@ -76,6 +78,7 @@ class LatentPolicyController(Controller):
             obs.get("layout", "locomotion"),
             action_dim=self.map.size,
             extra=LatentActionMap.EXTRA_BLOCKS,
+            height_scan=0 if self.scan is None else len(self.scan),
         )
         self.policy = OnnxPolicy(prim.onnx_path)
         expected = self.spec.size
@@ -99,7 +102,7 @@ class LatentPolicyController(Controller):
         self.control_dt = context.control_dt
 
     def compute(self, state: RobotState, command: VelocityCommand) -> JointCommand:
-        from gaitstack_primitives.observation import build_observation, observed_command
+        from gaitstack_primitives.observation import build_observation, height_scan, observed_command
 
         if self.steps[0] > 0:
             self.heading += command.yaw_rate * self.control_dt
@@ -124,6 +127,9 @@ class LatentPolicyController(Controller):
             self.a1,
             self.a2,
             cmd,
+            height_scan=None
+            if self.scan is None
+            else height_scan(self.world, state.base_pos[None], np.array([state.rpy[2]]), self.scan),
         )
         obs = np.concatenate([obs, self.map.observation(self.steps).astype(np.float32)], axis=1)
         a = np.clip(self.policy(obs).astype(float), -1.0, 1.0)
