@@ -161,6 +161,10 @@ def test_tiny_training_and_the_latent_policy_controller_agree_with_the_environme
     meta = find_primitive(str(folder)).meta
     assert meta["latent"]["gait_mode"] == "adaptive" and meta["latent"]["kp"] == 80.0
     assert meta["observation"]["height_scan"] == 4 * 2  # x -0.2, 0, 0.2, 0.4 by y -0.1, 0.1
+    from gaitstack_primitives.learning_curve_csv import read_learning_curve
+
+    curve = read_learning_curve(folder / "learning_curve.csv")
+    assert curve and all(0.0 <= row["mean/gait"] <= 1.0 for row in curve)  # the bound's share per rollout
     # the ONNX policy in the training environment and the controller in the run loop: the same path
     policy = OnnxPolicy(folder / "policy.onnx")
     env = ENV.model_copy(

@@ -68,6 +68,8 @@ def load_machine(ref, robot: RobotDescription, where: str = "env.reward_machine"
 
 
 class LocomotionBatch:
+    rollout_stats: tuple[str, ...] = ()  # info keys (B,) whose means per step the trainer logs (a subclass's)
+
     def __init__(self, params: LocomotionEnvParams, num_envs: int = 1, seed: int = 0) -> None:
         from gaitstack_reward_machines.reward_machine import VectorRewardMachine
 

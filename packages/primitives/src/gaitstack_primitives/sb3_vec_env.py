@@ -43,6 +43,7 @@ class LocomotionVecEnv(VecEnv):
         self._term_sums: dict[str, np.ndarray] = {}
         self._start = time.time()
         self.raw_reward_sum, self.raw_steps, self.fell, self.episodes = 0.0, 0, 0, 0  # read by the trainer
+        self.stat_sums: dict[str, float] = {}  # sums of the batch's rollout statistics (info keys), read by the trainer
 
     def reset(self) -> np.ndarray:
         self._returns[:] = 0.0
@@ -61,6 +62,8 @@ class LocomotionVecEnv(VecEnv):
         self.raw_steps += self.num_envs
         self.fell += int(terminated.sum())
         self.episodes += int((terminated | truncated).sum())
+        for key in self.batch.rollout_stats:
+            self.stat_sums[key] = self.stat_sums.get(key, 0.0) + float(np.sum(info[key]))
         self._lengths += 1
         for k, v in info["terms"].items():
             self._term_sums.setdefault(k, np.zeros(self.num_envs))

@@ -100,6 +100,10 @@ class TrainingCallback(BaseCallback):
         if v.batch.grid is not None:  # a terrain curriculum: the mean level reached
             row["terrain_level"] = float(v.batch.level.mean())
             self.logger.record("curriculum/terrain_level", row["terrain_level"])
+        for k, total in v.stat_sums.items():  # the batch's rollout statistics: means per step and robot
+            row[f"mean/{k}"] = total / max(v.raw_steps, 1)
+            self.logger.record(f"rollout/{k}", row[f"mean/{k}"])
+        v.stat_sums = {}
         for k, values in self._terms.items():
             row[f"term/{k}"] = float(np.mean(values))
             self.logger.record(f"reward/{k}", float(np.mean(values)))

@@ -1,5 +1,6 @@
 """Learning-curve figure: mean reward per step, episode length, share of falls, tracking reward and
-(where the run logged it) the policy's mean action std."""
+(where the run logged them) the policy's mean action std, the curriculum's mean terrain level and a latent
+policy's share of steps in the bound."""
 
 from __future__ import annotations
 
@@ -30,30 +31,36 @@ def plot_learning_curve(
     """One curve, or several labelled ones (label -> rows) on the same axes (ablations), each
     smoothed over ``window`` rollouts."""
     series = curve if isinstance(curve, dict) else {"": curve}
-    with_std = any("action_std" in r for rows in series.values() for r in rows)
-    fig, axes = plt.subplots(5 if with_std else 4, 1, figsize=(7, 12 if with_std else 10), sharex=True)
+    panels: list[tuple[str, str]] = [
+        ("mean_step_reward", "mean reward per step"),
+        ("ep_length_s", "episode length [s]"),
+        ("fell_share", "share of episodes ending in a fall"),
+        ("track", "velocity-tracking reward\nper episode second"),
+    ]
+    # panels of what the run logged: the action std, a curriculum's level, a latent policy's bound share
+    for key, name in (
+        ("action_std", "policy action std\n(mean over joints)"),
+        ("terrain_level", "mean terrain level"),
+        ("mean/gait", "share of steps\nin the bound"),
+    ):
+        if any(key in r for rows in series.values() for r in rows):
+            panels.append((key, name))
+    fig, axes = plt.subplots(len(panels), 1, figsize=(7, 2.4 * len(panels) + 0.4), sharex=True)
     for label, rows in series.items():
         if not rows:
             continue
         t = [r["timesteps"] for r in rows]
-        for ax, key in zip(axes, ("mean_step_reward", "ep_length_s", "fell_share")):
-            ax.plot(t, _smooth([r[key] for r in rows], window), label=label or None)
-        track = [
-            r.get("term/lin_vel_xy_tracking", np.nan) / r["ep_length_s"] if r["ep_length_s"] else np.nan for r in rows
-        ]
-        axes[3].plot(t, _smooth(track, window), label=label or None)
-        if with_std:
-            axes[4].plot(t, [r.get("action_std", np.nan) for r in rows], label=label or None)
-    for ax, name in zip(
-        axes,
-        (
-            "mean reward per step",
-            "episode length [s]",
-            "share of episodes ending in a fall",
-            "velocity-tracking reward\nper episode second",
-            "policy action std\n(mean over joints)",
-        ),
-    ):
+        for ax, (key, _) in zip(axes, panels):
+            if key == "track":
+                values = [
+                    r.get("term/lin_vel_xy_tracking", np.nan) / r["ep_length_s"] if r["ep_length_s"] else np.nan
+                    for r in rows
+                ]
+            else:
+                values = [r.get(key, np.nan) for r in rows]
+            smooth = key not in ("action_std",)
+            ax.plot(t, _smooth(values, window) if smooth else values, label=label or None)
+    for ax, (_, name) in zip(axes, panels):
         ax.set_ylabel(name)
         ax.grid(alpha=0.3)
     if len(series) > 1:

@@ -21,6 +21,7 @@ from gaitstack_tvae.latent_action import LatentActionMap, LatentActionParams
 
 class LatentActionBatch(LocomotionBatch):
     _STATE_ARRAYS = (*LocomotionBatch._STATE_ARRAYS, "gait_state", "z_state")
+    rollout_stats = ("gait",)  # the learning curve's mean/gait: the share of steps in the bound
 
     def __init__(
         self, params: LocomotionEnvParams, latent: LatentActionParams, num_envs: int = 1, seed: int = 0
