@@ -2,7 +2,8 @@
 
 Episode k runs the manifest with the initial heading drawn uniformly from +-``yaw_jitter`` rad
 (seeded by the manifest seed and k), so the episodes differ. Per episode: fell, mean |vx error|
-and |vy error| over the task's scored ticks, lateral drift (track-velocity's), and, when the
+and |vy error| over the task's scored ticks, lateral drift (track-velocity's), the yaw-rate error per tick
+and over 1 s windows (:func:`yaw_rate_error_over_windows`), and, when the
 primitive has a reward machine, the share of 2 s windows whose contacts follow its automaton
 (:mod:`.contact_windows`). The first episode's run folder (plots, optional video) is written to
 ``<out>/episode-0``; ``<out>/eval.json`` holds every episode and the summary.
@@ -31,6 +32,24 @@ def _machines_for(robot) -> list:
     return out
 
 
+def yaw_rate_error_over_windows(recording, control_dt: float, start_s: float, window_s: float = 1.0) -> float:
+    """Mean |heading change over a window / window - mean commanded yaw rate over it| [rad/s], windows of
+    ``window_s`` from ``start_s`` + 1 s (past the standing phase and a settling second) to the end. A walking
+    humanoid's pelvis yaws by +-0.1-0.2 rad within every step, so the instantaneous yaw-rate error measures that
+    swing (0.8 rad/s for humanoid22's walk); over a second, the steps' swings cancel and the turn remains."""
+    if recording.n == 0:
+        return float("nan")
+    yaw = np.unwrap(recording.rpy[:, 2])
+    command = recording.command[:, 2]
+    k = max(int(round(window_s / control_dt)), 1)
+    first = int(round((start_s + 1.0) / control_dt))
+    errors = []
+    for i in range(first, recording.n - k, k):
+        rate = (yaw[i + k] - yaw[i]) / (k * control_dt)
+        errors.append(abs(rate - float(np.mean(command[i : i + k]))))
+    return float(np.mean(errors)) if errors else float("nan")
+
+
 def evaluate_manifest(
     manifest_path: Path,
     episodes: int = 20,
@@ -54,6 +73,7 @@ def evaluate_manifest(
         stack = gaitstack.build(manifest)
         result = stack.run(out / "episode-0" if k == 0 else None, write=k == 0)
         m = result.metrics
+        stand_s = float(getattr(stack.task.params, "stand_time", 0.0))
         row = {
             "episode": k,
             "base_yaw": yaw,
@@ -68,12 +88,13 @@ def evaluate_manifest(
             # share of ticks with every foot off the ground (a run's flight phase; 0 for a walk)
             "flight_share": float(np.mean(~result.recording.foot_contact.any(axis=1))) if result.recording.n else 0.0,
         }
+        row["yaw_rate_error_1s"] = yaw_rate_error_over_windows(result.recording, manifest.run.control_dt, stand_s)
         reference_q = result.recording.extra.get("reference_q")
         if reference_q:  # imitation primitives: RMS joint error to the reference they replay [rad]
             ref = np.asarray(reference_q, dtype=float)
             row["joint_rms_to_reference_rad"] = float(np.sqrt(np.mean((result.recording.q[: len(ref)] - ref) ** 2)))
         controller = stack.controller
-        stand = getattr(stack.task.params, "stand_time", 0.0) + 1.0
+        stand = stand_s + 1.0
         start = int(round(stand / manifest.run.control_dt))
         contacts = result.recording.foot_contact
         # every machine written for this robot's feet: which gait the contacts follow (ablations)
@@ -97,6 +118,7 @@ def evaluate_manifest(
         "max_lateral_drift_m": float(np.max([r["lateral_drift_m"] or 0.0 for r in rows])),
         "mean_abs_heading_change_rad": float(np.mean([abs(r["heading_change_rad"] or 0.0) for r in rows])),
         "mean_yaw_rate_error": float(np.mean([r["yaw_rate_error"] for r in rows])),
+        "mean_yaw_rate_error_1s": float(np.mean([r["yaw_rate_error_1s"] for r in rows])),
         "mean_vx": float(np.mean([r["mean_vx"] for r in rows])),
         "mean_flight_share": float(np.mean([r["flight_share"] for r in rows])),
     }
