@@ -144,12 +144,19 @@ TRAIN = textwrap.dedent("""\
     """)
 
 
-def test_tiny_training_and_the_latent_policy_controller_agree_with_the_environment(tmp_path):
+@pytest.fixture(scope="module")
+def tiny_teacher(tmp_path_factory):
+    """A latent-action policy trained for 2048 samples: (folder, the job's metrics)."""
+    out = tmp_path_factory.mktemp("latent")
+    metrics = api.run_job(api.loads_manifest(TRAIN.format(library=out / "library")), out=out / "run")
+    return out / "library" / "a1-latent-tiny", metrics
+
+
+def test_tiny_training_and_the_latent_policy_controller_agree_with_the_environment(tiny_teacher):
     from gaitstack_primitives.gait_library import find_primitive
     from gaitstack_primitives.policy_export import OnnxPolicy
 
-    metrics = api.run_job(api.loads_manifest(TRAIN.format(library=tmp_path / "library")), out=tmp_path / "run")
-    folder = tmp_path / "library" / "a1-latent-tiny"
+    folder, metrics = tiny_teacher
     assert metrics["timesteps"] >= 2048
     assert {p.name for p in folder.iterdir()} >= {
         "policy.onnx",
@@ -222,3 +229,55 @@ def test_tiny_training_and_the_latent_policy_controller_agree_with_the_environme
             ),
             write=False,
         )
+
+
+STUDENT = textwrap.dedent("""\
+    name = "student-tiny"
+    seed = 0
+    [robot]
+    name = "a1"
+    [controller]
+    name = "pd-hold"
+    [task]
+    name = "tvae-student"
+    [task.params]
+    teacher = "{teacher}"
+    iterations = 5
+    n_envs = 4
+    steps = 50
+    chunk = 10
+    minibatch = 8
+    epochs = 6
+    depth_every = 2
+    hidden = 32
+    depth = {{ rows = 6, cols = 8 }}
+    lidar = {{ bins = 9, first = 0.6, spacing = 0.5 }}
+    [task.params.env]
+    episode_s = 2.0
+    init_noise = 0.0
+    height_scan = {{ x_range = [-0.2, 0.4], y_range = [-0.1, 0.1], spacing = 0.2 }}
+    """)
+
+
+def test_dagger_student_learns_the_teachers_actions_and_exports_onnx(tiny_teacher, tmp_path):
+    folder, _ = tiny_teacher
+    manifest = api.loads_manifest(STUDENT.format(teacher=folder))
+    metrics = api.run_job(manifest, out=tmp_path / "student")
+    history = json.loads((tmp_path / "student" / "history.json").read_text())
+    assert [row["iteration"] for row in history] == [0, 1, 2, 3, 4]
+    # on-policy error of the fresh rollout before training on it: the untrained student's first, then falling
+    assert history[-1]["on_policy_action_mse"] < 0.5 * history[0]["on_policy_action_mse"]
+    assert metrics["onnx_vs_torch"] < 1e-5
+    record = json.loads((tmp_path / "student" / "student.json").read_text())
+    blocks = record["teacher_blocks"]
+    assert len(record["proprio_columns"]) == sum(blocks.values()) - blocks["base_height"] - 3 - blocks["height_scan"]
+    # a resumed run continues at the next iteration
+    more = api.run_job(manifest, out=tmp_path / "student", budget=6, resume=True)
+    assert json.loads((tmp_path / "student" / "history.json").read_text())[-1]["iteration"] == 5
+    assert more["iterations"] == 6
+
+
+def test_the_student_refuses_a_joint_target_teacher(tmp_path):
+    manifest = api.loads_manifest(STUDENT.format(teacher="aliengo-trot-gated"))
+    with pytest.raises(GaitstackError, match="not a latent-action policy"):
+        api.run_job(manifest, out=tmp_path / "student")

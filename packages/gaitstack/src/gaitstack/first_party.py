@@ -33,6 +33,7 @@ FIRST_PARTY: dict[str, dict[str, str]] = {
         "tvae-dataset": "gaitstack-tvae",
         "tvae-train": "gaitstack-tvae",
         "tvae-latent-ppo": "gaitstack-tvae",
+        "tvae-student": "gaitstack-tvae",
     },
     "gaits": {name: "gaitstack-mpc" for name in ("bound", "crawl", "gallop", "pace", "stand", "trot")},
     "planners": {

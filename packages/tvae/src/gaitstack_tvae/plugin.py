@@ -1,5 +1,5 @@
-"""Registers tasks ``tvae-dataset``, ``tvae-train`` and ``tvae-latent-ppo``, controllers ``tvae-decoder`` and
-``latent-policy`` and the ``gaitstack tvae dataset | train | latent-ppo`` commands."""
+"""Registers tasks ``tvae-dataset``, ``tvae-train``, ``tvae-latent-ppo`` and ``tvae-student``, controllers
+``tvae-decoder`` and ``latent-policy`` and the ``gaitstack tvae dataset | train | latent-ppo | student`` commands."""
 
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ def gaitstack_tasks():
     from gaitstack_tvae.dataset_job import TrajectoryDatasetJob
     from gaitstack_tvae.dataset_params import TrajectoryDatasetParams
     from gaitstack_tvae.latent_ppo_job import LatentPPOJob, LatentPPOParams
+    from gaitstack_tvae.student_dagger import StudentDAgger, StudentParams
     from gaitstack_tvae.tvae_training import TVAETraining, TVAETrainParams
 
     yield gaitstack.TaskSpec(
@@ -25,6 +26,13 @@ def gaitstack_tasks():
         "fixed-gait baselines by gait_mode",
         LatentPPOJob,
         LatentPPOParams,
+    )
+    yield gaitstack.TaskSpec(
+        "tvae-student",
+        "Long job: a student with onboard sensors (ray-cast depth, terrain lidar, proprioception, GRU) distilled "
+        "from a latent-action teacher by DAgger",
+        StudentDAgger,
+        StudentParams,
     )
     yield gaitstack.TaskSpec(
         "tvae-dataset",
@@ -82,5 +90,12 @@ def gaitstack_cli(app):
         ("tvae-latent-ppo",),
         "Train a latent-action policy on the frozen TVAE (task tvae-latent-ppo): progress, a checkpoint every "
         "checkpoint_every samples into state_dir, resume after a kill, a library entry for latent-policy.",
+    )
+    add_job_command(
+        group,
+        "student",
+        ("tvae-student",),
+        "Distil a student from a latent-action teacher by DAgger (task tvae-student): progress, a checkpoint every "
+        "iteration, resume after a kill, student.onnx + student.json in the result folder.",
     )
     app.add_typer(group, name="tvae")
