@@ -271,6 +271,7 @@ def test_dagger_student_learns_the_teachers_actions_and_exports_onnx(tiny_teache
     record = json.loads((tmp_path / "student" / "student.json").read_text())
     blocks = record["teacher_blocks"]
     assert len(record["proprio_columns"]) == sum(blocks.values()) - blocks["base_height"] - 3 - blocks["height_scan"]
+    _student_runs_in_the_run_loop_as_in_its_environment(tmp_path / "student", manifest)
     # a resumed run continues at the next iteration
     more = api.run_job(manifest, out=tmp_path / "student", budget=6, resume=True)
     assert json.loads((tmp_path / "student" / "history.json").read_text())[-1]["iteration"] == 5
@@ -281,3 +282,67 @@ def test_the_student_refuses_a_joint_target_teacher(tmp_path):
     manifest = api.loads_manifest(STUDENT.format(teacher="aliengo-trot-gated"))
     with pytest.raises(GaitstackError, match="not a latent-action policy"):
         api.run_job(manifest, out=tmp_path / "student")
+
+
+def _student_runs_in_the_run_loop_as_in_its_environment(folder, manifest):
+    """The student's ONNX in the training environment (its inputs as DAgger built them) and the latent-policy
+    controller with the depth-rays and terrain-lidar sensors in the run loop: the same base path."""
+    from gaitstack_tvae.student_dagger import StudentInputs, _session_of
+
+    p = manifest.task.params
+    record = json.loads((folder / "student.json").read_text())
+    env = p.env.model_copy(update={"robot": "a1", "commands": CommandParams(mode="fixed", fixed=(0.5, 0.0, 0.0))})
+    latent = LatentActionParams(
+        model=str(folder),
+        **{
+            k: record["latent"][k]
+            for k in ("gait_mode", "latent_scale", "aux_scale", "kp", "kd", "pose", "gait_hz", "clock_period")
+        },
+    )
+    batch = LatentActionBatch(env, latent, 1, 0)
+    inputs = StudentInputs(batch, p)
+    session = _session_of(folder / "student.onnx")
+    obs = batch.reset()
+    proprio, depth, lidar = inputs.read(obs, np.ones(1, bool))
+    h = np.zeros((1, 1, record["hidden"]), np.float32)
+    xs = []
+    for _ in range(40):
+        feed = {"proprio": proprio, "depth": depth.reshape(1, 6, 8), "lidar": lidar, "h": h}
+        a, h = session.run(None, feed)
+        obs, _, term, _, _ = batch.step(a)
+        xs.append(batch.qpos[0, :3].copy())
+        if term[0]:
+            break
+        proprio, depth, lidar = inputs.read(obs, np.zeros(1, bool))
+    text = textwrap.dedent(f"""\
+        name = "student-run"
+        [robot]
+        name = "a1"
+        [[sensors]]
+        name = "depth-rays"
+        id = "depth"
+        params = {{ rows = 6, cols = 8, rate_hz = 10.0 }}
+        [[sensors]]
+        name = "terrain-lidar"
+        id = "lidar"
+        params = {{ bins = 9, first = 0.6, spacing = 0.5, rate_hz = 50.0 }}
+        [controller]
+        name = "latent-policy"
+        params = {{ name = "{folder}" }}
+        [task]
+        name = "track-velocity"
+        params = {{ duration = 0.8, stand_time = 0.0, command = [0.5, 0.0, 0.0] }}
+        [run]
+        physics_dt = 0.005
+        control_dt = 0.02
+        detect_falls = false
+        """)
+    run = api.run(api.loads_manifest(text), write=False)
+    walked = run.recording.base_pos[1 : len(xs) + 1]
+    assert len(walked) > 10
+    assert np.max(np.abs(walked - np.array(xs)[: len(walked)])) < 0.01
+    without = text.replace('name = "terrain-lidar"', 'name = "lidar-2d"').replace(
+        "params = { bins = 9, first = 0.6, spacing = 0.5, rate_hz = 50.0 }", ""
+    )
+    with pytest.raises(GaitstackError, match="terrain-lidar"):
+        api.run(api.loads_manifest(without), write=False)

@@ -46,7 +46,11 @@ FIRST_PARTY: dict[str, dict[str, str]] = {
     "optimizers": {name: "gaitstack-evo" for name in ("cma-es", "ga", "nelder-mead", "random-search")},
     "perceptors": {"depth-geometry": "gaitstack-perception", "segmenter": "gaitstack-perception"},
     "schedulers": {"gait-scheduler": "gaitstack-scheduler"},
-    "sensors": {"lidar-2d": "gaitstack-localization"},
+    "sensors": {
+        "lidar-2d": "gaitstack-localization",
+        "depth-rays": "gaitstack-tvae",
+        "terrain-lidar": "gaitstack-tvae",
+    },
     "localizers": {"amcl": "gaitstack-localization"},
 }
 """kind -> {component name -> distribution}; reward terms are many and come with gaitstack-rewards."""

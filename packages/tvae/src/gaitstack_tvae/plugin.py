@@ -1,5 +1,5 @@
 """Registers tasks ``tvae-dataset``, ``tvae-train``, ``tvae-latent-ppo`` and ``tvae-student``, controllers
-``tvae-decoder`` and ``latent-policy`` and the ``gaitstack tvae dataset | train | latent-ppo | student`` commands."""
+``tvae-decoder`` and ``latent-policy``, sensors ``depth-rays`` and ``terrain-lidar`` and the ``gaitstack tvae dataset | train | latent-ppo | student`` commands."""
 
 from __future__ import annotations
 
@@ -58,6 +58,29 @@ def gaitstack_controllers():
         "A latent-action policy (tvae-latent-ppo): ONNX policy -> latent, auxiliary action and gait -> decoded torques + PD",
         LatentPolicyController,
         LatentPolicyParams,
+    )
+
+
+@gaitstack.hookimpl
+def gaitstack_sensors():
+    from gaitstack_tvae.onboard_sensors import (
+        DepthRaysSensor,
+        DepthRaysSensorParams,
+        TerrainLidarSensor,
+        TerrainLidarSensorParams,
+    )
+
+    yield gaitstack.SensorSpec(
+        "depth-rays",
+        "Ray-cast depth image (mj_multiRay), the TVAE student's 24 x 32 camera",
+        DepthRaysSensor,
+        DepthRaysSensorParams,
+    )
+    yield gaitstack.SensorSpec(
+        "terrain-lidar",
+        "Sagittal terrain lidar (mj_multiRay): terrain heights at 45 points 0.6-5 m ahead, the TVAE student's",
+        TerrainLidarSensor,
+        TerrainLidarSensorParams,
     )
 
 

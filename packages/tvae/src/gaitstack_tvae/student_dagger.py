@@ -66,6 +66,15 @@ def _torch():
     return torch
 
 
+def _session_of(path: Path):
+    import onnxruntime as ort
+
+    options = ort.SessionOptions()
+    options.intra_op_num_threads = 1
+    options.inter_op_num_threads = 1
+    return ort.InferenceSession(str(path), options, providers=["CPUExecutionProvider"])
+
+
 def proprio_index(blocks: dict[str, int]) -> np.ndarray:
     """Columns of the teacher's observation the student sees: every block but the privileged ones."""
     cols, at = [], 0
@@ -340,4 +349,17 @@ class StudentDAgger(Job):
             "onnx_vs_torch": gap,
         }
         (out / "student.json").write_text(json.dumps(record, indent=1) + "\n")
+        # the folder is a library entry the latent-policy controller plays: the teacher's primitive.json (its
+        # action, observation layout, periods) with the student's record, the decoders and their record
+        import shutil
+
+        for name in [*(f"decoder_{g}.onnx" for g in teacher.meta["latent"]["gaits"]), "tvae.json"]:
+            shutil.copyfile(teacher.folder / name, out / name)
+        meta = dict(teacher.meta) | {
+            "name": out.name,
+            "gait": f"student-{teacher.meta['latent']['gait_mode']}",
+            "student": record,
+            "training": {"teacher": teacher.name, "dagger": p.model_dump(mode="json", exclude={"env"})},
+        }
+        (out / "primitive.json").write_text(json.dumps(meta, indent=1) + "\n")
         return gap
