@@ -6,7 +6,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from gaitstack_primitives.primitive_eval import yaw_rate_error_over_windows
+from gaitstack_primitives.primitive_eval import vx_error_over_windows, yaw_rate_error_over_windows
 
 
 def _recording(turn: float, commanded: float, swing: float = 0.15, step_hz: float = 1.8, dt: float = 0.02):
@@ -27,3 +27,15 @@ def test_the_swing_averages_out_and_a_turn_error_remains():
     assert yaw_rate_error_over_windows(_recording(0.2, 0.3, step_hz=2.0), 0.02, 0.0) == pytest.approx(0.1, abs=1e-6)
     # a stride that does not fit a window leaves part of the swing: bounded by 2 x swing / window
     assert yaw_rate_error_over_windows(_recording(0.0, 0.0, step_hz=1.8), 0.02, 0.0) <= 0.3
+
+
+def test_the_speed_ripple_of_the_steps_averages_out_over_windows():
+    dt = 0.02
+    t = np.arange(0.0, 10.0, dt)
+    vx = 0.6 + 0.15 * np.sin(2 * np.pi * 2.0 * t)  # two steps a second, +-0.15 m/s
+    heading_vel = np.zeros((len(t), 3))
+    heading_vel[:, 0] = vx
+    command = np.zeros((len(t), 3))
+    command[:, 0] = 0.75
+    rec = SimpleNamespace(n=len(t), heading_vel=heading_vel, command=command)
+    assert vx_error_over_windows(rec, dt, 0.0) == pytest.approx(0.15, abs=1e-6)  # 0.75 - 0.6: the mean is what is off

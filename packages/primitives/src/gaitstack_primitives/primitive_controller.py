@@ -159,8 +159,21 @@ class PrimitiveController(Controller):
         period, k = self.ref_info["period_s"], len(self.reference)
         return int(np.floor(np.mod(self.phase_s, period) / period * k)) % k
 
+    def _observed_command(self, state: RobotState, command: VelocityCommand) -> np.ndarray:
+        """(1, 3) the command as the policy saw it in training: with heading hold, the yaw-rate slot carries the
+        correction toward the commanded heading (integrated from the robot's heading at reset)."""
+        if not self._first:
+            self.heading += command.yaw_rate * self.control_dt
+        self._first = False
+        return observed_command(
+            np.array([[command.vx, command.vy, command.yaw_rate]]),
+            np.array([self.heading - state.rpy[2]]),
+            self.heading_gain,
+            self.heading_limit,
+        )
+
     def _compute_imitation(self, state: RobotState, command: VelocityCommand) -> JointCommand:
-        cmd = np.array([[command.vx, command.vy, command.yaw_rate]])
+        cmd = self._observed_command(state, command)
         phase = np.array([2.0 * np.pi * np.mod(self.phase_s, self.ref_info["period_s"]) / self.ref_info["period_s"]])
         obs = build_imitation_observation(
             state.q[None, :],
@@ -187,17 +200,9 @@ class PrimitiveController(Controller):
     def compute(self, state: RobotState, command: VelocityCommand) -> JointCommand:
         if self.reference is not None:
             return self._compute_imitation(state, command)
-        if not self._first:
-            self.heading += command.yaw_rate * self.control_dt
-            if self.vrm is not None:
-                self.vrm.step(state.foot_contact[None, :])
-        self._first = False
-        cmd = observed_command(
-            np.array([[command.vx, command.vy, command.yaw_rate]]),
-            np.array([self.heading - state.rpy[2]]),
-            self.heading_gain,
-            self.heading_limit,
-        )
+        if not self._first and self.vrm is not None:
+            self.vrm.step(state.foot_contact[None, :])
+        cmd = self._observed_command(state, command)
         x, y, z = state.base_pos
         height = np.array([z - self.world.ground_height(float(x), float(y))])
         obs = build_observation(

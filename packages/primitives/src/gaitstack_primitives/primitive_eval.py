@@ -2,8 +2,9 @@
 
 Episode k runs the manifest with the initial heading drawn uniformly from +-``yaw_jitter`` rad
 (seeded by the manifest seed and k), so the episodes differ. Per episode: fell, mean |vx error|
-and |vy error| over the task's scored ticks, lateral drift (track-velocity's), the yaw-rate error per tick
-and over 1 s windows (:func:`yaw_rate_error_over_windows`), and, when the
+and |vy error| over the task's scored ticks, lateral drift (track-velocity's), the vx and yaw-rate errors
+over 1 s windows (:func:`vx_error_over_windows`, :func:`yaw_rate_error_over_windows`) beside the per-tick
+ones, and, when the
 primitive has a reward machine, the share of 2 s windows whose contacts follow its automaton
 (:mod:`.contact_windows`). The first episode's run folder (plots, optional video) is written to
 ``<out>/episode-0``; ``<out>/eval.json`` holds every episode and the summary.
@@ -50,6 +51,21 @@ def yaw_rate_error_over_windows(recording, control_dt: float, start_s: float, wi
     return float(np.mean(errors)) if errors else float("nan")
 
 
+def vx_error_over_windows(recording, control_dt: float, start_s: float, window_s: float = 1.0) -> float:
+    """Mean |mean forward speed over a window - mean commanded vx over it| [m/s] (heading frame), windows as
+    :func:`yaw_rate_error_over_windows`: a walk's speed rises and falls within every step (+-0.1-0.2 m/s for
+    humanoid22), which the per-tick error counts and the windowed one averages out."""
+    if recording.n == 0:
+        return float("nan")
+    k = max(int(round(window_s / control_dt)), 1)
+    first = int(round((start_s + 1.0) / control_dt))
+    vx, command = recording.heading_vel[:, 0], recording.command[:, 0]
+    errors = [
+        abs(float(np.mean(vx[i : i + k]) - np.mean(command[i : i + k]))) for i in range(first, recording.n - k, k)
+    ]
+    return float(np.mean(errors)) if errors else float("nan")
+
+
 def evaluate_manifest(
     manifest_path: Path,
     episodes: int = 20,
@@ -89,6 +105,7 @@ def evaluate_manifest(
             "flight_share": float(np.mean(~result.recording.foot_contact.any(axis=1))) if result.recording.n else 0.0,
         }
         row["yaw_rate_error_1s"] = yaw_rate_error_over_windows(result.recording, manifest.run.control_dt, stand_s)
+        row["vx_error_1s"] = vx_error_over_windows(result.recording, manifest.run.control_dt, stand_s)
         reference_q = result.recording.extra.get("reference_q")
         if reference_q:  # imitation primitives: RMS joint error to the reference they replay [rad]
             ref = np.asarray(reference_q, dtype=float)
@@ -118,7 +135,13 @@ def evaluate_manifest(
         "max_lateral_drift_m": float(np.max([r["lateral_drift_m"] or 0.0 for r in rows])),
         "mean_abs_heading_change_rad": float(np.mean([abs(r["heading_change_rad"] or 0.0) for r in rows])),
         "mean_yaw_rate_error": float(np.mean([r["yaw_rate_error"] for r in rows])),
-        "mean_yaw_rate_error_1s": float(np.mean([r["yaw_rate_error_1s"] for r in rows])),
+        # over the episodes that lasted a window past the settling second (a fall at once leaves none)
+        **{
+            f"mean_{key}": float(np.nanmean([r[key] for r in rows]))
+            if any(np.isfinite(r[key]) for r in rows)
+            else float("nan")
+            for key in ("yaw_rate_error_1s", "vx_error_1s")
+        },
         "mean_vx": float(np.mean([r["mean_vx"] for r in rows])),
         "mean_flight_share": float(np.mean([r["flight_share"] for r in rows])),
     }
