@@ -33,10 +33,13 @@ def main() -> None:
     parser.add_argument("--path-s", type=float, default=2.0, help="seconds of base path compared (0: skip)")
     parser.add_argument("--vx", type=float, default=1.0, help="forward command of the path comparison [m/s]")
     parser.add_argument("--state", type=Path, default=None, help="training-state folder of the torch weights")
+    parser.add_argument(
+        "--best", action="store_true", help="the state's best evaluated policy (what a library entry got from it)"
+    )
     args = parser.parse_args()
     prim = find_primitive(args.primitive, where="primitive")
     state = args.state or ROOT / "results" / "primitives" / f"train-{prim.name}" / "state"
-    model = model_from_state(state, n_envs=1)[0]
+    model = model_from_state(state, n_envs=1, best=args.best)[0]
     onnx = OnnxPolicy(prim.onnx_path)
     env = LocomotionEnv(prim.env_params())
     obs, _ = env.reset(seed=3)

@@ -95,9 +95,11 @@ def build_ppo(ppo: PPOParams, vecnorm, seed: int, tensorboard: Path | None = Non
     )
 
 
-def model_from_state(folder: Path | str, n_envs: int | None = None):
+def model_from_state(folder: Path | str, n_envs: int | None = None, best: bool = False):
     """(model, vecnorm, venv) rebuilt from a training-state folder alone (its state.json records the
-    environment and the PPO settings): tools read a trained policy's torch weights this way."""
+    environment and the PPO settings): tools read a trained policy's torch weights this way. ``best``: the
+    best evaluated policy the state kept (with its observation statistics; what the library got) instead of
+    the last weights."""
     from stable_baselines3.common.vec_env import VecNormalize
 
     from gaitstack_primitives.sb3_vec_env import LocomotionVecEnv
@@ -114,7 +116,12 @@ def model_from_state(folder: Path | str, n_envs: int | None = None):
         venv, norm_obs=ppo.normalize_obs, norm_reward=ppo.normalize_reward, clip_obs=ppo.clip_obs, gamma=ppo.gamma
     )
     model = build_ppo(ppo, vecnorm, 0)
-    load_training_state(found, model, vecnorm, venv.batch.rng, restore_environments=False)
+    kept = BestPolicy()
+    load_training_state(found, model, vecnorm, venv.batch.rng, restore_environments=False, best=kept)
+    if best:
+        if kept.record is None:
+            raise GaitstackError(f"'{found}' keeps no best evaluated policy", where=str(found))
+        kept.apply(model, vecnorm)
     vecnorm.training = False
     return model, vecnorm, venv
 
