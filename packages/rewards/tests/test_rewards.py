@@ -39,6 +39,7 @@ def batch() -> RewardBatch:
 EXPECTED = {  # hand-computed, unweighted
     "lin_vel_xy_tracking": [np.exp(-0.8 * 0.25), 1.0],
     "yaw": [0.04, 0.01],
+    "heading_tracking": [np.exp(-0.04 / 0.25), np.exp(-0.01 / 0.25)],
     "ang_vel_z": [0.09, 0.0],
     "ang_vel_xy": [0.05, 0.0],
     "torques": [9.0, 0.0],

@@ -6,6 +6,7 @@ term                       value (B,)                                        def
 ``lin_vel_xy_tracking``    exp(-c |v_d,xy - v_xy|^2), c = 0.8 s^2/m^2         10
 ``ang_vel_z_tracking``     exp(-c (omega_d - omega_z)^2), c = 4 s^2/rad^2      0 (humanoid set)
 ``yaw``                    yaw_error^2                                       -10
+``heading_tracking``       exp(-yaw_error^2 / sigma^2), sigma = 0.5 rad         0 (humanoid set)
 ``ang_vel_z``              omega_z^2                                         -0.1
 ``ang_vel_xy``             |omega_xy|^2                                      -0.001
 ``torques``                |tau|^2                                           -1e-4
@@ -59,6 +60,20 @@ def ang_vel_z_tracking(b: RewardBatch, scale: float = 4.0) -> np.ndarray:
 
 def yaw(b: RewardBatch) -> np.ndarray:
     return b.need("yaw_error", "yaw") ** 2
+
+
+class HeadingTrackingParams(Params):
+    sigma: float = Field(0.5, gt=0, description="heading error at which the reward falls to 1/e [rad]")
+
+
+def heading_tracking(b: RewardBatch, sigma: float = 0.5) -> np.ndarray:
+    """exp(-e^2 / sigma^2) (B,) of the heading error e = psi_d - psi [rad] (psi_d integrates the yaw-rate
+    command): bounded and positive, unlike ``yaw``'s e^2, whose penalty grows without bound while a policy has
+    not learnt to turn and can make ending the episode early pay (humanoid22's walk: held-out falls 1 -> 3 of
+    16 in its first million samples with ``yaw`` at -1). A walking humanoid's pelvis swings the heading by
+    +-0.15 rad within each step: exp(-0.09) = 0.91 at sigma 0.5."""
+    e = b.need("yaw_error", "heading_tracking")
+    return np.exp(-(e * e) / (sigma * sigma))
 
 
 def ang_vel_z(b: RewardBatch) -> np.ndarray:
@@ -124,6 +139,12 @@ LOCOMOTION_TERMS = {
         YawTrackingScaleParams,
     ),
     "yaw": (yaw, -10.0, "yaw_error^2 [rad^2]", NoParams),
+    "heading_tracking": (
+        heading_tracking,
+        0.0,
+        "exp(-yaw_error^2 / sigma^2), sigma 0.5 rad by default",
+        HeadingTrackingParams,
+    ),
     "ang_vel_z": (ang_vel_z, -0.1, "omega_z^2 [rad^2/s^2]", NoParams),
     "ang_vel_xy": (ang_vel_xy, -0.001, "|omega_xy|^2 [rad^2/s^2]", NoParams),
     "torques": (torques, -1e-4, "|tau|^2 [N^2 m^2]", NoParams),
