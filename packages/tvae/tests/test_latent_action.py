@@ -152,6 +152,7 @@ def tiny_teacher(tmp_path_factory):
     return out / "library" / "a1-latent-tiny", metrics
 
 
+@pytest.mark.slow
 def test_tiny_training_and_the_latent_policy_controller_agree_with_the_environment(tiny_teacher):
     from gaitstack_primitives.gait_library import find_primitive
     from gaitstack_primitives.policy_export import OnnxPolicy
@@ -259,6 +260,7 @@ STUDENT = textwrap.dedent("""\
     """)
 
 
+@pytest.mark.slow
 def test_dagger_student_learns_the_teachers_actions_and_exports_onnx(tiny_teacher, tmp_path):
     folder, _ = tiny_teacher
     manifest = api.loads_manifest(STUDENT.format(teacher=folder))
