@@ -9,7 +9,9 @@ The torch weights come from the primitive's training state (pickle-free), by def
 ``results/primitives/train-<name>/state`` (``--state DIR`` for another).
 
 The two paths are two simulations of a chaotic system whose actions differ by ~1e-6, so they part
-eventually; the figure is the largest base-position difference over the first ``--path-s`` seconds.
+eventually; the figure is the largest base-position difference over the first ``--path-s`` seconds. An
+imitation primitive's training environment starts it without a reference-state start for this (the default
+pose at phase 0, as the run loop does).
 """
 
 from __future__ import annotations
@@ -68,7 +70,10 @@ def path_gap(prim, model, seconds: float, vx: float) -> np.ndarray:
     from gaitstack import api
     from gaitstack_primitives.env_params import CommandParams
 
-    env = LocomotionEnv(prim.env_params(init_noise=0.0, commands=CommandParams(mode="fixed", fixed=(vx, 0.0, 0.0))))
+    params = prim.env_params(init_noise=0.0, commands=CommandParams(mode="fixed", fixed=(vx, 0.0, 0.0)))
+    # an imitation primitive starts in the default pose at phase 0, as the run loop starts it (no reference-state start)
+    params = params.model_copy(update={"imitation": params.imitation.model_copy(update={"reference_init": 0.0})})
+    env = LocomotionEnv(params)
     obs, _ = env.reset(seed=0)
     steps = round(seconds / env.batch.control_dt)
     torch_path = []
