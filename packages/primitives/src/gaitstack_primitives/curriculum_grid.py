@@ -137,9 +137,20 @@ class CurriculumGrid(Terrain):
         return h
 
     def add_to(self, spec: mujoco.MjSpec, rng: np.random.Generator, prefix: str) -> None:
+        """One heightfield geom per tile (they share their edge samples, so the surface is the one grid): a ray
+        against one big heightfield tests far more cells than against the tiles its path crosses (a 24 x 32 depth
+        image on the whole 36 x 30 m grid 31 ms, BENCHMARKS.md "The student's rays")."""
         p = self.params
-        size = (p.levels * p.tile, len(p.types) * p.tile)
-        add_heightfield(spec, f"{prefix}hfield", self.heights(rng), size, (size[0] / 2, size[1] / 2), p.friction)
+        heights = self.heights(rng)
+        cells = int(round(p.tile / p.resolution))
+        for t in range(len(p.types)):
+            for level in range(p.levels):
+                tile = heights[t * cells : (t + 1) * cells + 1, level * cells : (level + 1) * cells + 1]
+                low = float(tile.min())
+                centre = ((level + 0.5) * p.tile, (t + 0.5) * p.tile)
+                add_heightfield(
+                    spec, f"{prefix}hfield_{t}_{level}", tile - low, (p.tile, p.tile), centre, p.friction, base=low
+                )
 
     def height_at(self, x: float, y: float) -> float:
         if self._heights is None:

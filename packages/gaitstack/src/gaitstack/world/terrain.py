@@ -90,9 +90,10 @@ def add_heightfield(
     center: tuple[float, float],
     mu: float,
     rgba: tuple[float, float, float, float] = (0.5, 0.55, 0.45, 1.0),
+    base: float = 0.0,
 ) -> None:
-    """A heightfield geom fixed to the world: ``heights`` (nrow, ncol) [m], lowest point 0, rows along
-    y and columns along x over ``size`` (x, y) [m] centred on ``center`` (x, y) [m]."""
+    """A heightfield geom fixed to the world: ``heights`` (nrow, ncol) [m] above ``base`` [m] (lowest point 0),
+    rows along y and columns along x over ``size`` (x, y) [m] centred on ``center`` (x, y) [m]."""
     top = float(heights.max()) or 1e-6
     nrow, ncol = heights.shape
     spec.add_hfield(
@@ -106,7 +107,7 @@ def add_heightfield(
         name=name,
         type=mujoco.mjtGeom.mjGEOM_HFIELD,
         hfieldname=name,
-        pos=[center[0], center[1], 0.0],
+        pos=[center[0], center[1], base],
         friction=friction_triple(mu),
         priority=TERRAIN_PRIORITY,
         **TERRAIN_GEOM_DEFAULTS,
