@@ -149,7 +149,7 @@ def tiny_teacher(tmp_path_factory):
     """A latent-action policy trained for 2048 samples: (folder, the job's metrics)."""
     out = tmp_path_factory.mktemp("latent")
     metrics = api.run_job(api.loads_manifest(TRAIN.format(library=out / "library")), out=out / "run")
-    return out / "library" / "a1-latent-tiny", metrics
+    return out / "library" / "a1-latent-tiny", metrics | {"out": out}
 
 
 @pytest.mark.slow
@@ -213,6 +213,11 @@ def test_tiny_training_and_the_latent_policy_controller_agree_with_the_environme
     walked = run.recording.base_pos[1 : len(xs) + 1]
     assert len(walked) > 10
     assert np.max(np.abs(walked - np.array(xs)[: len(walked)])) < 0.01
+    # the same command with a larger budget continues the run from its checkpoint
+    out = metrics["out"]
+    text = TRAIN.format(library=out / "library-more").replace("total_timesteps = 2048", "total_timesteps = 3072")
+    more = api.run_job(api.loads_manifest(text), out=out / "run")
+    assert more["resumed_from"] == metrics["timesteps"] and more["timesteps"] >= 3072
     with pytest.raises(GaitstackError, match="latent-action policy"):
         api.run(
             api.loads_manifest(
