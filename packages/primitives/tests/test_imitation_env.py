@@ -373,3 +373,25 @@ control_dt = 0.02
     assert summary["episodes"] == 2
     assert 0.0 < summary["mean_joint_rms_to_reference_rad"] < 1.0
     assert 0.0 <= summary["mean_flight_share"] <= 1.0 and summary["mean_yaw_rate_error"] >= 0.0
+
+
+def test_the_heading_frame_quaternion_keeps_the_tilt_and_drops_the_yaw():
+    from gaitstack import quat_to_rpy
+    from gaitstack_primitives.observation import remove_yaw
+
+    rng = np.random.default_rng(0)
+    rpy = np.column_stack([rng.uniform(-0.4, 0.4, 50), rng.uniform(-0.4, 0.4, 50), rng.uniform(-3.1, 3.1, 50)])
+    cr, sr = np.cos(rpy[:, 0] / 2), np.sin(rpy[:, 0] / 2)
+    cp, sp = np.cos(rpy[:, 1] / 2), np.sin(rpy[:, 1] / 2)
+    cy, sy = np.cos(rpy[:, 2] / 2), np.sin(rpy[:, 2] / 2)
+    quat = np.column_stack(  # ZYX: q = q_yaw q_pitch q_roll
+        [
+            cr * cp * cy + sr * sp * sy,
+            sr * cp * cy - cr * sp * sy,
+            cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy,
+        ]
+    )
+    out = remove_yaw(quat)
+    assert np.allclose(np.linalg.norm(out, axis=1), 1.0)
+    assert np.allclose(quat_to_rpy(out), np.column_stack([rpy[:, :2], np.zeros(50)]), atol=1e-9)

@@ -166,6 +166,11 @@ class LocomotionEnvParams(Params):
         "quadrupeds') or 'imitation' (the humanoid method's: commands, q, qdot, previous action, base angular "
         "velocity, base quaternion, phase)",
     )
+    base_quat_frame: Literal["world", "heading"] = Field(
+        "world",
+        description="the imitation layout's base quaternion: in the world frame (the method's), or in the heading frame "
+        "(yaw removed: a policy that sees its world yaw learns to hold the direction every episode starts in)",
+    )
     physics_dt: float = Field(0.005, gt=0, description="physics step [s]")
     control_dt: float = Field(
         0.02,

@@ -85,6 +85,7 @@ class Primitive:
         if ref:
             values["reference"] = ref["source"]
             values["observation"] = meta["observation"].get("layout", "locomotion")
+            values["base_quat_frame"] = meta["observation"].get("quat_frame", "world")
             values["imitation"] = {
                 "residual": ref["residual"],
                 "cadence_exponent": ref["cadence_exponent"],

@@ -138,6 +138,7 @@ class LocomotionBatch:
             action_dim=self.action_dim,
             extra=self._extra_observation_blocks(),
             height_scan=len(self._scan_points) if self._scan_points is not None else 0,
+            quat_frame=params.base_quat_frame,
         )
         # after the PD gains are in the model: a randomised batch copies it per environment
         self.randomizer = DomainRandomizer(params.randomization, self.model, num_envs, self.obs_spec.blocks)
@@ -332,6 +333,7 @@ class LocomotionBatch:
                 self.a1,
                 observed_command(self.command, self.yaw_error, self.p.heading_gain, self.p.heading_rate_limit),
                 self._phase(),
+                heading_frame=self.p.base_quat_frame == "heading",
             )
         if rot is None:
             rot = quat_to_rotation(self.qpos[:, ix.base_qpos + 3 : ix.base_qpos + 7])

@@ -37,7 +37,8 @@ real humanoid does not measure directly):
 ``joint_vel``               n          0.05     qdot [rad/s]
 ``last_action``             n          1        a_{t-1}
 ``base_ang_vel``            3          0.25     body-frame angular velocity [rad/s]
-``base_quat``               4          1        base orientation (w, x, y, z), w >= 0
+``base_quat``               4          1        base orientation (w, x, y, z), w >= 0; in the heading
+                                                frame (yaw removed) with ``env.base_quat_frame = "heading"``
 ``phase``                   2          1        sin, cos of the reference phase
 ==========================  =========  =======  ==================================================
 
@@ -70,6 +71,7 @@ class ObservationSpec:
     action_dim: int = 0  # size of the action blocks; 0: one per joint
     extra: tuple[tuple[str, int], ...] = ()  # (name, size) blocks a subclass of the batch appends
     height_scan: int = 0  # points of the height scan, 0: none
+    quat_frame: str = "world"  # imitation layout: base_quat in the world frame or the heading frame (yaw removed)
 
     @property
     def action_size(self) -> int:
@@ -203,6 +205,14 @@ def height_scan(world, base_pos: np.ndarray, yaw: np.ndarray, points: np.ndarray
     return np.clip(base_pos[:, 2:3] - h, -1.0, 1.0)
 
 
+def remove_yaw(quat: np.ndarray) -> np.ndarray:
+    """(B, 4) ``q_yaw(-psi) q`` of quaternions (B, 4) (w, x, y, z) with psi their ZYX yaw: the same tilt, heading 0."""
+    w, x, y, z = quat[:, 0], quat[:, 1], quat[:, 2], quat[:, 3]
+    psi = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    c, s = np.cos(psi / 2), np.sin(psi / 2)  # q_yaw(-psi) = (c, 0, 0, -s)
+    return np.stack([c * w + s * z, c * x + s * y, c * y - s * x, c * z - s * w], axis=1)
+
+
 def build_imitation_observation(
     q: np.ndarray,
     q_default: np.ndarray,
@@ -212,10 +222,15 @@ def build_imitation_observation(
     last_action: np.ndarray,
     command: np.ndarray,
     phase: np.ndarray,
+    heading_frame: bool = False,
 ) -> np.ndarray:
     """(B, 3n + 11) float32 in the ``imitation`` layout. Shapes: q, qd, last_action (B, n);
     ang_vel_body (B, 3) [rad/s]; quat (B, 4) (w, x, y, z); command (B, 3) (vx, vy, yaw rate), of
-    which vx and the yaw rate are observed; phase (B,) [rad]."""
+    which vx and the yaw rate are observed; phase (B,) [rad]. ``heading_frame``: the quaternion with the
+    base's yaw removed, ``q_yaw(-psi) q`` (roll and pitch only: a policy cannot learn to hold a world heading,
+    which every training episode starting along the clip's direction otherwise teaches it)."""
+    if heading_frame:
+        quat = remove_yaw(quat)
     quat = quat * np.where(quat[:, :1] < 0, -1.0, 1.0)
     parts = [
         command[:, [0, 2]] * COMMAND_SCALE[[0, 2]],

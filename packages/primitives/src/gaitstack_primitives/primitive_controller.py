@@ -81,6 +81,7 @@ class PrimitiveController(Controller):
             obs["phase"],
             obs.get("layout", "locomotion"),
             height_scan=0 if self.scan is None else len(self.scan),
+            quat_frame=obs.get("quat_frame", "world"),
         )
         self.policy = OnnxPolicy(prim.onnx_path)
         if self.policy.obs_size != self.spec.size:
@@ -184,6 +185,7 @@ class PrimitiveController(Controller):
             self.a1,
             cmd,
             phase,
+            heading_frame=self.spec.quat_frame == "heading",
         )
         a = np.clip(self.policy(obs)[0].astype(float), -1.0, 1.0)
         self.a2, self.a1 = self.a1, a[None, :]
