@@ -14,20 +14,20 @@ import numpy as np
 from gaitstack_primitives.env_params import LocomotionEnvParams
 from gaitstack_tvae.latent_action import LatentActionParams
 from gaitstack_tvae.latent_action_batch import LatentActionBatch
-from gaitstack_tvae.onboard_rays import DepthRaysParams, OnboardRays, TerrainLidarParams
+from gaitstack_tvae.onboard_rays import DepthRays, DepthRaysParams, TerrainLidar, TerrainLidarParams
 
 m = gaitstack.load_manifest("integration/manifests/train-a1-latent-adaptive.toml")
 p = m.task.params.env.model_copy(update={"robot": "a1"})
 b = LatentActionBatch(p, m.task.params.latent, 16, 0)
 b.reset()
-rays = OnboardRays(DepthRaysParams(), TerrainLidarParams(), b.ix.base_body)
+depth, lidar = DepthRays(DepthRaysParams(), b.ix.base_body), TerrainLidar(TerrainLidarParams(), b.ix.base_body)
 flat = LatentActionBatch(LocomotionEnvParams(robot="a1"), LatentActionParams(), 16, 0)
 flat.reset()
 for name, batch, fn in (
-    ("curriculum grid: depth 24x32", b, rays.depth),
-    ("curriculum grid: lidar 45", b, rays.lidar),
-    ("flat: depth 24x32", flat, rays.depth),
-    ("flat: lidar 45", flat, rays.lidar),
+    ("curriculum grid: depth 24x32", b, depth.read),
+    ("curriculum grid: lidar 45", b, lidar.read),
+    ("flat: depth 24x32", flat, depth.read),
+    ("flat: lidar 45", flat, lidar.read),
 ):
     ts = []
     for _round in range(5):

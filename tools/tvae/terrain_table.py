@@ -3,7 +3,7 @@
     uv run python tools/tvae/terrain_table.py MANIFEST POLICY [POLICY ...] [--episodes 10] [--vx 1.0] [--json OUT]
 
 MANIFEST is the training manifest whose environment (curriculum grid, physics, randomisation off) the policies
-are judged in; each POLICY a library entry folder: a latent-action policy (``tvae-latent-ppo``: its gait mode
+are judged in (a run's ``library/<name>/train.toml`` is the one its policy was trained in); each POLICY a library entry folder: a latent-action policy (``tvae-latent-ppo``: its gait mode
 is read from its primitive.json) or a joint-target primitive (``train-primitive``, the plain-PPO baseline).
 Per (type, level): ``episodes`` robots start on the tile's platform (jitter as in training, held-out seed) under
 a fixed forward command ``vx`` for the manifest's episode length, one episode each. Success: walked farther than
@@ -41,8 +41,7 @@ def _batch(manifest, prim, episodes: int, seed: int, vx: float):
     from gaitstack_tvae.latent_action import LatentActionParams
     from gaitstack_tvae.latent_action_batch import LatentActionBatch
 
-    keys = ("gait_mode", "latent_scale", "aux_scale", "kp", "kd", "pose", "gait_hz", "clock_period")
-    params = LatentActionParams(model=str(prim.folder), **{k: latent[k] for k in keys})
+    params = LatentActionParams.from_record(latent, model=str(prim.folder))
     return LatentActionBatch(env, params, episodes, seed)
 
 
@@ -53,6 +52,11 @@ def evaluate(manifest, folder: Path, episodes: int, vx: float, seed: int = 100_0
     prim = find_primitive(str(folder))
     policy = OnnxPolicy(prim.onnx_path)
     batch = _batch(manifest, prim, episodes, seed, vx)
+    if policy.obs_size != batch.obs_spec.size:
+        raise SystemExit(
+            f"{folder}: the policy takes {policy.obs_size} observations, {manifest.source}'s environment gives "
+            f"{batch.obs_spec.size}: judge it in the environment it was trained in (its train.toml)"
+        )
     grid = batch.grid
     if grid is None:
         raise SystemExit(f"{manifest.source}: the environment has no curriculum grid to tabulate")

@@ -183,36 +183,13 @@ def test_tiny_training_and_the_latent_policy_controller_agree_with_the_environme
     )
     batch = LatentActionBatch(env, LatentActionParams(), 1, 0)
     obs = batch.reset()
-    xs, gaits = [], []
+    xs = []
     for _ in range(50):
-        obs, _, term, _, info = batch.step(policy(obs))
+        obs, _, term, _, _ = batch.step(policy(obs))
         xs.append(batch.qpos[0, :3].copy())
-        gaits.append(int(info["gait"][0]))
         if term[0]:
             break
-    run = api.run(
-        api.loads_manifest(
-            textwrap.dedent(f"""\
-            name = "latent-tiny"
-            [robot]
-            name = "a1"
-            [controller]
-            name = "latent-policy"
-            params = {{ name = "{folder}" }}
-            [task]
-            name = "track-velocity"
-            params = {{ duration = 1.0, stand_time = 0.0, command = [0.5, 0.0, 0.0] }}
-            [run]
-            physics_dt = 0.005
-            control_dt = 0.02
-            detect_falls = false
-            """)
-        ),
-        write=False,
-    )
-    walked = run.recording.base_pos[1 : len(xs) + 1]
-    assert len(walked) > 10
-    assert np.max(np.abs(walked - np.array(xs)[: len(walked)])) < 0.01
+    _assert_run_loop_walks(run_manifest(folder, 1.0), xs)
     # the same command with a larger budget continues the run from its checkpoint
     out = metrics["out"]
     text = TRAIN.format(library=out / "library-more").replace("total_timesteps = 2048", "total_timesteps = 3072")
@@ -294,21 +271,15 @@ def test_the_student_refuses_a_joint_target_teacher(tmp_path):
 def _student_runs_in_the_run_loop_as_in_its_environment(folder, manifest):
     """The student's ONNX in the training environment (its inputs as DAgger built them) and the latent-policy
     controller with the depth-rays and terrain-lidar sensors in the run loop: the same base path."""
-    from gaitstack_tvae.student_dagger import StudentInputs, _session_of
+    from gaitstack_tvae.onnx_session import onnx_session
+    from gaitstack_tvae.student_dagger import StudentInputs
 
     p = manifest.task.params
     record = json.loads((folder / "student.json").read_text())
     env = p.env.model_copy(update={"robot": "a1", "commands": CommandParams(mode="fixed", fixed=(0.5, 0.0, 0.0))})
-    latent = LatentActionParams(
-        model=str(folder),
-        **{
-            k: record["latent"][k]
-            for k in ("gait_mode", "latent_scale", "aux_scale", "kp", "kd", "pose", "gait_hz", "clock_period")
-        },
-    )
-    batch = LatentActionBatch(env, latent, 1, 0)
+    batch = LatentActionBatch(env, LatentActionParams.from_record(record["latent"], model=str(folder)), 1, 0)
     inputs = StudentInputs(batch, p)
-    session = _session_of(folder / "student.onnx")
+    session = onnx_session(folder / "student.onnx")
     obs = batch.reset()
     proprio, depth, lidar = inputs.read(obs, np.ones(1, bool))
     h = np.zeros((1, 1, record["hidden"]), np.float32)
@@ -321,35 +292,50 @@ def _student_runs_in_the_run_loop_as_in_its_environment(folder, manifest):
         if term[0]:
             break
         proprio, depth, lidar = inputs.read(obs, np.zeros(1, bool))
-    text = textwrap.dedent(f"""\
-        name = "student-run"
-        [robot]
-        name = "a1"
+    sensors = textwrap.dedent("""\
         [[sensors]]
         name = "depth-rays"
         id = "depth"
-        params = {{ rows = 6, cols = 8, rate_hz = 10.0 }}
+        params = { rows = 6, cols = 8, rate_hz = 10.0 }
         [[sensors]]
         name = "terrain-lidar"
         id = "lidar"
-        params = {{ bins = 9, first = 0.6, spacing = 0.5, rate_hz = 50.0 }}
-        [controller]
-        name = "latent-policy"
-        params = {{ name = "{folder}" }}
-        [task]
-        name = "track-velocity"
-        params = {{ duration = 0.8, stand_time = 0.0, command = [0.5, 0.0, 0.0] }}
-        [run]
-        physics_dt = 0.005
-        control_dt = 0.02
-        detect_falls = false
+        params = { bins = 9, first = 0.6, spacing = 0.5, rate_hz = 50.0 }
         """)
-    run = api.run(api.loads_manifest(text), write=False)
-    walked = run.recording.base_pos[1 : len(xs) + 1]
-    assert len(walked) > 10
-    assert np.max(np.abs(walked - np.array(xs)[: len(walked)])) < 0.01
+    text = run_manifest(folder, 0.8, sensors)
+    _assert_run_loop_walks(text, xs)
     without = text.replace('name = "terrain-lidar"', 'name = "lidar-2d"').replace(
         "params = { bins = 9, first = 0.6, spacing = 0.5, rate_hz = 50.0 }", ""
     )
     with pytest.raises(GaitstackError, match="terrain-lidar"):
         api.run(api.loads_manifest(without), write=False)
+
+
+def run_manifest(folder, duration: float, sensors: str = "") -> str:
+    """a1 playing the latent-policy ``folder`` at 0.5 m/s from the start, falls not stopping the run."""
+    return (
+        textwrap.dedent(f"""\
+        name = "latent-run"
+        [robot]
+        name = "a1"
+        [controller]
+        name = "latent-policy"
+        params = {{ name = "{folder}" }}
+        [task]
+        name = "track-velocity"
+        params = {{ duration = {duration}, stand_time = 0.0, command = [0.5, 0.0, 0.0] }}
+        [run]
+        physics_dt = 0.005
+        control_dt = 0.02
+        detect_falls = false
+        """)
+        + sensors
+    )
+
+
+def _assert_run_loop_walks(text: str, xs: list) -> None:
+    """The run loop's base path over the steps the environment took (xs, base positions) within 1 cm of it."""
+    run = api.run(api.loads_manifest(text), write=False)
+    walked = run.recording.base_pos[1 : len(xs) + 1]
+    assert len(walked) > 10
+    assert np.max(np.abs(walked - np.array(xs)[: len(walked)])) < 0.01

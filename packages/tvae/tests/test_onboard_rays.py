@@ -8,7 +8,7 @@ import mujoco
 import numpy as np
 import pytest
 from gaitstack import RobotDescription, build_world, get_registry
-from gaitstack_tvae.onboard_rays import DepthRaysParams, OnboardRays, TerrainLidarParams, depth_directions
+from gaitstack_tvae.onboard_rays import DepthRays, DepthRaysParams, TerrainLidar, TerrainLidarParams, depth_directions
 
 
 def _world(terrains):
@@ -30,17 +30,17 @@ def test_flat_ground_reads_zero_on_the_lidar_and_its_distance_on_the_depth():
     world, data = _world([("flat", flat.factory(flat.params()))])
     lidar = TerrainLidarParams()
     depth = DepthRaysParams(rows=6, cols=8)
-    rays = OnboardRays(depth, lidar, world.indices.base_body)
+    scanner, camera = TerrainLidar(lidar, world.indices.base_body), DepthRays(depth, world.indices.base_body)
     _place(world, data, lidar.nominal_height)  # the scanner (mount z 0 in the base frame) at its nominal height
-    assert np.abs(rays.lidar(world.model, data)).max() < 1e-6
+    assert np.abs(scanner.read(world.model, data)).max() < 1e-6
     _place(world, data, lidar.nominal_height + 0.05)  # 5 cm higher: the ground reads 5 cm low
-    assert rays.lidar(world.model, data) == pytest.approx(np.full(lidar.bins, -0.05), abs=1e-6)
+    assert scanner.read(world.model, data) == pytest.approx(np.full(lidar.bins, -0.05), abs=1e-6)
     # depth: the distance to the plane z = 0 along each ray from the camera (mount z 0.05 above the base)
     z_cam = lidar.nominal_height + 0.05 + depth.mount[2]
     d = depth_directions(depth)
     expected = np.where(d[:, 2] < 0, z_cam / np.maximum(-d[:, 2], 1e-9), np.inf)
     expected = np.clip(expected, depth.near, depth.far) / depth.far
-    assert rays.depth(world.model, data) == pytest.approx(expected, abs=1e-5)
+    assert camera.read(world.model, data) == pytest.approx(expected, abs=1e-5)
     assert (expected < 1.0).sum() >= 12  # the lower rows see the ground within 3 m
 
 
@@ -49,9 +49,9 @@ def test_a_step_up_ahead_reads_its_height_from_its_edge_on():
     params = stairs.params.model_validate({"start_x": 2.0, "count": 1, "step_height": 0.1, "step_depth": 5.0})
     world, data = _world([("stairs", stairs.factory(params))])
     lidar = TerrainLidarParams()
-    rays = OnboardRays(DepthRaysParams(rows=6, cols=8), lidar, world.indices.base_body)
+    scanner = TerrainLidar(lidar, world.indices.base_body)
     _place(world, data, lidar.nominal_height)
-    heights = rays.lidar(world.model, data)
+    heights = scanner.read(world.model, data)
     ahead = lidar.first + lidar.spacing * np.arange(lidar.bins) + 0.2  # beams' flat-ground hits, world x
     # a beam whose flat-ground point lies before the edge (x = 2.0) sees the floor; past it, the riser (heights
     # rising with the beam) until the beam clears the edge at z = 0.1, from x_flat = 0.2 + 1.8 * 3 / 2 = 2.9 on: the top

@@ -351,14 +351,14 @@ class LocomotionBatch:
             observed_command(self.command, self.yaw_error, self.p.heading_gain, self.p.heading_rate_limit),
             self.vrm.observation() if self.vrm else None,
             self._phase() if self.reference is not None else None,
-            self._height_scan() if self._scan_points is not None else None,
+            self._height_scan(rot) if self._scan_points is not None else None,
         )
 
-    def _height_scan(self) -> np.ndarray:
-        """(B, P) the privileged height scan (observation.height_scan) at the bases' positions and headings."""
-        ix = self.ix
-        yaw = quat_to_rpy(self.qpos[:, ix.base_qpos + 3 : ix.base_qpos + 7])[:, 2]
-        return height_scan(self.world, self.qpos[:, ix.base_qpos : ix.base_qpos + 3], yaw, self._scan_points)
+    def _height_scan(self, rot: np.ndarray) -> np.ndarray:
+        """(B, P) the privileged height scan (observation.height_scan) at the bases' positions and headings (the yaw
+        of their rotations rot (B, 3, 3))."""
+        yaw = np.arctan2(rot[:, 1, 0], rot[:, 0, 0])
+        return height_scan(self.world, self.qpos[:, self.ix.base_qpos : self.ix.base_qpos + 3], yaw, self._scan_points)
 
     # -- episode -------------------------------------------------------------------------------
     def rewind(self, seed: int) -> None:

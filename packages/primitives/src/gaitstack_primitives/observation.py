@@ -115,6 +115,21 @@ class ObservationSpec:
     def size(self) -> int:
         return sum(self.blocks.values())
 
+    @classmethod
+    def from_meta(cls, meta: dict, **extra) -> ObservationSpec:
+        """The observation a primitive.json records (its ``observation`` and ``height_scan``); ``extra``: the fields
+        a subclass's batch adds (``action_dim``, ``extra``)."""
+        obs, scan = meta["observation"], scan_points_of(meta)
+        return cls(
+            obs["n_joints"],
+            obs["machine_states"],
+            obs["phase"],
+            obs.get("layout", "locomotion"),
+            height_scan=0 if scan is None else len(scan),
+            quat_frame=obs.get("quat_frame", "world"),
+            **extra,
+        )
+
     def as_dict(self) -> dict:
         return {**asdict(self), "size": self.size, "blocks": self.blocks}
 
@@ -192,6 +207,14 @@ def scan_points(x_range: tuple[float, float], y_range: tuple[float, float], spac
     xs = np.arange(x_range[0], x_range[1] + 1e-9, spacing)
     ys = np.arange(y_range[0], y_range[1] + 1e-9, spacing)
     return np.stack(np.meshgrid(xs, ys, indexing="ij"), axis=-1).reshape(-1, 2)
+
+
+def scan_points_of(meta: dict) -> np.ndarray | None:
+    """(P, 2) the height-scan points a primitive was trained with (primitive.json ``height_scan``), or None."""
+    scan = meta.get("height_scan")
+    if not scan:
+        return None
+    return scan_points(tuple(scan["x_range"]), tuple(scan["y_range"]), float(scan["spacing"]))
 
 
 def height_scan(world, base_pos: np.ndarray, yaw: np.ndarray, points: np.ndarray) -> np.ndarray:

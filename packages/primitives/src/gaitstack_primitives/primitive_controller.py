@@ -25,23 +25,9 @@ from gaitstack import ControlContext, Controller, GaitstackError, JointCommand, 
 from pydantic import Field
 
 from gaitstack_primitives.gait_library import find_primitive
-from gaitstack_primitives.observation import (
-    ObservationSpec,
-    build_imitation_observation,
-    build_observation,
-    height_scan,
-    observed_command,
-    scan_points,
-)
+from gaitstack_primitives.observation import ObservationSpec, build_imitation_observation
 from gaitstack_primitives.reference_speed_law import scaled_reference, speed_law, stride_mask
-
-
-def scan_points_of(meta: dict) -> np.ndarray | None:
-    """(P, 2) the height-scan points a primitive was trained with (primitive.json ``height_scan``), or None."""
-    scan = meta.get("height_scan")
-    if not scan:
-        return None
-    return scan_points(tuple(scan["x_range"]), tuple(scan["y_range"]), float(scan["spacing"]))
+from gaitstack_primitives.run_observation import RunObservation
 
 
 class PrimitiveParams(Params):
@@ -73,16 +59,7 @@ class PrimitiveController(Controller):
                 where="controller.name",
                 fix='Play it with controller name = "latent-policy" (gaitstack-tvae)',
             )
-        obs = meta["observation"]
-        self.scan = scan_points_of(meta)
-        self.spec = ObservationSpec(
-            obs["n_joints"],
-            obs["machine_states"],
-            obs["phase"],
-            obs.get("layout", "locomotion"),
-            height_scan=0 if self.scan is None else len(self.scan),
-            quat_frame=obs.get("quat_frame", "world"),
-        )
+        self.spec = ObservationSpec.from_meta(meta)
         self.policy = OnnxPolicy(prim.onnx_path)
         if self.policy.obs_size != self.spec.size:
             raise GaitstackError(
@@ -104,8 +81,6 @@ class PrimitiveController(Controller):
         self.scale = float(act["scale"])
         self.kp, self.kd = np.asarray(act["kp"]), np.asarray(act["kd"])
         n = len(self.q_default)
-        self.a1, self.a2 = np.zeros((1, n)), np.zeros((1, n))
-        self.world = context.world
         self.vrm = None
         if meta.get("reward_machine"):
             from gaitstack_reward_machines.reward_machine import VectorRewardMachine
@@ -121,12 +96,8 @@ class PrimitiveController(Controller):
                 bonus=rm["bonus"],
                 gamma=rm["gamma"],
             )
-        heading = meta.get("heading") or {}
-        self.heading_gain = float(heading.get("gain", 0.0))
-        self.heading_limit = float(heading.get("rate_limit", 1.0))
         self.control_dt = context.control_dt
-        self.heading = float(state.rpy[2])
-        self._first = True
+        self.obs = RunObservation(meta, self.spec, context.world, state, context.control_dt)
         self.last_action = np.zeros(n)
 
     def _load_reference(self, prim) -> None:
@@ -160,21 +131,8 @@ class PrimitiveController(Controller):
         period, k = self.ref_info["period_s"], len(self.reference)
         return int(np.floor(np.mod(self.phase_s, period) / period * k)) % k
 
-    def _observed_command(self, state: RobotState, command: VelocityCommand) -> np.ndarray:
-        """(1, 3) the command as the policy saw it in training: with heading hold, the yaw-rate slot carries the
-        correction toward the commanded heading (integrated from the robot's heading at reset)."""
-        if not self._first:
-            self.heading += command.yaw_rate * self.control_dt
-        self._first = False
-        return observed_command(
-            np.array([[command.vx, command.vy, command.yaw_rate]]),
-            np.array([self.heading - state.rpy[2]]),
-            self.heading_gain,
-            self.heading_limit,
-        )
-
     def _compute_imitation(self, state: RobotState, command: VelocityCommand) -> JointCommand:
-        cmd = self._observed_command(state, command)
+        cmd = self.obs.command(state, command)
         phase = np.array([2.0 * np.pi * np.mod(self.phase_s, self.ref_info["period_s"]) / self.ref_info["period_s"]])
         obs = build_imitation_observation(
             state.q[None, :],
@@ -182,13 +140,13 @@ class PrimitiveController(Controller):
             state.qd[None, :],
             state.base_ang_vel[None],
             state.base_quat[None],
-            self.a1,
+            self.obs.a1,
             cmd,
             phase,
             heading_frame=self.spec.quat_frame == "heading",
         )
         a = np.clip(self.policy(obs)[0].astype(float), -1.0, 1.0)
-        self.a2, self.a1 = self.a1, a[None, :]
+        self.obs.act(a)
         self.last_action = a
         self.phase_s += self.control_dt * self._phase_rate(command.vx)
         stride, q_ref = self._stride(command.vx), self.reference[self._reference_index()]
@@ -202,35 +160,15 @@ class PrimitiveController(Controller):
     def compute(self, state: RobotState, command: VelocityCommand) -> JointCommand:
         if self.reference is not None:
             return self._compute_imitation(state, command)
-        if not self._first and self.vrm is not None:
+        if not self.obs.first and self.vrm is not None:
             self.vrm.step(state.foot_contact[None, :])
-        cmd = self._observed_command(state, command)
-        x, y, z = state.base_pos
-        height = np.array([z - self.world.ground_height(float(x), float(y))])
-        obs = build_observation(
-            self.spec,
-            state.q[None, :],
-            self.q_default,
-            state.qd[None, :],
-            height,
-            state.rotation[None],
-            state.base_lin_vel[None],
-            state.base_ang_vel[None],
-            self.a1,
-            self.a2,
-            cmd,
-            self.vrm.observation() if self.vrm is not None else None,
-            height_scan=None if self.scan is None else self._height_scan(state),
-        )
+        obs = self.obs.locomotion(state, command, self.vrm.observation() if self.vrm is not None else None)
         a = np.clip(self.policy(obs)[0].astype(float), -1.0, 1.0)
-        self.a2, self.a1 = self.a1, a[None, :]
+        self.obs.act(a)
         self.last_action = a
         q = self.q_default + self.scale * a
         zeros = np.zeros_like(q)
         return JointCommand(q, zeros, self.kp, self.kd, zeros)
-
-    def _height_scan(self, state: RobotState) -> np.ndarray:
-        return height_scan(self.world, state.base_pos[None], np.array([state.rpy[2]]), self.scan)
 
     def signals(self) -> dict:
         out = {"action": self.last_action.copy()}

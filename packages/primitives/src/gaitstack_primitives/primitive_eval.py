@@ -33,6 +33,13 @@ def _machines_for(robot) -> list:
     return out
 
 
+def _windows(n: int, control_dt: float, start_s: float, window_s: float) -> tuple[int, range]:
+    """(ticks per window k, the windows' first ticks): whole windows of ``window_s`` from ``start_s`` + 1 s (past the
+    standing phase and a settling second) to the end of a recording of n ticks."""
+    k = max(int(round(window_s / control_dt)), 1)
+    return k, range(int(round((start_s + 1.0) / control_dt)), n - k, k)
+
+
 def yaw_rate_error_over_windows(recording, control_dt: float, start_s: float, window_s: float = 1.0) -> float:
     """Mean |heading change over a window / window - mean commanded yaw rate over it| [rad/s], windows of
     ``window_s`` from ``start_s`` + 1 s (past the standing phase and a settling second) to the end. A walking
@@ -42,12 +49,8 @@ def yaw_rate_error_over_windows(recording, control_dt: float, start_s: float, wi
         return float("nan")
     yaw = np.unwrap(recording.rpy[:, 2])
     command = recording.command[:, 2]
-    k = max(int(round(window_s / control_dt)), 1)
-    first = int(round((start_s + 1.0) / control_dt))
-    errors = []
-    for i in range(first, recording.n - k, k):
-        rate = (yaw[i + k] - yaw[i]) / (k * control_dt)
-        errors.append(abs(rate - float(np.mean(command[i : i + k]))))
+    k, starts = _windows(recording.n, control_dt, start_s, window_s)
+    errors = [abs((yaw[i + k] - yaw[i]) / (k * control_dt) - float(np.mean(command[i : i + k]))) for i in starts]
     return float(np.mean(errors)) if errors else float("nan")
 
 
@@ -57,12 +60,9 @@ def vx_error_over_windows(recording, control_dt: float, start_s: float, window_s
     humanoid22), which the per-tick error counts and the windowed one averages out."""
     if recording.n == 0:
         return float("nan")
-    k = max(int(round(window_s / control_dt)), 1)
-    first = int(round((start_s + 1.0) / control_dt))
     vx, command = recording.heading_vel[:, 0], recording.command[:, 0]
-    errors = [
-        abs(float(np.mean(vx[i : i + k]) - np.mean(command[i : i + k]))) for i in range(first, recording.n - k, k)
-    ]
+    k, starts = _windows(recording.n, control_dt, start_s, window_s)
+    errors = [abs(float(np.mean(vx[i : i + k]) - np.mean(command[i : i + k]))) for i in starts]
     return float(np.mean(errors)) if errors else float("nan")
 
 

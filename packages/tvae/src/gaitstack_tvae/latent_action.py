@@ -37,6 +37,8 @@ import numpy as np
 from gaitstack import GaitstackError, Params, RobotDescription
 from pydantic import Field
 
+from gaitstack_tvae.onnx_session import onnx_session
+
 MODELS = Path(__file__).resolve().parent / "models"
 GAITS = ("trot", "bound")  # logit 0 side, 1 side
 
@@ -59,14 +61,21 @@ class LatentActionParams(Params):
     clock_period: float = Field(0.4, gt=0, description="period of the observed gait clock [s]")
     kl_weight: float = Field(2.5e-6, ge=0, description="weight of the latent KL term (the method's 2.5e-6)")
 
+    @classmethod
+    def from_record(cls, record: dict, model: str = "") -> LatentActionParams:
+        """The map a trained policy's primitive.json records (its ``latent`` section, :meth:`LatentActionMap.describe`)
+        with the TVAE's decoders in ``model``."""
+        keys = ("gait_mode", "latent_scale", "aux_scale", "kp", "kd", "pose", "gait_hz", "clock_period", "kl_weight")
+        return cls(model=model, **{k: record[k] for k in keys if k in record})
 
-def _session(path: Path):
-    import onnxruntime as ort
 
-    options = ort.SessionOptions()
-    options.intra_op_num_threads = 1
-    options.inter_op_num_threads = 1
-    return ort.InferenceSession(str(path), options, providers=["CPUExecutionProvider"])
+def copy_tvae_files(source: Path, dest: Path, gaits) -> None:
+    """The decoders of ``gaits`` and their record (tvae.json) from ``source`` into ``dest``: what a library entry of a
+    latent policy (or its student) needs to drive the robot on its own."""
+    import shutil
+
+    for name in [*(f"decoder_{g}.onnx" for g in gaits), "tvae.json"]:
+        shutil.copyfile(source / name, dest / name)
 
 
 def tvae_folder(params: LatentActionParams, robot: str) -> Path:
@@ -114,7 +123,7 @@ class LatentActionMap:
                 fix="Pin a gait the TVAE has, or train the TVAE on a data set with both gaits",
             )
         self.folder, self.record = folder, record
-        self.decoders = {g: _session(folder / f"decoder_{g}.onnx") for g in needed}
+        self.decoders = {g: onnx_session(folder / f"decoder_{g}.onnx") for g in needed}
         first = next(iter(self.decoders.values()))
         self.latent = int(first.get_inputs()[0].shape[1])
         law = record.get("law") or {"kp": 80.0, "kd": 2.0, "pose": "stand"}

@@ -22,6 +22,7 @@ from gaitstack import ControlContext, Controller, GaitstackError, JointCommand, 
 from pydantic import Field
 
 from gaitstack_tvae.latent_action import LatentActionMap, LatentActionParams
+from gaitstack_tvae.onnx_session import onnx_session
 
 
 class LatentPolicyParams(Params):
@@ -40,7 +41,7 @@ class LatentPolicyController(Controller):
         from gaitstack_primitives.gait_library import find_primitive
         from gaitstack_primitives.observation import ObservationSpec
         from gaitstack_primitives.policy_export import OnnxPolicy
-        from gaitstack_primitives.primitive_controller import scan_points_of
+        from gaitstack_primitives.run_observation import RunObservation
 
         prim = find_primitive(self.p.name)
         meta, robot = prim.meta, context.robot
@@ -65,57 +66,30 @@ class LatentPolicyController(Controller):
                 fix=f"Set run.control_dt = {meta['control_dt']} (and physics_dt = {meta['physics_dt']})",
             )
         self.student = meta.get("student")
-        params = LatentActionParams(
-            gait_mode=info["gait_mode"],
-            latent_scale=info["latent_scale"],
-            aux_scale=info["aux_scale"],
-            kp=info["kp"],
-            kd=info["kd"],
-            pose=info["pose"],
-            gait_hz=info["gait_hz"],
-            clock_period=info["clock_period"],
-        )
+        params = LatentActionParams.from_record(info)
         self.map = LatentActionMap(params, robot, context.control_dt, 1, "controller.params.name", folder=prim.folder)
-        obs = meta["observation"]
-        self.scan = scan_points_of(meta)
-        self.spec = ObservationSpec(
-            obs["n_joints"],
-            obs["machine_states"],
-            obs["phase"],
-            obs.get("layout", "locomotion"),
-            action_dim=self.map.size,
-            extra=LatentActionMap.EXTRA_BLOCKS,
-            height_scan=0 if self.scan is None else len(self.scan),
-        )
+        self.spec = ObservationSpec.from_meta(meta, action_dim=self.map.size, extra=LatentActionMap.EXTRA_BLOCKS)
         if self.student is not None:  # a DAgger student (tvae-student): onboard sensors, a GRU
             self._reset_student(prim.folder, context)
         else:
             self.policy = OnnxPolicy(prim.onnx_path)
-            expected = self.spec.size
-            if self.policy.obs_size != expected:
+            if self.policy.obs_size != self.spec.size:
                 raise GaitstackError(
                     f"latent policy '{prim.name}': policy.onnx takes {self.policy.obs_size} inputs, its primitive.json "
-                    f"describes {expected}",
+                    f"describes {self.spec.size}",
                     where=str(prim.folder),
                 )
-        self.q_default = np.asarray(meta["action"]["q_default"])
-        m = self.map.size
-        self.a1, self.a2 = np.zeros((1, m)), np.zeros((1, m))
-        self.world = context.world
+        # a student's inputs leave the height scan out: its block is zeros
+        self.obs = RunObservation(
+            meta, self.spec, context.world, state, context.control_dt, see_height_scan=self.student is None
+        )
         self.steps = np.zeros(1, dtype=np.int64)
         self.kp, self.kd = np.full(robot.n_joints, self.map.kp), np.full(robot.n_joints, self.map.kd)
         self.zeros = np.zeros(robot.n_joints)
-        heading = meta.get("heading") or {}
-        self.heading_gain = float(heading.get("gain", 0.0))
-        self.heading_limit = float(heading.get("rate_limit", 1.0))
-        self.heading = float(state.rpy[2])
-        self.control_dt = context.control_dt
 
     def _reset_student(self, folder, context: ControlContext) -> None:
-        from gaitstack_tvae.student_dagger import _session_of
-
         record = self.student
-        self.session = _session_of(folder / "student.onnx")
+        self.session = onnx_session(folder / "student.onnx")
         self.columns = np.asarray(record["proprio_columns"], dtype=np.int64)
         self.h = np.zeros((1, 1, int(record["hidden"])), np.float32)
         self.sensor_ids = (self.p.depth_sensor, self.p.lidar_sensor)
@@ -148,37 +122,7 @@ class LatentPolicyController(Controller):
         return depth, lidar
 
     def compute(self, state: RobotState, command: VelocityCommand) -> JointCommand:
-        from gaitstack_primitives.observation import build_observation, height_scan, observed_command
-
-        if self.steps[0] > 0:
-            self.heading += command.yaw_rate * self.control_dt
-        cmd = observed_command(
-            np.array([[command.vx, command.vy, command.yaw_rate]]),
-            np.array([self.heading - state.rpy[2]]),
-            self.heading_gain,
-            self.heading_limit,
-        )
-
-        x, y, z = state.base_pos
-        height = np.array([z - self.world.ground_height(float(x), float(y))])
-        obs = build_observation(
-            self.spec,
-            state.q[None, :],
-            self.q_default,
-            state.qd[None, :],
-            height,
-            state.rotation[None],
-            state.base_lin_vel[None],
-            state.base_ang_vel[None],
-            self.a1,
-            self.a2,
-            cmd,
-            height_scan=None
-            if self.scan is None
-            else np.zeros((1, len(self.scan)))  # a student does not see it (the columns leave it out)
-            if self.student is not None
-            else height_scan(self.world, state.base_pos[None], np.array([state.rpy[2]]), self.scan),
-        )
+        obs = self.obs.locomotion(state, command)
         obs = np.concatenate([obs, self.map.observation(self.steps).astype(np.float32)], axis=1)
         if self.student is not None:
             depth, lidar = self._student_inputs()
@@ -196,7 +140,7 @@ class LatentPolicyController(Controller):
         else:
             a = np.clip(self.policy(obs).astype(float), -1.0, 1.0)
         self.map.targets(a, self.steps)  # decides the gait, decodes z
-        self.a2, self.a1 = self.a1, a
+        self.obs.act(a)
         self.steps += 1
         n = self.map.n
         q = self.map.q_pose + self.map.p.aux_scale * a[0, self.map.latent : self.map.latent + n]

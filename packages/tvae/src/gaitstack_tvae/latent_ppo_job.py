@@ -15,7 +15,6 @@ their record (tvae.json).
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 from typing import Any
 
@@ -23,7 +22,7 @@ from gaitstack_primitives.env_params import LocomotionEnvParams
 from gaitstack_primitives.train_job import TrainPrimitive, TrainPrimitiveParams
 from pydantic import Field
 
-from gaitstack_tvae.latent_action import LatentActionParams
+from gaitstack_tvae.latent_action import LatentActionParams, copy_tvae_files
 
 
 class LatentPPOParams(TrainPrimitiveParams):
@@ -50,7 +49,5 @@ class LatentPPOJob(TrainPrimitive):
 
     def export_extra(self, folder: Path, batch) -> dict[str, Any]:
         latent = batch.latent_map
-        for g in latent.decoders:
-            shutil.copyfile(latent.folder / f"decoder_{g}.onnx", folder / f"decoder_{g}.onnx")
-        shutil.copyfile(latent.folder / "tvae.json", folder / "tvae.json")  # the decoders' record: robot, gaits, law
+        copy_tvae_files(latent.folder, folder, latent.decoders)
         return {"latent": latent.describe(), "gait": f"latent-{latent.p.gait_mode}"}

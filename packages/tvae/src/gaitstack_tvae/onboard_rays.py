@@ -81,33 +81,41 @@ def cast(
     return dist
 
 
-class OnboardRays:
-    """Depth and terrain-lidar readings of robots from their MjData (one call per robot and sensor)."""
+class DepthRays:
+    """The depth image of robots from their MjData (one ``mj_multiRay`` per robot)."""
 
-    def __init__(self, depth: DepthRaysParams, lidar: TerrainLidarParams, base_body: int) -> None:
-        self.depth_p, self.lidar_p, self.base_body = depth, lidar, base_body
-        self.depth_local = depth_directions(depth)  # (P, 3) base frame
-        self.lidar_heading = lidar_directions(lidar)  # (L, 3) heading frame
-        self.depth_size, self.lidar_size = len(self.depth_local), len(self.lidar_heading)
+    def __init__(self, params: DepthRaysParams, base_body: int) -> None:
+        self.p, self.base_body = params, base_body
+        self.local = depth_directions(params)  # (P, 3) base frame
+        self.size = len(self.local)
 
-    def depth(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+    def read(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         """(rows * cols,) float32 distance / far in [near / far, 1]."""
-        p = self.depth_p
+        p = self.p
         rot = data.xmat[self.base_body].reshape(3, 3)
         origin = data.xpos[self.base_body] + rot @ np.asarray(p.mount)
-        dist = cast(model, data, origin, self.depth_local @ rot.T, self.base_body, p.far)
+        dist = cast(model, data, origin, self.local @ rot.T, self.base_body, p.far)
         dist = np.where(dist < 0, p.far, np.clip(dist, p.near, p.far))
         return (dist / p.far).astype(np.float32)
 
-    def lidar(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
+
+class TerrainLidar:
+    """The terrain lidar's heights of robots from their MjData (one ``mj_multiRay`` per robot)."""
+
+    def __init__(self, params: TerrainLidarParams, base_body: int) -> None:
+        self.p, self.base_body = params, base_body
+        self.heading_dirs = lidar_directions(params)  # (L, 3) heading frame
+        self.size = len(self.heading_dirs)
+
+    def read(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         """(bins,) float32 terrain heights relative to the nominal ground under the scanner [m], clipped to +-1."""
-        p = self.lidar_p
+        p = self.p
         rot = data.xmat[self.base_body].reshape(3, 3)
         yaw = math.atan2(rot[1, 0], rot[0, 0])
         c, s = math.cos(yaw), math.sin(yaw)
         heading = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         origin = data.xpos[self.base_body] + rot @ np.asarray(p.mount)
-        directions = self.lidar_heading @ heading.T
+        directions = self.heading_dirs @ heading.T
         dist = cast(model, data, origin, directions, self.base_body, p.range_max)
         z_hit = origin[2] + dist * directions[:, 2]
         height = z_hit - (origin[2] - p.nominal_height)

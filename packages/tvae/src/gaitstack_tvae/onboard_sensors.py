@@ -13,7 +13,7 @@ import numpy as np
 from gaitstack import Sensor
 from pydantic import Field
 
-from gaitstack_tvae.onboard_rays import DepthRaysParams, OnboardRays, TerrainLidarParams
+from gaitstack_tvae.onboard_rays import DepthRays, DepthRaysParams, TerrainLidar, TerrainLidarParams
 
 if TYPE_CHECKING:
     from gaitstack import World
@@ -35,10 +35,10 @@ class DepthRaysSensor(Sensor):
         self.rate_hz, self.record_hz = params.rate_hz, params.record_hz
 
     def reset(self, world: World) -> None:
-        self.rays = OnboardRays(self.p, TerrainLidarParams(), world.indices.base_body)
+        self.rays = DepthRays(self.p, world.indices.base_body)
 
     def read(self, world: World, data: mujoco.MjData) -> dict[str, np.ndarray]:
-        return {"depth": self.rays.depth(world.model, data), "t": np.array(data.time)}
+        return {"depth": self.rays.read(world.model, data), "t": np.array(data.time)}
 
 
 class TerrainLidarSensor(Sensor):
@@ -47,7 +47,7 @@ class TerrainLidarSensor(Sensor):
         self.rate_hz, self.record_hz = params.rate_hz, params.record_hz
 
     def reset(self, world: World) -> None:
-        self.rays = OnboardRays(DepthRaysParams(rows=2, cols=2), self.p, world.indices.base_body)
+        self.rays = TerrainLidar(self.p, world.indices.base_body)
 
     def read(self, world: World, data: mujoco.MjData) -> dict[str, np.ndarray]:
-        return {"heights": self.rays.lidar(world.model, data), "t": np.array(data.time)}
+        return {"heights": self.rays.read(world.model, data), "t": np.array(data.time)}

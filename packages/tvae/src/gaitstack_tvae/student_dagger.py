@@ -66,15 +66,6 @@ def _torch():
     return torch
 
 
-def _session_of(path: Path):
-    import onnxruntime as ort
-
-    options = ort.SessionOptions()
-    options.intra_op_num_threads = 1
-    options.inter_op_num_threads = 1
-    return ort.InferenceSession(str(path), options, providers=["CPUExecutionProvider"])
-
-
 def proprio_index(blocks: dict[str, int]) -> np.ndarray:
     """Columns of the teacher's observation the student sees: every block but the privileged ones."""
     cols, at = [], 0
@@ -89,10 +80,11 @@ class StudentInputs:
     """The student's inputs of a latent-action batch: proprioception, held depth, lidar (numpy)."""
 
     def __init__(self, batch, p: StudentParams) -> None:
-        from gaitstack_tvae.onboard_rays import OnboardRays
+        from gaitstack_tvae.onboard_rays import DepthRays, TerrainLidar
 
         self.batch, self.p = batch, p
-        self.rays = OnboardRays(p.depth, p.lidar, batch.ix.base_body)
+        self.depth_rays = DepthRays(p.depth, batch.ix.base_body)
+        self.lidar = TerrainLidar(p.lidar, batch.ix.base_body)
         self.columns = proprio_index(batch.obs_spec.blocks)
         B = batch.num_envs
         self.depth = np.ones((B, p.depth.rows * p.depth.cols), np.float32)
@@ -104,10 +96,10 @@ class StudentInputs:
         b = self.batch
         due = fresh | (self.age % self.p.depth_every == 0)
         for i in np.flatnonzero(due):
-            self.depth[i] = self.rays.depth(b.model, b.datas[i])
+            self.depth[i] = self.depth_rays.read(b.model, b.datas[i])
         self.age[due] = 0
         self.age += 1
-        lidar = np.stack([self.rays.lidar(b.model, d) for d in b.datas])
+        lidar = np.stack([self.lidar.read(b.model, d) for d in b.datas])
         return obs[:, self.columns].astype(np.float32), self.depth.copy(), lidar
 
 
@@ -121,11 +113,11 @@ class StudentDAgger(Job):
         from gaitstack_primitives.gait_library import find_primitive
         from gaitstack_primitives.policy_export import OnnxPolicy
         from rich.progress import Progress
-        from safetensors.torch import load_file, save_file
 
         from gaitstack_tvae.latent_action import LatentActionParams
         from gaitstack_tvae.latent_action_batch import LatentActionBatch
         from gaitstack_tvae.student_policy import StudentNet
+        from gaitstack_tvae.torch_checkpoint import load_torch_checkpoint, save_torch_checkpoint
 
         p, manifest, out = self.p, context.manifest, context.out_dir
         teacher = find_primitive(p.teacher, where="task.params.teacher")
@@ -144,8 +136,7 @@ class StudentDAgger(Job):
                 where="task.params.teacher",
                 fix=f'Set robot.name = "{teacher.meta["robot"]}"',
             )
-        keys = ("gait_mode", "latent_scale", "aux_scale", "kp", "kd", "pose", "gait_hz", "clock_period")
-        latent = LatentActionParams(model=str(teacher.folder), **{k: info[k] for k in keys})
+        latent = LatentActionParams.from_record(info, model=str(teacher.folder))
         env = p.env.model_copy(update={"robot": robot})
         batch = LatentActionBatch(env, latent, p.n_envs, p.seed)
         policy = OnnxPolicy(teacher.onnx_path)
@@ -165,18 +156,7 @@ class StudentDAgger(Job):
         first, trained_s = 0, 0.0
         if context.resume and (ckpt / "state.json").is_file():
             state = json.loads((ckpt / "state.json").read_text())
-            net.load_state_dict(load_file(ckpt / "student.safetensors"))
-            moments = load_file(ckpt / "optimiser.safetensors")
-            optimiser.load_state_dict(
-                {
-                    "state": {
-                        i: {k: moments[f"{i}.{k}"] for k in ("step", "exp_avg", "exp_avg_sq")}
-                        for i in range(len(list(net.parameters())))
-                        if f"{i}.exp_avg" in moments
-                    },
-                    "param_groups": optimiser.state_dict()["param_groups"],
-                }
-            )
+            load_torch_checkpoint(ckpt, "student", net, optimiser)
             first, history, trained_s = state["iteration"], state["history"], state["trained_s"]
         total = context.budget or p.iterations
         rng = np.random.default_rng([p.seed, first])
@@ -243,7 +223,9 @@ class StudentDAgger(Job):
                 }
                 history.append(row)
                 bar.update(task, completed=it + 1, description=f"DAgger: action mse {row['on_policy_action_mse']:.4f}")
-                self._checkpoint(ckpt, net, optimiser, it + 1, history, trained_s, save_file)
+                save_torch_checkpoint(ckpt, "student", net, optimiser)
+                state = {"iteration": it + 1, "history": history, "trained_s": trained_s}
+                (ckpt / "state.json").write_text(json.dumps(state, indent=1) + "\n")
         (out / "history.json").write_text(json.dumps(history, indent=1) + "\n")
         onnx_gap = self._export(out, net, inputs, teacher, batch, torch)
         return {
@@ -286,18 +268,6 @@ class StudentDAgger(Job):
                 optimiser.step()
                 losses.append(float(loss))
         return float(np.mean(losses)) if losses else float("nan")
-
-    @staticmethod
-    def _checkpoint(ckpt: Path, net, optimiser, iteration: int, history, trained_s: float, save_file) -> None:
-        ckpt.mkdir(parents=True, exist_ok=True)
-        save_file({k: v.contiguous() for k, v in net.state_dict().items()}, ckpt / "student.safetensors")
-        moments = {}
-        for i, s in optimiser.state_dict()["state"].items():
-            for k in ("step", "exp_avg", "exp_avg_sq"):
-                moments[f"{i}.{k}"] = s[k].reshape(-1).contiguous() if k == "step" else s[k].contiguous()
-        save_file(moments, ckpt / "optimiser.safetensors")
-        state = {"iteration": iteration, "history": history, "trained_s": trained_s}
-        (ckpt / "state.json").write_text(json.dumps(state, indent=1) + "\n")
 
     def _export(self, out: Path, net, inputs: StudentInputs, teacher, batch, torch) -> float:
         import onnxruntime as ort
@@ -351,10 +321,9 @@ class StudentDAgger(Job):
         (out / "student.json").write_text(json.dumps(record, indent=1) + "\n")
         # the folder is a library entry the latent-policy controller plays: the teacher's primitive.json (its
         # action, observation layout, periods) with the student's record, the decoders and their record
-        import shutil
+        from gaitstack_tvae.latent_action import copy_tvae_files
 
-        for name in [*(f"decoder_{g}.onnx" for g in teacher.meta["latent"]["gaits"]), "tvae.json"]:
-            shutil.copyfile(teacher.folder / name, out / name)
+        copy_tvae_files(teacher.folder, out, teacher.meta["latent"]["gaits"])
         meta = dict(teacher.meta) | {
             "name": out.name,
             "gait": f"student-{teacher.meta['latent']['gait_mode']}",

@@ -20,6 +20,7 @@ import numpy as np
 from gaitstack import ControlContext, Controller, GaitstackError, JointCommand, Params, RobotState, VelocityCommand
 from pydantic import Field
 
+from gaitstack_tvae.onnx_session import onnx_session
 from gaitstack_tvae.robot_lift import PROPRIO
 
 MODELS = Path(__file__).resolve().parent / "models"
@@ -39,15 +40,6 @@ class TVAEDecoderParams(Params):
     )
     kd: float | None = Field(None, ge=0.0, description="PD damping [N m s/rad]; default the model's torque law's")
     pose: str | None = Field(None, description="robot.toml pose the PD holds; default the model's torque law's")
-
-
-def _session(path: Path):
-    import onnxruntime as ort
-
-    options = ort.SessionOptions()
-    options.intra_op_num_threads = 1
-    options.inter_op_num_threads = 1
-    return ort.InferenceSession(str(path), options, providers=["CPUExecutionProvider"])
 
 
 class TVAEDecoderController(Controller):
@@ -73,8 +65,8 @@ class TVAEDecoderController(Controller):
                 choices=self.record["gaits"],
                 got=params.gait,
             )
-        self.encoder = _session(folder / "encoder.onnx")
-        self.decoder = _session(folder / f"decoder_{params.gait}.onnx")
+        self.encoder = onnx_session(folder / "encoder.onnx")
+        self.decoder = onnx_session(folder / f"decoder_{params.gait}.onnx")
         self.frames = np.zeros((1, 3, PROPRIO), np.float32)
         self._loaded = str(folder)
 

@@ -99,8 +99,8 @@ class TVAETraining(Job):
         torch = _torch()
         from gaitstack import console
         from rich.progress import Progress
-        from safetensors.torch import load_file, save_file
 
+        from gaitstack_tvae.torch_checkpoint import load_torch_checkpoint, save_torch_checkpoint
         from gaitstack_tvae.tvae_model import TVAE, tvae_loss
 
         folder = Path(p.dataset)
@@ -157,18 +157,7 @@ class TVAETraining(Job):
                     where=str(out),
                     fix="Use another --out folder, or --fresh to start over",
                 )
-            model.load_state_dict(load_file(ckpt / "model.safetensors"))
-            moments = load_file(ckpt / "optimiser.safetensors")
-            optimiser.load_state_dict(
-                {
-                    "state": {
-                        i: {k: moments[f"{i}.{k}"] for k in ("step", "exp_avg", "exp_avg_sq")}
-                        for i in range(len(list(model.parameters())))
-                        if f"{i}.exp_avg" in moments
-                    },
-                    "param_groups": optimiser.state_dict()["param_groups"],
-                }
-            )
+            load_torch_checkpoint(ckpt, "model", model, optimiser)
             step, history, trained_s = state["step"], state["history"], state["trained_s"]
 
         def lr_at(k: int) -> float:
@@ -195,13 +184,7 @@ class TVAETraining(Job):
             }
 
         def checkpoint() -> None:
-            ckpt.mkdir(parents=True, exist_ok=True)
-            save_file({k: v.contiguous() for k, v in model.state_dict().items()}, ckpt / "model.safetensors")
-            moments = {}
-            for i, s in optimiser.state_dict()["state"].items():
-                for k in ("step", "exp_avg", "exp_avg_sq"):
-                    moments[f"{i}.{k}"] = torch.as_tensor(s[k]).contiguous()
-            save_file(moments, ckpt / "optimiser.safetensors")
+            save_torch_checkpoint(ckpt, "model", model, optimiser)
             state = {"fingerprint": fingerprint, "step": step, "history": history, "trained_s": trained_s}
             (ckpt / "state.json").write_text(json.dumps(state, indent=1))
 
