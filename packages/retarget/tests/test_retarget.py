@@ -10,19 +10,22 @@ import numpy as np
 import pytest
 from gaitstack.errors import GaitstackError
 from gaitstack.robot import RobotDescription
+from gaitstack_retarget.canonical_pose import segment_rotations
 from gaitstack_retarget.joint_mapping import JointMapping, map_joints
 from gaitstack_retarget.keypoint_ik import KeypointIK
 from gaitstack_retarget.motion_clip import MotionClip, Skeleton, rotation_to_wxyz
 from gaitstack_retarget.preprocessing import clip_channels, detect_outliers, inject_spikes
 from gaitstack_retarget.reference_file import load_reference, save_reference
+from gaitstack_retarget.rest_pose import repose, t_pose_turns
 from gaitstack_retarget.retarget_pipeline import retarget
 from gaitstack_retarget.robot_kinematics import RobotKinematics
+from gaitstack_retarget.role_mapping import mapping_from_roles
+from gaitstack_retarget.skeleton_roles import recognise
 from gaitstack_robots import robot_folder
 from scipy.spatial.transform import Rotation
 
 SHARED = (gaitstack.data_dir() or Path("/nonexistent-GAITSTACK_DATA")) / "mocap" / "deepmimic"  # GAITSTACK_DATA
 ROBOT = RobotDescription.from_folder(robot_folder("humanoid22"))
-MAPPING = JointMapping.from_file(robot_folder("humanoid22") / "retarget" / "deepmimic.toml", ROBOT)
 DM_NAMES = (
     "root",
     "chest",
@@ -62,6 +65,9 @@ def dm_like_skeleton() -> Skeleton:
     return Skeleton(DM_NAMES, DM_PARENTS, np.array(offsets, dtype=float))
 
 
+MAPPING = mapping_from_roles(recognise(dm_like_skeleton()), ROBOT)  # the robot's segment mapping
+
+
 def robot_motion(t: int = 40, seed: int = 0) -> np.ndarray:
     """A smooth joint trajectory (t, 22) inside the limits."""
     kin = RobotKinematics(ROBOT)
@@ -92,9 +98,19 @@ def test_joint_map_round_trip_from_the_robots_own_motion():
             angles[:, order.index(e.axis)] = (q[:, ROBOT.joint_names.index(name)] - e.offset) / e.scale
         local[:, DM_NAMES.index(source)] = rotation_to_wxyz(Rotation.from_euler(order, angles), (t,))
     clip = MotionClip(30.0, dm_like_skeleton(), np.tile([0, 0, 0.95], (t, 1)), np.tile([1.0, 0, 0, 0], (t, 1)), local)
-    back, clipped = map_joints(clip, MAPPING, ROBOT, RobotKinematics(ROBOT).limits)
+    segments = segment_rotations(clip, recognise(clip.skeleton))[1]
+    back, clipped = map_joints(clip, MAPPING, ROBOT, RobotKinematics(ROBOT).limits, segments)
     assert clipped == 0.0
     assert np.allclose(back, q, atol=1e-9)
+    # the same motion on a T-pose rest, facing +y: the segment rotations remove both
+    turned = repose(clip, {"root": Rotation.from_euler("z", 90, degrees=True)})
+    t_pose = repose(turned, t_pose_turns(turned, ("left_shoulder", "right_shoulder")))
+    assert np.abs(t_pose.keypoints - clip.keypoints).max() < 1e-12
+    assert not np.allclose(t_pose.local_rot, clip.local_rot)
+    again, _ = map_joints(
+        t_pose, MAPPING, ROBOT, RobotKinematics(ROBOT).limits, segment_rotations(t_pose, recognise(t_pose.skeleton))[1]
+    )
+    assert np.allclose(again, q, atol=1e-9)
 
 
 def test_ik_reaches_the_robots_own_keypoints():
@@ -162,10 +178,26 @@ def test_pinocchio_and_mujoco_agree_on_the_keypoints():
             assert np.allclose(kin.frame_positions(q, [kin.frame_id(body)])[0], data.body(body).xpos, atol=1e-9)
 
 
+MAPPING_TEXT = """source_skeleton = "deepmimic-humanoid3d"
+[joints]
+L_knee = { source = "left_knee", order = "YXZ", axis = "Y" }
+[keypoints]
+pelvis = "root"
+[groups]
+pelvis = ["pelvis"]
+[scale]
+source_leg = ["left_hip", "left_knee", "left_ankle"]
+robot_leg = 0.82
+ankle_height = 0.07
+soles = ["L_foot", "R_foot"]
+feet = ["L_ankle_pitch_link", "R_ankle_pitch_link"]
+head = "head"
+"""
+
+
 def test_mapping_naming_a_joint_the_robot_lacks(tmp_path):
-    text = (robot_folder("humanoid22") / "retarget" / "deepmimic.toml").read_text()
     bad = tmp_path / "bad.toml"
-    bad.write_text(text.replace("L_knee = {", "L_kneee = {"))
+    bad.write_text(MAPPING_TEXT.replace("L_knee = {", "L_kneee = {"))
     with pytest.raises(GaitstackError, match=r"bad.toml: joints.*lacks: \['L_kneee'\].*Did you mean 'L_knee'"):
         JointMapping.from_file(bad, ROBOT)
 

@@ -59,35 +59,46 @@ def renamed(clip, names: dict[str, str], prefix: str = ""):
 HUMANIK = renaming("deepmimic-humanoid3d", "humanik")  # the DeepMimic joints under HumanIK names
 
 
-@pytest.mark.slow
 def test_the_walk_under_mixamo_names_retargets_like_the_deepmimic_path():
-    """The same clip, its joints renamed as Mixamo's: recognised as HumanIK, retargeted by keypoint
-    IK from the roles alone (no joint-space mapping, no seed), within 3 cm of the DeepMimic path's
-    keypoints (measured 2.8 cm; the issue's target is 1 cm), its heading within 2 degrees."""
-    from gaitstack_retarget.deepmimic_loader import load_deepmimic
+    """The same clip, its joints renamed as Mixamo's: recognised as HumanIK and retargeted through
+    the same segment mapping (roles.toml), so the result is the DeepMimic path's (the issue asks
+    1 cm; the computation is the same, so it agrees to round-off), its heading within 2 degrees."""
     from gaitstack_retarget.retarget_pipeline import retarget
 
-    path = SHARED / "humanoid3d_walk.txt"
-    if not path.is_file():
-        pytest.skip(f"DeepMimic clips absent at {SHARED}")
-    clip = load_deepmimic(path)
+    clip = deepmimic_walk()
     direct = retarget(clip, ROBOT, "ik", foot_lock=True)
     by_roles = retarget(renamed(clip, MIXAMO_NAMES), ROBOT, "ik", foot_lock=True)
     assert direct.metrics["source_skeleton"] == "deepmimic-humanoid3d"
     assert by_roles.metrics["source_skeleton"] == "humanik"
     common = [by_roles.keypoint_names.index(n) for n in direct.keypoint_names]
-    assert np.abs(direct.robot_keypoints - by_roles.robot_keypoints[:, common]).max() < 0.03
+    assert np.abs(direct.robot_keypoints - by_roles.robot_keypoints[:, common]).max() < 1e-6
     m = by_roles.metrics
     assert m["joint_limit_violations"] == 0 and m["pelvis_heading_error_deg"] < 2.0
     assert m["rms_keypoint_error_m"]["feet"] <= 0.01 and m["rms_keypoint_error_m"]["hands"] <= 0.02
     assert m["floor_shift_m"] <= 0.005 and m["stance_hovering_m"] <= 0.005
 
 
-def test_joint_map_of_a_skeleton_without_a_joint_space_mapping_is_refused():
+def test_joint_map_needs_the_robots_segment_mapping(tmp_path):
+    """A robot whose roles file has no [joints] retargets recognised skeletons by IK only: the
+    joint-map method is refused, naming the file and the way out."""
+    import shutil
+
     from gaitstack_retarget.role_mapping import choose_mapping
 
-    with pytest.raises(GaitstackError, match="joint-space mapping for the 'humanik' skeleton.*--method ik"):
-        choose_mapping(skeleton_of(list(KNOWN_SKELETONS["humanik"].values())), ROBOT, "joint-map", None)
+    folder = tmp_path / "humanoid22"
+    shutil.copytree(robot_folder("humanoid22"), folder)
+    roles = folder / "retarget" / "roles.toml"
+    text = roles.read_text()
+    roles.write_text(text[: text.index("[joints]")] + text[text.index("[keypoints]") :])
+    robot = RobotDescription.from_folder(folder)
+    skeleton = skeleton_of(list(KNOWN_SKELETONS["humanik"].values()))
+    with pytest.raises(
+        GaitstackError, match=r"joint-space mapping for the 'humanik' skeleton.*no \[joints\].*--method ik"
+    ):
+        choose_mapping(skeleton, robot, "joint-map", None)
+    mapping, recognised = choose_mapping(skeleton, robot, "ik", None)
+    assert not mapping.spec.joints and recognised.name == "humanik"
+    assert choose_mapping(skeleton, ROBOT, "joint-map", None)[0].spec.sources == "segments"
 
 
 def deepmimic_walk():
@@ -128,19 +139,71 @@ def test_bvh_exports_in_other_conventions_load_back_to_the_same_motion(conventio
     assert np.abs(back.keypoints[:, order] - clip.keypoints).max() < 1e-4
 
 
-@pytest.mark.slow
-def test_a_mixamo_bvh_export_retargets_like_the_deepmimic_clip(tmp_path):
+ACCLAIM_NAMES = renaming("deepmimic-humanoid3d", "acclaim-cmu")
+EXPORTS = {  # exporter-like files of one clip, with the rest poses and axes of other tools
+    "bvh-mixamo-t-pose-cm-y-up": dict(format="bvh", rest="t", names=MIXAMO_NAMES, order="ZXY", units="cm", up_axis="y"),
+    "bvh-humanik-a-pose-facing-y-m-z-up": dict(
+        format="bvh", rest="a", facing=90.0, names=HUMANIK, order="XYZ", units="m", up_axis="z"
+    ),
+    "asf-amc-cmu-bone-axes-t-pose-latin1": dict(format="asf", rest="t", names=ACCLAIM_NAMES),
+    "asf-amc-cmu-own-rest": dict(format="asf", rest=None, names=ACCLAIM_NAMES),
+}
+
+
+def export(clip, tmp_path, kw):
+    """``clip`` written in the export's convention and loaded back."""
+    from gaitstack_retarget.asf_amc_loader import load_asf_amc
+    from gaitstack_retarget.asf_amc_writer import write_asf_amc
     from gaitstack_retarget.bvh_writer import write_bvh
     from gaitstack_retarget.clip_loading import load_clip
+    from gaitstack_retarget.rest_pose import repose, t_pose_turns
+    from scipy.spatial.transform import Rotation
+
+    if kw.get("facing"):
+        clip = repose(clip, {"root": Rotation.from_euler("z", kw["facing"], degrees=True)})
+    if kw["rest"]:
+        clip = repose(
+            clip, t_pose_turns(clip, ("left_shoulder", "right_shoulder"), 90.0 if kw["rest"] == "t" else 45.0)
+        )
+    if kw["format"] == "bvh":
+        options = {k: kw[k] for k in ("names", "order", "units", "up_axis")}
+        return load_clip(write_bvh(clip, tmp_path / "clip.bvh", **options))
+    rng = np.random.default_rng(0)
+    axes = {bone: tuple(rng.uniform(-40, 40, 3)) for bone in kw["names"].values()}
+    asf, amc = write_asf_amc(
+        clip,
+        tmp_path / "clip.asf",
+        tmp_path / "clip.amc",
+        names=kw["names"],
+        axes=axes,
+        header_comment="Exportiert für gaitstack",
+        encoding="latin-1",
+    )
+    amc.write_bytes(amc.read_bytes().replace(b"\n", b"\r\n"))
+    assert load_clip(amc).skeleton.names == load_asf_amc(asf, amc).skeleton.names  # the ASF found beside it
+    return load_asf_amc(asf, amc, fps=clip.fps)
+
+
+@pytest.mark.parametrize("name", list(EXPORTS))
+def test_exports_with_other_rest_poses_and_axes_retarget_like_the_deepmimic_clip(name, tmp_path):
+    """The walk exported with a T- or A-pose rest, a rest facing +y, bone axis frames (ASF), other
+    names, units and up axes: recognised, its segments measured from the canonical pose, so both
+    methods give the DeepMimic path's motion (the issue asks 1 cm on the keypoints; the files hold
+    6 decimals, so within 10 um)."""
     from gaitstack_retarget.retarget_pipeline import retarget
 
     clip = deepmimic_walk()
-    path = write_bvh(clip, tmp_path / "walk.bvh", **{k: v for k, v in CONVENTIONS["mixamo-cm-y-zxy-latin1"].items()})
-    direct = retarget(clip, ROBOT, "ik", foot_lock=True)
-    exported = retarget(load_clip(path), ROBOT, "ik", foot_lock=True)
-    assert exported.metrics["source_skeleton"] == "humanik"
-    common = [exported.keypoint_names.index(n) for n in direct.keypoint_names]
-    assert np.abs(direct.robot_keypoints - exported.robot_keypoints[:, common]).max() < 0.03
+    kw = EXPORTS[name]
+    back = export(clip, tmp_path, kw)
+    assert back.skeleton.names != clip.skeleton.names
+    for method in ("ik", "joint-map"):
+        direct = retarget(clip, ROBOT, method, foot_lock=method == "ik")
+        exported = retarget(back, ROBOT, method, foot_lock=method == "ik")
+        assert exported.metrics["source_skeleton"] == ("humanik" if kw["format"] == "bvh" else "acclaim-cmu")
+        common = [exported.keypoint_names.index(n) for n in direct.keypoint_names]
+        assert np.abs(direct.robot_keypoints - exported.robot_keypoints[:, common]).max() < 1e-5
+        assert np.abs(direct.q - exported.q).max() < 1e-4
+        assert exported.metrics["pelvis_heading_error_deg"] < 2.0
 
 
 def test_resampling_keeps_the_motion_and_its_span():

@@ -1,7 +1,11 @@
 """Joint-space retargeting: ``q_t = k_s * angle_t + k_0`` per robot joint, then the joint limits.
 
-``angle_t`` is one Euler component (intrinsic order from the mapping file) of the source joint's
-local rotation. The mapping file lives in the robot's folder (``retarget/<source>.toml``).
+``angle_t`` is one Euler component (intrinsic order from the mapping file) of a local rotation:
+with ``sources = "joints"`` (the default) the named source joint's rotation in the clip file, whose
+rest pose must be the robot's zero pose (DeepMimic's is); with ``sources = "segments"`` the named
+body segment's rotation from the canonical pose (``canonical_pose``: any recognised skeleton, any
+rest pose). The mapping file lives in the robot's folder (``retarget/<source>.toml``, and the
+segment mapping in ``retarget/roles.toml``).
 """
 
 from __future__ import annotations
@@ -9,10 +13,12 @@ from __future__ import annotations
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 from gaitstack import GaitstackError, RobotDescription
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from scipy.spatial.transform import Rotation
 
 from gaitstack_retarget.motion_clip import MotionClip, wxyz_to_rotation
 
@@ -39,12 +45,28 @@ class ScaleEntry(BaseModel):
 class MappingFile(BaseModel):
     model_config = ConfigDict(extra="forbid")
     source_skeleton: str
+    sources: Literal["joints", "segments"] = "joints"  # what [joints].source names (module docstring)
     joints: dict[str, JointEntry]
     keypoints: dict[str, str]
     groups: dict[str, list[str]]
     scale: ScaleEntry
     guides: dict[str, float] = {}  # robot frame -> IK position weight (keypoints that guide a limb's bend)
     regularization: dict[str, float] = {}  # robot joint -> IK weight toward the seed (default IKWeights')
+
+
+def check_joint_entries(joints: dict[str, JointEntry], robot: RobotDescription, path: Path, what: str) -> None:
+    """Every mapped joint is the robot's and takes an axis of its Euler order."""
+    unknown = [j for j in joints if j not in robot.joint_names]
+    if unknown:
+        raise GaitstackError(
+            f"{what} names joints robot '{robot.name}' lacks: {unknown}",
+            where=f"{path}: joints",
+            choices=robot.joint_names,
+            got=unknown[0],
+        )
+    for name, entry in joints.items():
+        if entry.axis not in entry.order:
+            raise GaitstackError(f"axis '{entry.axis}' is not in order '{entry.order}'", where=f"{path}: joints.{name}")
 
 
 @dataclass(frozen=True)
@@ -61,24 +83,23 @@ class JointMapping:
             spec = MappingFile.model_validate(tomllib.loads(path.read_text()))
         except (tomllib.TOMLDecodeError, ValidationError) as exc:
             raise GaitstackError(f"invalid mapping file: {str(exc).splitlines()[0]}", where=str(path)) from None
-        unknown = [j for j in spec.joints if j not in robot.joint_names]
-        if unknown:
-            raise GaitstackError(
-                f"the mapping names joints robot '{robot.name}' lacks: {unknown}",
-                where=f"{path}: joints",
-                choices=robot.joint_names,
-                got=unknown[0],
-            )
-        for name, entry in spec.joints.items():
-            if entry.axis not in entry.order:
-                raise GaitstackError(
-                    f"axis '{entry.axis}' is not in order '{entry.order}'", where=f"{path}: joints.{name}"
-                )
+        check_joint_entries(spec.joints, robot, path, "the mapping")
         return cls(path, spec)
 
     def check_source(self, clip: MotionClip) -> None:
+        from gaitstack_retarget.canonical_pose import SEGMENTS
+
         for name, entry in self.spec.joints.items():
-            clip.skeleton.index(entry.source, where=f"{self.path}: joints.{name}.source")
+            where = f"{self.path}: joints.{name}.source"
+            if self.spec.sources == "joints":
+                clip.skeleton.index(entry.source, where=where)
+            elif entry.source not in SEGMENTS or entry.source == "pelvis":
+                raise GaitstackError(
+                    f"unknown body segment '{entry.source}'",
+                    where=where,
+                    choices=[n for n in SEGMENTS if n != "pelvis"],
+                    got=entry.source,
+                )
         for frame, joint in self.spec.keypoints.items():
             clip.skeleton.index(joint, where=f"{self.path}: keypoints.{frame}")
 
@@ -97,19 +118,31 @@ class JointMapping:
 
 
 def map_joints(
-    clip: MotionClip, mapping: JointMapping, robot: RobotDescription, limits: np.ndarray
+    clip: MotionClip,
+    mapping: JointMapping,
+    robot: RobotDescription,
+    limits: np.ndarray,
+    segments: dict[str, Rotation] | None = None,
 ) -> tuple[np.ndarray, float]:
     """Robot joint trajectories (T, n) [rad] in robot.toml order, truncated to ``limits`` (n, 2);
-    returns them and the share of samples that were clipped."""
+    returns them and the share of samples that were clipped. A segment mapping reads ``segments``
+    {segment: local rotation (T,)} (``canonical_pose.segment_rotations``)."""
     mapping.check_source(clip)
+    if mapping.spec.sources == "segments" and segments is None:
+        raise GaitstackError(
+            "a segment mapping needs the clip's segment rotations (a recognised skeleton)", where=str(mapping.path)
+        )
     t = clip.n_frames
     q = np.zeros((t, robot.n_joints))
     cache: dict[tuple[str, str], np.ndarray] = {}
     for name, entry in mapping.spec.joints.items():
         key = (entry.source, entry.order)
         if key not in cache:
-            k = clip.skeleton.index(entry.source)
-            cache[key] = wxyz_to_rotation(clip.local_rot[:, k]).as_euler(entry.order)  # (T, 3) intrinsic
+            if segments is not None and mapping.spec.sources == "segments":
+                rotation = segments[entry.source]
+            else:
+                rotation = wxyz_to_rotation(clip.local_rot[:, clip.skeleton.index(entry.source)])
+            cache[key] = rotation.as_euler(entry.order)  # (T, 3) intrinsic
         angle = cache[key][:, entry.order.index(entry.axis)]
         q[:, robot.joint_names.index(name)] = entry.scale * angle + entry.offset
     clipped = (q < limits[:, 0]) | (q > limits[:, 1])

@@ -40,6 +40,14 @@ class Skeleton:
             raise GaitstackError(f"unknown source joint '{name}'", where=where, choices=self.names, got=name)
         return self.names.index(name)
 
+    def rest_positions(self) -> np.ndarray:
+        """(J, 3) joint positions [m] at the zero pose (every rotation identity), the root at the origin."""
+        out = np.zeros((len(self.names), 3))
+        for k, parent in enumerate(self.parents):
+            if parent >= 0:
+                out[k] = out[parent] + self.offsets[k]
+        return out
+
 
 @dataclass(frozen=True)
 class MotionClip:
@@ -78,19 +86,25 @@ class MotionClip:
         return self.n_frames / self.fps
 
     @cached_property
+    def world_rotations(self) -> tuple[Rotation, ...]:
+        """Each joint's world rotation R_j, (T,) rotations per joint, by forward kinematics."""
+        world: list[Rotation] = []
+        for k, parent in enumerate(self.skeleton.parents):
+            local = wxyz_to_rotation(self.local_rot[:, k])
+            world.append((wxyz_to_rotation(self.root_rot) if parent < 0 else world[parent]) * local)
+        return tuple(world)
+
+    @cached_property
     def keypoints(self) -> np.ndarray:
         """World joint positions (T, J, 3) [m] by forward kinematics."""
         t, j = self.n_frames, len(self.skeleton.names)
         out = np.zeros((t, j, 3))
-        world = [None] * j
+        world = self.world_rotations
         for k, parent in enumerate(self.skeleton.parents):
-            local = wxyz_to_rotation(self.local_rot[:, k])
             if parent < 0:
-                world[k] = wxyz_to_rotation(self.root_rot) * local
                 out[:, k] = self.root_pos
             else:
                 out[:, k] = out[:, parent] + world[parent].apply(self.skeleton.offsets[k])
-                world[k] = world[parent] * local
         return out
 
     def resample(self, fps: float) -> MotionClip:

@@ -39,7 +39,7 @@ def add_retarget_command(app: typer.Typer) -> None:
         mapping: Annotated[
             Path | None,
             typer.Option(
-                help="mapping TOML (as the robot's retarget/deepmimic.toml) instead of the recognised skeleton's"
+                help="mapping TOML (packages/retarget/README.md, 'Mapping files') instead of the robot's retarget/roles.toml"
             ),
         ] = None,
     ) -> None:

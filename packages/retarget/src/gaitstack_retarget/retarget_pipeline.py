@@ -2,7 +2,8 @@
 
 1. Source keypoints are scaled by robot / source leg length and shifted so that the lowest ankle
    sits at the robot's ankle height above its sole.
-2. ``joint-map``: joints from :func:`~gaitstack_retarget.joint_mapping.map_joints`, the root from the
+2. ``joint-map``: joints from :func:`~gaitstack_retarget.joint_mapping.map_joints` (by body segment
+   from the canonical pose for a recognised skeleton, ``canonical_pose.py``), the root from the
    scaled source root. ``ik``: :class:`~gaitstack_retarget.keypoint_ik.KeypointIK` on pelvis, ankles
    and hands, seeded each frame by the joint-map result.
 3. Foot lock (``ik`` only): stance phases are detected on the source ankles (low and slow); during
@@ -22,6 +23,7 @@ import numpy as np
 from gaitstack import RobotDescription, wrap_angle
 from scipy.spatial.transform import Rotation
 
+from gaitstack_retarget.canonical_pose import segment_rotations
 from gaitstack_retarget.joint_mapping import map_joints
 from gaitstack_retarget.keypoint_ik import Floor, KeypointIK
 from gaitstack_retarget.motion_clip import MotionClip, rotation_to_wxyz, wxyz_to_rotation
@@ -83,10 +85,16 @@ def retarget(
     if recognised is not None:
         idx = {r: clip.skeleton.index(recognised.joint(r)) for r in ("left_hip", "right_hip", "neck")}
         source_pelvis = pelvis_rotation(*(clip.keypoints[:, idx[r]] for r in ("left_hip", "right_hip", "neck")))
-    # the file's root rotation where the robot has a joint-space mapping for the skeleton (its
-    # conventions are the mapping's); else its tilt with the heading of the body's own pelvis frame
+    # the root: with a segment mapping the pelvis' rotation from the canonical pose (the file's rest
+    # pose and axes removed); with a mapping by file joints the file's root rotation (its conventions
+    # are the mapping's); with none, the file root's tilt with the heading of the body's pelvis frame
     root_wxyz = clip.root_rot
-    if not mapping.spec.joints and source_pelvis is not None:
+    segments = None
+    if mapping.spec.sources == "segments":
+        assert recognised is not None  # choose_mapping recognises the skeleton for a segment mapping
+        pelvis, segments = segment_rotations(clip, recognised)
+        root_wxyz = rotation_to_wxyz(pelvis, (clip.n_frames,))
+    elif not mapping.spec.joints and source_pelvis is not None:
         root_wxyz = rotation_to_wxyz(
             with_heading(wxyz_to_rotation(clip.root_rot), heading(source_pelvis)), (clip.n_frames,)
         )
@@ -94,7 +102,7 @@ def retarget(
     spec = mapping.spec
     start = time.perf_counter()
     scale = mapping.source_scale(clip)
-    q_map, clipped_share = map_joints(clip, mapping, robot, kin.limits)
+    q_map, clipped_share = map_joints(clip, mapping, robot, kin.limits, segments)
     names = tuple(spec.keypoints)
     src_idx = [clip.skeleton.index(spec.keypoints[n]) for n in names]
     targets = clip.keypoints[:, src_idx] * scale  # (T, k, 3)

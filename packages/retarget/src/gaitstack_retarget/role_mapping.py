@@ -1,21 +1,24 @@
-"""A keypoint mapping built from a recognised skeleton's roles and the robot's ``retarget/roles.toml``.
+"""The mapping of a recognised skeleton onto a robot, from the robot's ``retarget/roles.toml``.
 
-The robot names its frame for each role it is retargeted on (pelvis, ankles, wrists, ...); the
-recognised skeleton (``skeleton_roles.recognise``) names the clip's joint for each role; together
-they make the same ``MappingFile`` a hand-written mapping is, without a joint-space part (no
-``[joints]``: the keypoint IK starts from the robot's zero pose, and the ``joint-map`` method needs
-a mapping file).
+The robot names its frame for each role it is retargeted on (pelvis, ankles, wrists) and maps its
+joints onto body segments (``[joints]`` with ``sources = "segments"``: Euler components of each
+segment's rotation from the canonical pose, ``canonical_pose.py``); the recognised skeleton
+(``skeleton_roles.recognise``) names the clip's joint for each role. Together they make the same
+``MappingFile`` a hand-written one is, for every recognised skeleton and rest pose: the ``joint-map``
+method and the keypoint IK's seed. A robot whose roles file has no ``[joints]`` is retargeted by IK
+alone, from its zero pose.
 """
 
 from __future__ import annotations
 
 import tomllib
 from pathlib import Path
+from typing import Literal
 
 from gaitstack import GaitstackError, RobotDescription
 from pydantic import BaseModel, ConfigDict, ValidationError
 
-from gaitstack_retarget.joint_mapping import JointMapping, MappingFile, ScaleEntry
+from gaitstack_retarget.joint_mapping import JointEntry, JointMapping, MappingFile, ScaleEntry, check_joint_entries
 from gaitstack_retarget.skeleton_roles import ROLES, RecognisedSkeleton
 
 
@@ -30,9 +33,10 @@ class RobotScale(BaseModel):
 
 class RobotRoles(BaseModel):
     model_config = ConfigDict(extra="forbid")
+    sources: Literal["segments"] = "segments"  # [joints] name body segments (canonical_pose.SEGMENTS)
+    joints: dict[str, JointEntry] = {}  # robot joint -> a segment's Euler component
     keypoints: dict[str, str]  # role -> robot frame
-    guides: dict[str, float] = {}  # role -> IK position weight, for keypoints that guide the limbs
-    regularization: dict[str, float] = {}  # robot joint -> IK weight toward the previous frame
+    regularization: dict[str, float] = {}  # robot joint -> IK weight toward the seed
     groups: dict[str, list[str]]
     scale: RobotScale
 
@@ -49,6 +53,7 @@ def robot_roles(robot: RobotDescription) -> tuple[Path, RobotRoles]:
         roles = RobotRoles.model_validate(tomllib.loads(path.read_text()))
     except (tomllib.TOMLDecodeError, ValidationError) as exc:
         raise GaitstackError(f"invalid roles file: {str(exc).splitlines()[0]}", where=str(path)) from None
+    check_joint_entries(roles.joints, robot, path, "the roles file")
     unknown = [r for r in roles.keypoints if r not in ROLES]
     if unknown:
         raise GaitstackError(
@@ -58,19 +63,18 @@ def robot_roles(robot: RobotDescription) -> tuple[Path, RobotRoles]:
 
 
 def mapping_from_roles(recognised: RecognisedSkeleton, robot: RobotDescription) -> JointMapping:
-    """The keypoint mapping of ``recognised`` onto ``robot`` (roles the skeleton lacks are left out
-    of the keypoints; the pelvis, ankles and wrists it always has)."""
+    """The mapping of ``recognised`` onto ``robot`` (roles the skeleton lacks are left out of the
+    keypoints; the pelvis, ankles and wrists it always has)."""
     path, roles = robot_roles(robot)
     spec = MappingFile(
         source_skeleton=recognised.name,
-        joints={},
+        sources=roles.sources,
+        joints=roles.joints,
         keypoints={
             frame: recognised.roles[role] for role, frame in roles.keypoints.items() if role in recognised.roles
         },
         groups=roles.groups,
-        guides={
-            roles.keypoints[r]: w for r, w in roles.guides.items() if r in recognised.roles and r in roles.keypoints
-        },
+        regularization=roles.regularization,
         scale=ScaleEntry(
             source_leg=[recognised.roles[r] for r in ("left_hip", "left_knee", "left_ankle")],
             **roles.scale.model_dump(),
@@ -84,12 +88,13 @@ def choose_mapping(
 ) -> tuple[JointMapping, RecognisedSkeleton | None]:
     """The mapping to retarget a clip of ``clip_skeleton`` with, and the skeleton recognised (None
     with ``--mapping``): a given file; else the robot's own mapping file for the recognised
-    skeleton (``retarget/*.toml`` whose ``source_skeleton`` is its name: joint-space and keypoints);
-    else, for ``ik``, the keypoint mapping from the roles."""
+    skeleton (``retarget/*.toml`` whose ``source_skeleton`` is its name); else the mapping from the
+    roles (``joint-map`` needs its ``[joints]``)."""
     from gaitstack_retarget.skeleton_roles import recognise
 
     if mapping_path is not None:
-        return JointMapping.from_file(mapping_path, robot), None
+        given = JointMapping.from_file(mapping_path, robot)  # by segment, it needs the skeleton's roles
+        return given, recognise(clip_skeleton, where=where) if given.spec.sources == "segments" else None
     recognised = recognise(clip_skeleton, where=where)
     own = {}
     for path in sorted((robot.folder / "retarget").glob("*.toml")):
@@ -97,11 +102,13 @@ def choose_mapping(
             own[tomllib.loads(path.read_text()).get("source_skeleton")] = path
     if recognised.name in own:
         return JointMapping.from_file(own[recognised.name], robot), recognised
-    if method != "ik":
+    mapping = mapping_from_roles(recognised, robot)
+    if method != "ik" and not mapping.spec.joints:
         raise GaitstackError(
             f"the {method} method needs a joint-space mapping for the '{recognised.name}' skeleton; robot "
-            f"'{robot.name}' has them for {sorted(k for k in own if k)}",
+            f"'{robot.name}' has no [joints] in {mapping.path} and its own mapping files are for "
+            f"{sorted(k for k in own if k)}",
             where=where,
             fix="Use --method ik (keypoints only), or pass --mapping FILE with a [joints] table",
         )
-    return mapping_from_roles(recognised, robot), recognised
+    return mapping, recognised

@@ -9,8 +9,8 @@ Mixamo's the shoulder is ``LeftArm`` (``LeftShoulder`` is the clavicle).
 Names are compared normalised (lower case; a namespace such as ``mixamorig:`` or ``Armature|``
 dropped; spaces, ``_``, ``-`` and ``.`` removed), so ``mixamorig:LeftUpLeg``, ``Left_Up_Leg`` and
 ``leftupleg`` match. The table is data: a skeleton that is not in it can be described with a
-mapping file (``gaitstack retarget --mapping FILE``, the format of the robot's
-``retarget/deepmimic.toml``).
+mapping file (``gaitstack retarget --mapping FILE``, the format in the package README's "Mapping
+files").
 """
 
 from __future__ import annotations
@@ -202,7 +202,7 @@ def recognise(skeleton: Skeleton, where: str = "clip") -> RecognisedSkeleton:
             + ", ".join(f"{r} (expected '{table[r]}')" for r in missing),
             where=where,
             choices=list(KNOWN_SKELETONS),
-            fix="Pass --mapping FILE: a TOML like the robot's retarget/deepmimic.toml, whose [keypoints] "
+            fix="Pass --mapping FILE: a TOML (gaitstack-retarget's README, 'Mapping files') whose [keypoints] "
             "name the clip's joint for each robot frame and [scale].source_leg the hip, knee and ankle",
         )
     return RecognisedSkeleton(name, found)
