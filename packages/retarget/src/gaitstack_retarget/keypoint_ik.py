@@ -20,7 +20,10 @@ softness, 1 mm). It is ~d_j deep below, ~0 well above, and smooth in between: a 
 (rows only for corners below) chatters, because a corner pushed up loses its row and the weak
 regularisation pulls the free ankle straight back in one Gauss-Newton step. The steps are limited
 (``max_step`` per coordinate, the step scaled down as a whole) for the same reason: a full
-Gauss-Newton step on a joint that only the regularisation holds jumps past the floor's reach. Pinocchio does the kinematics; the
+Gauss-Newton step on a joint that only the regularisation holds jumps past the floor's reach. The iterate ends
+when the step the limits let through (not ``dq``, which stays large while a limit holds a joint) is below
+``tolerance``; where the floor's stiff penalty and a limit make it cycle (the cost not lower for
+``stall_iterations`` iterates) or at the cap, it returns the lowest-cost iterate. Pinocchio does the kinematics; the
 solver loop is a few lines of numpy since the problem is small (28 DoF, 5 keypoints).
 """
 
@@ -45,6 +48,7 @@ class IKWeights:
     tolerance: float = 1e-3  # [rad or m] step norm that ends the iterate (1e-5 took twice the iterations for 0.01 mm)
     floor: float = 200.0  # weight of a foot-box corner below the floor
     max_step: float = 0.1  # [rad or m] largest change of one coordinate per iterate
+    stall_iterations: int = 3  # iterates in a row without a lower cost that end the solve (best iterate kept)
     floor_softness: float = 0.001  # [m] length scale of the floor's one-sided penalty
 
 
@@ -93,6 +97,7 @@ class KeypointIK:
         self._lo = np.full(nq, -np.inf)
         self._hi = np.full(nq, np.inf)
         self._lo[kin.q_index], self._hi[kin.q_index] = kin.limits[:, 0], kin.limits[:, 1]
+        self._eye = np.eye(kin.model.nv)
 
     def solve(
         self,
@@ -113,19 +118,23 @@ class KeypointIK:
         q = np.clip((q0 if start is None else start).copy(), self._lo, self._hi)
         frame_ref = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
         it = 0
+        damping = w.damping * self._eye
+        best_cost, best_q, stalled = np.inf, q, 0  # the lowest-cost iterate, returned if the iterate cycles
+        orientations = [(self.root, root_rot)] if root_rot is not None else []
+        orientations += list((foot_rot or {}).items())
+        frames = set(self.frames) | {fid for fid, _ in orientations}  # every frame a row needs, once
+        frames |= {fid for fid, _ in floor.corners} if floor is not None else set()
         for it in range(1, w.iterations + 1):  # noqa: B007 (the count is reported after the loop)
-            pin.forwardKinematics(model, data, q)
+            pin.computeJointJacobians(model, data, q)  # forward kinematics included
             pin.updateFramePlacements(model, data)
-            pin.computeJointJacobians(model, data, q)
+            jacobian = {fid: pin.getFrameJacobian(model, data, fid, frame_ref) for fid in frames}  # (6, nv) each
             rows, errs = [], []
             for fid, target in zip(self.frames, targets):
                 weight = self.frame_weight.get(fid, w.feet if fid in self.foot else w.position)
-                rows.append(weight * pin.getFrameJacobian(model, data, fid, frame_ref)[:3])
+                rows.append(weight * jacobian[fid][:3])
                 errs.append(weight * (target - data.oMf[fid].translation))
-            orientations = [(self.root, root_rot)] if root_rot is not None else []
-            orientations += list((foot_rot or {}).items())
             for fid, rot in orientations:
-                rows.append(w.orientation * pin.getFrameJacobian(model, data, fid, frame_ref)[3:])
+                rows.append(w.orientation * jacobian[fid][3:])
                 errs.append(w.orientation * pin.log3(rot @ data.oMf[fid].rotation.T))
             if floor is not None:
                 for fid, corners in floor.corners:
@@ -136,7 +145,7 @@ class KeypointIK:
                     near = np.flatnonzero(x > -8.0)  # further above, the penalty and its slope are ~0
                     if near.size == 0:
                         continue
-                    jac6 = pin.getFrameJacobian(model, data, fid, frame_ref)
+                    jac6 = jacobian[fid]
                     rb = r[near]
                     jz = jac6[2] + rb[:, 1:2] * jac6[3] - rb[:, 0:1] * jac6[4]
                     jx = jac6[0] + rb[:, 2:3] * jac6[4] - rb[:, 1:2] * jac6[5]
@@ -146,9 +155,18 @@ class KeypointIK:
             rows.append(self._reg_rows)
             errs.append(self.reg_weight * (q0[self.kin.q_index] - q[self.kin.q_index]))
             jac, err = np.vstack(rows), np.concatenate(errs)
-            dq = np.linalg.solve(jac.T @ jac + w.damping * np.eye(model.nv), jac.T @ err)
+            cost = float(err @ err)
+            if cost < best_cost * (1.0 - 1e-6):
+                best_cost, best_q, stalled = cost, q, 0
+            else:
+                stalled += 1
+                if stalled >= w.stall_iterations:  # a limit cycle: the floor's stiff penalty against a limit
+                    return best_q, it
+            dq = np.linalg.solve(jac.T @ jac + damping, jac.T @ err)
             dq *= min(1.0, w.max_step / max(float(np.abs(dq).max()), 1e-12))  # a trust region
-            q = np.clip(pin.integrate(model, q, dq), self._lo, self._hi)
-            if np.linalg.norm(dq) < w.tolerance:
-                break
-        return q, it
+            moved = np.clip(pin.integrate(model, q, dq), self._lo, self._hi)
+            step = pin.difference(model, q, moved)  # the step the limits let through
+            q = moved
+            if np.linalg.norm(step) < w.tolerance:  # dq itself stays large where a limit holds a joint
+                return q, it
+        return best_q, it  # the iteration cap: the best iterate seen
