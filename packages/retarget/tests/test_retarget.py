@@ -293,3 +293,26 @@ detect_falls = false
     rec = api.run(api.loads_manifest(text), write=False).recording
     col = ROBOT.joint_names.index("L_knee")
     assert np.allclose(rec.q_ref[0, col], q[0, col])
+
+
+def test_the_floor_is_not_moved_by_a_dropped_frame():
+    """One frame of the walk with the whole body 10 cm too low (a dropped frame): the floor comes
+    from the stance ankles, not that frame's, and the IK holds that frame's feet toward the floor,
+    so the other frames sit within 2.5 cm of where they sit on the clean clip (the minimum would
+    have lifted them 10 cm; what is left is the one frame's compromise, which the ground alignment
+    still keeps above the floor)."""
+    import dataclasses
+
+    from gaitstack_retarget.retarget_pipeline import robust_floor
+
+    clip = real_clip("walk")
+    root = clip.root_pos.copy()
+    root[20, 2] -= 0.10
+    dropped = dataclasses.replace(clip, root_pos=root)
+    clean = retarget(clip, ROBOT, "ik", foot_lock=True)
+    bad = retarget(dropped, ROBOT, "ik", foot_lock=True)
+    others = [t for t in range(clip.n_frames) if abs(t - 20) > 2]
+    assert np.abs(bad.root_pos[others, 2] - clean.root_pos[others, 2]).max() < 0.025
+    z = np.array([[0.05, 0.12], [0.051, 0.2], [0.052, 0.3], [0.05, 0.25]] * 5 + [[-0.05, 0.1]])
+    assert robust_floor(z) == 0.05  # the -0.05 frame is an outlier
+    assert robust_floor(z[z > 0]) == 0.05 and robust_floor(np.array([0.05, 0.049, 0.06])) == 0.049

@@ -1,7 +1,9 @@
 """Clip -> robot reference: joint mapping or keypoint IK, ground alignment, optional foot lock.
 
-1. Source keypoints are scaled by robot / source leg length and shifted so that the lowest ankle
-   sits at the robot's ankle height above its sole.
+1. Source keypoints are scaled by robot / source leg length and shifted so that the floor sits at
+   z = 0: the lowest ankle height that is not an outlier (``robust_floor``) is put at the
+   robot's ankle height above its sole, so that a few bad frames with a foot under the floor do not
+   lift the whole clip (the IK holds those frames' feet toward the floor).
 2. ``joint-map``: joints from :func:`~gaitstack_retarget.joint_mapping.map_joints` (by body segment
    from the canonical pose for a recognised skeleton, ``canonical_pose.py``), the root from the
    scaled source root. ``ik``: :class:`~gaitstack_retarget.keypoint_ik.KeypointIK` on pelvis, ankles
@@ -9,7 +11,8 @@
 3. Foot lock (``ik`` only): stance phases are detected on the source ankles (low and slow); during
    each, the ankle target is pinned to the phase's mean position at ankle height, the foot is held
    flat, and every ankle target keeps at least ankle height (the foot-floor limit).
-4. Ground alignment: the root is lowered or raised so the lowest sole point of the clip is at z = 0.
+4. Ground alignment: the root is lowered or raised so the lowest sole point of the clip is at z = 0
+   (no corner of a foot box below the floor on any frame).
 """
 
 from __future__ import annotations
@@ -49,6 +52,18 @@ class RetargetResult:
     robot_keypoints: np.ndarray  # (T, k, 3) [m]
     metrics: dict = field(default_factory=dict)
     root_ground: np.ndarray | None = None  # (T,) ground height under the pelvis [m] (slope references)
+
+
+def robust_floor(heights: np.ndarray, spread: float = 3.0, least: float = 0.003) -> float:
+    """The lowest of (T, feet) foot heights [m] that is not an outlier: the height that stands on the
+    floor. The lowest fifth of the samples (the stance phases) give a median ``m`` and a median
+    absolute deviation ``d``; samples below ``m - spread * max(d, least)`` are outliers (a dropped
+    frame, a swapped marker). On a clean clip this is the minimum."""
+    z = np.sort(np.asarray(heights, dtype=float).ravel())
+    low = z[: max(1, len(z) // 5)]
+    m = float(np.median(low))
+    bound = m - spread * max(float(np.median(np.abs(low - m))), least)
+    return float(z[z >= bound].min())
 
 
 def stance_mask(
@@ -107,7 +122,7 @@ def retarget(
     src_idx = [clip.skeleton.index(spec.keypoints[n]) for n in names]
     targets = clip.keypoints[:, src_idx] * scale  # (T, k, 3)
     feet_k = [names.index(f) for f in spec.scale.feet]
-    shift = targets[:, feet_k, 2].min() - spec.scale.ankle_height
+    shift = robust_floor(targets[:, feet_k, 2]) - spec.scale.ankle_height
     targets[..., 2] -= shift
     root_pos = clip.root_pos * scale - np.array([0.0, 0.0, shift])
     contact = stance_mask(targets[:, feet_k], clip.fps, spec.scale.ankle_height)
