@@ -206,6 +206,25 @@ def test_exports_with_other_rest_poses_and_axes_retarget_like_the_deepmimic_clip
         assert exported.metrics["pelvis_heading_error_deg"] < 2.0
 
 
+def test_an_export_at_another_frame_rate_retargets_like_the_deepmimic_clip(tmp_path):
+    """The walk resampled to 60 frames/s and written as a HumanIK BVH: every other frame of its
+    retargeted motion is the 30 frames/s DeepMimic path's, within the issue's 1 cm (measured 0.3 mm:
+    the stance detection and the IK's warm starts see twice the frames)."""
+    from gaitstack_retarget.bvh_writer import write_bvh
+    from gaitstack_retarget.clip_loading import load_clip
+    from gaitstack_retarget.retarget_pipeline import retarget
+
+    clip = deepmimic_walk()
+    back = load_clip(write_bvh(clip.resample(60.0), tmp_path / "walk60.bvh", names=HUMANIK))
+    assert back.fps == pytest.approx(60.0, rel=1e-5)
+    for method in ("ik", "joint-map"):
+        direct = retarget(clip, ROBOT, method, foot_lock=method == "ik")
+        fast = retarget(back, ROBOT, method, foot_lock=method == "ik")
+        common = [fast.keypoint_names.index(n) for n in direct.keypoint_names]
+        every_other = fast.robot_keypoints[::2][:, common]
+        assert np.abs(direct.robot_keypoints[: len(every_other)] - every_other).max() < 0.002
+
+
 def test_resampling_keeps_the_motion_and_its_span():
     clip = deepmimic_walk()
     at_60 = clip.resample(2 * clip.fps)
