@@ -180,8 +180,10 @@ def export(clip, tmp_path, kw):
         encoding="latin-1",
     )
     amc.write_bytes(amc.read_bytes().replace(b"\n", b"\r\n"))
-    assert load_clip(amc).skeleton.names == load_asf_amc(asf, amc).skeleton.names  # the ASF found beside it
-    return load_asf_amc(asf, amc, fps=clip.fps)
+    assert load_clip(amc).fps == 120.0  # an AMC file has no frame rate: CMU's and HDM05's by default
+    back = load_clip(amc, amc_fps=clip.fps)  # the ASF found beside it
+    assert back.skeleton.names == load_asf_amc(asf, amc).skeleton.names and back.fps == clip.fps
+    return back
 
 
 @pytest.mark.parametrize("name", list(EXPORTS))

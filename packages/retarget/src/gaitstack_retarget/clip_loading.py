@@ -29,10 +29,17 @@ PARSER_ERRORS = (
 """What a parser raises on a malformed file (json.JSONDecodeError is a ValueError)."""
 
 
-def load_clip(path: str | Path, *, skeleton: str | Path | None = None, units: str = "auto") -> MotionClip:
+AMC_FPS = 120.0
+"""The frame rate of an AMC file, which does not record one (CMU's and HDM05's captures)."""
+
+
+def load_clip(
+    path: str | Path, *, skeleton: str | Path | None = None, units: str = "auto", amc_fps: float = AMC_FPS
+) -> MotionClip:
     """The clip in ``path``, checked: a malformed file of any supported format is a GaitstackError that
     names the file and what the parser met (never a traceback), and a clip without at least two
-    frames, a positive frame rate and finite values is refused."""
+    frames, a positive frame rate and finite values is refused. ``amc_fps`` is the frame rate of an
+    AMC clip (the file does not say)."""
     path = Path(path)
     if not path.is_file():
         raise GaitstackError(
@@ -42,7 +49,7 @@ def load_clip(path: str | Path, *, skeleton: str | Path | None = None, units: st
         )
     try:
         with np.errstate(all="ignore"):  # overflow in a bad file is refused below, not warned about
-            clip = _load(path, skeleton, units)
+            clip = _load(path, skeleton, units, amc_fps)
     except GaitstackError:
         raise
     except PARSER_ERRORS as exc:
@@ -84,7 +91,7 @@ def _check(clip: MotionClip, path: Path) -> None:
             )
 
 
-def _load(path: Path, skeleton: str | Path | None, units: str) -> MotionClip:
+def _load(path: Path, skeleton: str | Path | None, units: str, amc_fps: float) -> MotionClip:
     suffix = path.suffix.lower()
     if suffix in (".txt", ".json"):
         return load_deepmimic(path, skeleton)
@@ -94,5 +101,5 @@ def _load(path: Path, skeleton: str | Path | None, units: str) -> MotionClip:
         asf = Path(skeleton) if skeleton else next(iter(sorted(path.parent.glob("*.asf"))), None)
         if asf is None:
             raise GaitstackError("an AMC clip needs its ASF skeleton", where=str(path), fix="Pass --skeleton FILE.asf")
-        return load_asf_amc(asf, path)
+        return load_asf_amc(asf, path, fps=amc_fps)
     raise GaitstackError(f"unknown clip format '{suffix}'", where=str(path), choices=FORMATS)

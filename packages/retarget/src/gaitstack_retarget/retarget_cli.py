@@ -36,6 +36,9 @@ def add_retarget_command(app: typer.Typer) -> None:
         fps: Annotated[
             float | None, typer.Option(help="resample the clip to this rate [frames/s] (default: the clip's own)")
         ] = None,
+        amc_fps: Annotated[
+            float, typer.Option(help="frame rate of an AMC clip, which the file does not record [frames/s]")
+        ] = 120.0,
         mapping: Annotated[
             Path | None,
             typer.Option(
@@ -56,7 +59,7 @@ def add_retarget_command(app: typer.Typer) -> None:
         registry = get_registry()
         robot_desc = RobotDescription.from_folder(registry.get("robots", robot, where="--robot").folder)
         spec = registry.get("retargeters", method, where="--method")
-        source = load_clip(clip, skeleton=skeleton)
+        source = load_clip(clip, skeleton=skeleton, amc_fps=amc_fps)
         if crop == "auto":
             source = source.crop(*stationary_crop(source))
         elif crop != "none":
