@@ -36,6 +36,39 @@ def test_scenes_are_seeded():
     assert a.to_xml() != c.to_xml()
 
 
+def test_racks_boxes_and_hydrants_by_a_wall_do_not_stand_inside_each_other():
+    """Along each wall the footprints (x extents) of racks, boxes and wall hydrants are disjoint: a
+    rack that stood through another, or a box through a rack's lowest board, made shelves that no
+    grouping of pixels can separate (experiments/README.md, the grouping oracles)."""
+    import mujoco
+    from gaitstack_perception.warehouse_scene import build_scene
+
+    overlaps = placed = 0
+    for seed in range(60):
+        spec, truth = build_scene(np.random.default_rng(seed))
+        model = spec.compile()
+        data = mujoco.MjData(model)
+        mujoco.mj_forward(model, data)
+        extents: dict[tuple[str, int, float], list[float]] = {}
+        for g in range(model.ngeom):
+            name = model.geom(g).name
+            cls, inst = name.split("__")[:2] if "__" in name else ("", "")
+            y = float(data.geom_xpos[g][1])
+            if cls not in ("shelf", "box", "hydrant") or abs(abs(y) - (truth.width / 2 - 0.35)) > 0.2:
+                continue  # not an object by a wall (a passage's racks, a hydrant out in the corridor)
+            if cls == "hydrant" and not name.endswith("body"):
+                continue
+            half = float(np.abs(data.geom_xmat[g].reshape(3, 3)[0]) @ model.geom_size[g]) if cls != "hydrant" else 0.12
+            x = float(data.geom_xpos[g][0])
+            lo, hi = extents.setdefault((cls, int(inst), float(np.sign(y))), [x - half, x + half])
+            extents[(cls, int(inst), float(np.sign(y)))] = [min(lo, x - half), max(hi, x + half)]
+        for side in (-1.0, 1.0):
+            spans = sorted(v for k, v in extents.items() if k[2] == side)
+            placed += len(spans)
+            overlaps += sum(a[1] > b[0] + 1e-9 for a, b in zip(spans, spans[1:]))
+    assert placed > 150 and overlaps == 0
+
+
 @needs_gl
 def test_labels_name_classes_and_instances():
     from gaitstack_perception.scene_classes import OBJECT_CLASSES

@@ -2,7 +2,7 @@
 
 Targets per image, from the data set's instance masks: ``semantic`` (H, W) class index (0 background,
 1 + the class's index) and ``boundary`` (H, W) 1 on pixels of an object whose 4-neighbour belongs to
-another instance (the borders instances are cut along), and, for a net with ``instance_heads``, for
+another object instance (the borders instances are cut along; the background does not count), and, for a net with ``instance_heads``, for
 the instances of the countable classes (``THING_CLASSES``) ``center`` (H, W), a Gaussian of ``CENTER_SIGMA_PX`` around each
 instance's centroid (the maximum where two overlap), and ``offset`` (2, H, W), (centroid - pixel) /
 ``OFFSET_SCALE_PX`` on the instance's pixels. Loss: cross-entropy on the semantic logits with class
@@ -92,14 +92,17 @@ def center_targets(masks: list[np.ndarray], shape: tuple[int, ...]) -> tuple[np.
 
 
 def instance_borders(instances: np.ndarray) -> np.ndarray:
-    """(H, W) uint8: object pixels with a 4-neighbour of another instance (background included)."""
+    """(H, W) uint8: object pixels with a 4-neighbour of another object instance. Background (0)
+    neighbours do not count: a rack's boards are 1-2 px thick, and an outline against the wall
+    would make all of them border, which cutting removes (the racks fell apart into posts)."""
     out = np.zeros(instances.shape, bool)
-    down = instances[1:] != instances[:-1]  # pixel pairs stacked vertically that differ
-    out[1:] |= down & (instances[1:] > 0)
-    out[:-1] |= down & (instances[:-1] > 0)
-    right = instances[:, 1:] != instances[:, :-1]  # side by side
-    out[:, 1:] |= right & (instances[:, 1:] > 0)
-    out[:, :-1] |= right & (instances[:, :-1] > 0)
+    objects = instances > 0
+    down = (instances[1:] != instances[:-1]) & objects[1:] & objects[:-1]  # vertical pairs of two objects
+    out[1:] |= down
+    out[:-1] |= down
+    right = (instances[:, 1:] != instances[:, :-1]) & objects[:, 1:] & objects[:, :-1]  # side by side
+    out[:, 1:] |= right
+    out[:, :-1] |= right
     return out.astype(np.uint8)
 
 

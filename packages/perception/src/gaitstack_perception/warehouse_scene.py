@@ -173,29 +173,44 @@ def _add_clutter(world, rng: np.random.Generator, width: float, terrain: str, x0
     half = width / 2
     instance = {"shelf": 3, "hydrant": 0, "exit": 0, "box": 0, "smoke": 0, "flame": 0}
 
-    def along_wall(near: bool = False) -> tuple[float, float, int]:
+    taken: dict[int, list[tuple[float, float]]] = {-1: [], 1: []}  # per wall: x intervals in use
+
+    def along_wall(near: bool = False, extent: float = 0.0) -> tuple[float, float, int] | None:
         """A spot by a wall; ``near``: within the first 6 m and sometimes out in the corridor, where the
-        camera sees it (hydrants and exit signs are rare in view otherwise)."""
-        side = int(rng.choice((-1, 1)))
-        if near and rng.random() < 0.4:
-            return float(rng.uniform(1.2, 5.0)), side * float(rng.uniform(0.9, max(half - 0.35, 0.95))), side
-        return float(rng.uniform(0.8, 6.0 if near else 8.5)), side * (half - 0.35), side
+        camera sees it (hydrants and exit signs are rare in view otherwise). ``extent``: the object's
+        half length along the wall, which must not overlap what stands there already (racks and boxes
+        do not stand inside each other); None when 20 draws found no free stretch."""
+        for _ in range(20):
+            side = int(rng.choice((-1, 1)))
+            if near and rng.random() < 0.4:  # out in the corridor, clear of what stands by the walls
+                return float(rng.uniform(1.2, 5.0)), side * float(rng.uniform(0.9, max(half - 0.8, 0.95))), side
+            x = float(rng.uniform(0.8, 6.0 if near else 8.5))
+            if all(x + extent + 0.05 < a or x - extent - 0.05 > b for a, b in taken[side]):
+                taken[side].append((x - extent, x + extent))
+                return x, side * (half - 0.35), side
+        return None
 
     for _ in range(int(rng.integers(0, 4))):  # racks: two uprights, three boards
-        x, y, side = along_wall()
+        length, depth, height = float(rng.uniform(0.8, 1.6)), 0.25, float(rng.uniform(1.2, 2.2))
+        spot = along_wall(extent=length / 2 + 0.03)
+        if spot is None:
+            continue
+        x, y, side = spot
         k = instance["shelf"] = instance["shelf"] + 1
         rgba = _grey(rng, 0.3, 0.1)
         rgba[2] *= 1.3  # painted steel
-        length, depth, height = float(rng.uniform(0.8, 1.6)), 0.25, float(rng.uniform(1.2, 2.2))
         for j, dx in enumerate((-length / 2, length / 2)):
             _box(world, geom_name("shelf", k, f"post{j}"), (x + dx, y, height / 2), (0.03, depth, height / 2), rgba)
         for j in range(3):
             z = 0.15 + j * (height - 0.2) / 2
             _box(world, geom_name("shelf", k, f"board{j}"), (x, y, z), (length / 2, depth, 0.02), rgba)
     for _ in range(int(rng.integers(0, 5))):  # cardboard boxes
-        x, y, side = along_wall()
-        k = instance["box"] = instance["box"] + 1
         s = float(rng.uniform(0.15, 0.35))
+        spot = along_wall(extent=s * math.sqrt(2.0))
+        if spot is None:
+            continue
+        x, y, side = spot
+        k = instance["box"] = instance["box"] + 1
         _box(
             world,
             geom_name("box", k, "body"),
@@ -205,7 +220,10 @@ def _add_clutter(world, rng: np.random.Generator, width: float, terrain: str, x0
             (0, 0, float(rng.uniform(0, 1))),
         )
     for _ in range(int(rng.integers(0, 4))):  # hydrants: a red body and cap
-        x, y, side = along_wall(near=True)
+        spot = along_wall(near=True, extent=0.2)
+        if spot is None:
+            continue
+        x, y, side = spot
         k = instance["hydrant"] = instance["hydrant"] + 1
         red = [float(rng.uniform(0.7, 0.9)), 0.08, 0.06, 1.0]
         world.add_geom(
@@ -254,7 +272,10 @@ def _add_clutter(world, rng: np.random.Generator, width: float, terrain: str, x0
             conaffinity=0,
         )
     for _ in range(int(rng.integers(0, 3))):  # flame look-alikes: orange, emissive, by the walls
-        x, y, side = along_wall()
+        spot = along_wall(extent=0.15)
+        if spot is None:
+            continue
+        x, y, side = spot
         k = instance["flame"] = instance["flame"] + 1
         world.add_geom(
             name=geom_name("flame", k, "fire"),
