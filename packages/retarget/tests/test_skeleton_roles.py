@@ -206,6 +206,10 @@ def test_exports_with_other_rest_poses_and_axes_retarget_like_the_deepmimic_clip
         assert np.abs(direct.robot_keypoints - exported.robot_keypoints[:, common]).max() < 1e-5
         assert np.abs(direct.q - exported.q).max() < 1e-4
         assert exported.metrics["pelvis_heading_error_deg"] < 2.0
+    rest = exported.metrics["source_rest_pose"]  # what the canonical pose corrected, as the CLI prints it
+    assert rest["facing_deg"] == pytest.approx(kw.get("facing", 0.0), abs=0.5)
+    arms = {"t": 90.0, "a": 45.0, None: None}[kw["rest"]]
+    assert rest["segment_swing_deg"].get("left_shoulder") == (pytest.approx(arms, abs=0.5) if arms else None)
 
 
 def test_an_export_at_another_frame_rate_retargets_like_the_deepmimic_clip(tmp_path):

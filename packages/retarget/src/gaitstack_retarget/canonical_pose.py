@@ -89,6 +89,19 @@ def _shortest_rotation(a: np.ndarray, b: np.ndarray) -> Rotation:
     return Rotation.from_rotvec(axis / sin * np.arctan2(sin, cos))
 
 
+def rest_pose_summary(clip: MotionClip, recognised: RecognisedSkeleton) -> dict:
+    """What the canonical pose corrects in the clip's rest pose: its facing (the yaw Y removes) [deg]
+    and each segment's swing onto its canonical direction above 1 degree [deg] (a T-pose: the upper
+    arms' 90)."""
+    canonical = canonical_orientations(clip, recognised)
+    facing = canonical["pelvis"]  # the pelvis has no swing: K = Y
+    swings = {name: float(np.degrees((k * facing.inv()).magnitude())) for name, k in canonical.items()}
+    return {
+        "facing_deg": float(np.degrees(-facing.as_euler("ZYX")[0])),
+        "segment_swing_deg": {name: round(v, 1) for name, v in swings.items() if v > 1.0},
+    }
+
+
 def canonical_orientations(clip: MotionClip, recognised: RecognisedSkeleton) -> dict[str, Rotation]:
     """{segment: K_j}, each segment's orientation in the canonical pose (single rotations)."""
     joints = segment_joints(clip, recognised)

@@ -92,5 +92,10 @@ def add_retarget_command(app: typer.Typer) -> None:
             render_playback(result, robot_desc.mjcf_path, out.with_suffix(".mp4"), qpos_adr, result.fps)
         m = result.metrics
         typer.echo(f"skeleton: {m['source_skeleton']}")
+        if m.get("source_rest_pose"):
+            rest = m["source_rest_pose"]
+            swings = ", ".join(f"{k} {v:g} deg" for k, v in rest["segment_swing_deg"].items()) or "none"
+            facing = round(rest["facing_deg"]) or 0  # no "-0"
+            typer.echo(f"rest pose: faced {facing:+d} deg from +x; segments swung onto the canonical pose: {swings}")
         typer.echo(json.dumps({k: m[k] for k in REPORTED if k in m}, default=float))
         typer.echo(f"reference: {path}; plot: {plot}")

@@ -26,7 +26,7 @@ import numpy as np
 from gaitstack import RobotDescription, wrap_angle
 from scipy.spatial.transform import Rotation
 
-from gaitstack_retarget.canonical_pose import segment_rotations
+from gaitstack_retarget.canonical_pose import rest_pose_summary, segment_rotations
 from gaitstack_retarget.joint_mapping import map_joints
 from gaitstack_retarget.keypoint_ik import Floor, KeypointIK
 from gaitstack_retarget.motion_clip import MotionClip, rotation_to_wxyz, wxyz_to_rotation
@@ -104,10 +104,11 @@ def retarget(
     # pose and axes removed); with a mapping by file joints the file's root rotation (its conventions
     # are the mapping's); with none, the file root's tilt with the heading of the body's pelvis frame
     root_wxyz = clip.root_rot
-    segments = None
+    segments, rest_pose = None, None
     if mapping.spec.sources == "segments":
         assert recognised is not None  # choose_mapping recognises the skeleton for a segment mapping
         pelvis, segments = segment_rotations(clip, recognised)
+        rest_pose = rest_pose_summary(clip, recognised)
         root_wxyz = rotation_to_wxyz(pelvis, (clip.n_frames,))
     elif not mapping.spec.joints and source_pelvis is not None:
         root_wxyz = rotation_to_wxyz(
@@ -228,6 +229,7 @@ def retarget(
     metrics = {
         "method": method,
         "source_skeleton": recognised.name if recognised else f"{mapping.spec.source_skeleton} ({mapping.path.name})",
+        "source_rest_pose": rest_pose,  # what the canonical pose corrected (segment mappings), else None
         "pelvis_heading_error_deg": heading_error,
         "slope_deg": float(slope_deg),
         "foot_lock": bool(foot_lock),
