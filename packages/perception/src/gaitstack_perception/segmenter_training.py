@@ -197,9 +197,9 @@ def train_segmenter(
         "lr": lr,
         "loss_weights": {"boundary": boundary_weight, "center": center_weight, "offset": offset_weight},
         "init": str(init) if init is not None else None,
-        "instances": {
-            "grouped_by_centre": list(THING_CLASSES),
-            "connected_regions": [c for c in OBJECT_CLASSES if c not in THING_CLASSES],
+        "instances": {  # how segmenter.instances_from_logits groups this model's pixels
+            "grouped_by_centre": list(THING_CLASSES) if instance_heads else [],
+            "connected_regions": [c for c in OBJECT_CLASSES if c not in THING_CLASSES or not instance_heads],
         },
         "seed": seed,
         "train_seconds": seconds,
