@@ -274,6 +274,19 @@ def test_instances_from_logits_cut_along_borders():
     assert [i.label for i in found] == ["shelf", "shelf"]
     assert sorted(int(i.mask.sum()) for i in found) == [25 * 25, 25 * 25]
     assert all(i.score > 0.99 for i in found)
+    assert len(instances_from_logits(semantic, boundary, border_logit=6.0)) == 1  # a border only above the logit
+
+
+def test_instance_borders_lie_between_two_objects_only():
+    """A thin board (1 px) against the background is not border; where two objects touch both sides are."""
+    from gaitstack_perception.segmenter_training import instance_borders
+
+    inst = np.zeros((6, 8), np.int32)
+    inst[2, 1:7] = 3  # a 1 px board in front of the wall (background 0)
+    inst[4:6, 1:4], inst[4:6, 4:7] = 5, 6  # two touching objects
+    border = instance_borders(inst).astype(bool)
+    assert not border[2].any()
+    assert border[4:6, 3].all() and border[4:6, 4].all() and border.sum() == 4
 
 
 def test_object_pixels_are_grouped_by_the_centre_they_vote_for():

@@ -65,6 +65,7 @@ def instances_from_logits(
     offset: np.ndarray | None = None,
     center_threshold: float = 0.1,
     center_window: int = 5,
+    border_logit: float = 0.0,
 ) -> list[InstanceMask]:
     """Instance masks from (1 + C, H, W) semantic and (H, W) boundary logits, and where given the
     (H, W) centre heat map and (2, H, W) offsets [``OFFSET_SCALE_PX``] that group countable objects."""
@@ -72,7 +73,7 @@ def instances_from_logits(
     prob = np.exp(z)
     prob /= prob.sum(axis=0, keepdims=True)
     label = prob.argmax(axis=0)
-    border = boundary > 0.0
+    border = boundary > border_logit
     peaks = _center_peaks(center, center_threshold, center_window) if center is not None else None
     out = []
     kernel = np.ones((3, 3), np.uint8)
@@ -125,6 +126,9 @@ class SegmenterParams(Params):
         0.1, gt=0.0, lt=1.0, description="a centre heat-map peak above this is an object instance"
     )
     center_window: int = Field(5, ge=3, description="side of the window a centre peak is the maximum of [px]")
+    border_logit: float = Field(
+        0.0, description="a pixel whose boundary logit is above this is a border instances are cut along (0: p > 0.5)"
+    )
     fuse_geometry: bool = Field(True, description="terrain class, boundary and passable region from depth-geometry")
 
 
@@ -180,6 +184,7 @@ class Segmenter:
                 out.get("offset"),
                 self.p.center_threshold,
                 self.p.center_window,
+                self.p.border_logit,
             )
         )
         if self._geometry is not None and camera is not None:
