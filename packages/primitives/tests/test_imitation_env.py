@@ -373,6 +373,7 @@ control_dt = 0.02
     assert summary["episodes"] == 2
     assert 0.0 < summary["mean_joint_rms_to_reference_rad"] < 1.0
     assert 0.0 <= summary["mean_flight_share"] <= 1.0 and summary["mean_yaw_rate_error"] >= 0.0
+    assert len(summary["fall_times_s"]) == summary["falls"] and all(0.0 < t <= 2.0 for t in summary["fall_times_s"])
 
 
 def test_the_heading_frame_quaternion_keeps_the_tilt_and_drops_the_yaw():

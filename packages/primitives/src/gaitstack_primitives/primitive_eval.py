@@ -94,6 +94,7 @@ def evaluate_manifest(
             "episode": k,
             "base_yaw": yaw,
             "fell": m["fell"],
+            "episode_s": result.recording.n * manifest.run.control_dt,  # the fall's time where it fell [s]
             "vx_error": m["mean_abs_error"]["vx"],
             "vy_error": m["mean_abs_error"]["vy"],
             "lateral_drift_m": m.get("lateral_drift_m"),
@@ -129,6 +130,8 @@ def evaluate_manifest(
         "manifest": str(manifest_path),
         "episodes": episodes,
         "falls": int(sum(r["fell"] for r in rows)),
+        # when the falls came (seconds into the episode, stand time included): early ones point at the start
+        "fall_times_s": [round(r["episode_s"], 2) for r in rows if r["fell"]],
         "mean_vx_error": float(np.mean([r["vx_error"] for r in rows])),
         "max_vx_error": float(np.max([r["vx_error"] for r in rows])),
         "mean_lateral_drift_m": float(np.mean([r["lateral_drift_m"] or 0.0 for r in rows])),
