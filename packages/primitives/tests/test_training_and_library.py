@@ -404,6 +404,20 @@ def test_evaluations_keep_the_best_policy_and_the_library_gets_it(tmp_path):
         api.loads_manifest(text.replace("total_timesteps = 8192", "total_timesteps = 10240")), out=tmp_path / "run"
     )
     assert more["selected"]["score"] >= selected["score"]
+    # an export-only call (a budget the state already passed) from a named state: the entry records the manifest
+    # and the state that made it, and the command that continues it (without the export's budget)
+    source = tmp_path / "train.toml"
+    source.write_text(
+        text.replace(
+            "checkpoint_every = 4096", f'checkpoint_every = 4096\nstate_dir = "{tmp_path / "run" / "checkpoint"}"'
+        )
+    )
+    kept = (tmp_path / "run" / "checkpoint" / "state.json").read_bytes()
+    api.run_job(source, out=tmp_path / "export", budget=1)
+    assert (tmp_path / "run" / "checkpoint" / "state.json").read_bytes() == kept  # exporting leaves the state alone
+    record = json.loads((tmp_path / "library" / "aliengo-tiny" / "primitive.json").read_text())["training"]
+    assert record["manifest"] == str(source) and record["state"] == str(tmp_path / "run" / "checkpoint")
+    assert record["command"] == f"gaitstack train {source}" and record["timesteps"] == 10240
 
 
 @pytest.mark.slow

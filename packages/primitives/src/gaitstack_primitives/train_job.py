@@ -351,7 +351,8 @@ class TrainPrimitive(Job):
             )
         wall = time.perf_counter() - start
         callback.finish()
-        save()
+        if ckpt is None or model.num_timesteps > start_steps:  # an export-only resume leaves its state as it was
+            save()
         library = Path(p.library) if p.library else out / "library"
         last_timesteps = int(model.num_timesteps)
         if best.record is not None:  # the library gets the best evaluated policy, the state keeps the last
@@ -471,16 +472,19 @@ class TrainPrimitive(Job):
                 "clip": vecnorm.clip_obs,
                 "epsilon": vecnorm.epsilon,
             },
-            "training": {
-                "manifest": "train.toml",
+            "training": {  # what made it: the manifest as given (its text is the run's train.toml), the state
+                "manifest": str(manifest.source) if manifest.source else "train.toml",
+                "state": self.p.state_dir,  # the committed, resumable state (None: the run's own checkpoint)
                 "timesteps": int(model.num_timesteps),
                 "selected": selected,  # the evaluation that chose these weights (None: the last update)
                 "randomization": env_params.randomization.model_dump(mode="json"),
                 "commands": env_params.commands.model_dump(mode="json"),
                 "wall_s": state["wall_s"],
                 "seed": manifest.model.seed,
+                # with a state of its own the manifest alone continues (or re-exports) it: a budget given to one
+                # call, such as an export-only one, is not part of the recipe
                 "command": f"gaitstack train {manifest.source or 'train.toml'}"
-                + (f" --budget {budget}" if budget else ""),
+                + (f" --budget {budget}" if budget and not self.p.state_dir else ""),
             },
         }
         if batch.reference is not None:
