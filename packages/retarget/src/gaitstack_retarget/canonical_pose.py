@@ -76,24 +76,10 @@ def segment_joints(clip: MotionClip, recognised: RecognisedSkeleton) -> dict[str
     return out
 
 
-def _shortest_rotation(a: np.ndarray, b: np.ndarray) -> Rotation:
-    """The rotation of least angle taking direction ``a`` (3,) onto ``b`` (3,)."""
-    a, b = a / np.linalg.norm(a), b / np.linalg.norm(b)
-    axis, cos = np.cross(a, b), float(np.dot(a, b))
-    sin = float(np.linalg.norm(axis))
-    if sin < 1e-9:
-        if cos > 0:
-            return Rotation.identity()
-        ortho = np.cross(a, [1.0, 0.0, 0.0] if abs(a[0]) < 0.9 else [0.0, 1.0, 0.0])  # any axis normal to a
-        return Rotation.from_rotvec(np.pi * ortho / np.linalg.norm(ortho))
-    return Rotation.from_rotvec(axis / sin * np.arctan2(sin, cos))
-
-
-def rest_pose_summary(clip: MotionClip, recognised: RecognisedSkeleton) -> dict:
-    """What the canonical pose corrects in the clip's rest pose: its facing (the yaw Y removes) [deg]
-    and each segment's swing onto its canonical direction above 1 degree [deg] (a T-pose: the upper
-    arms' 90)."""
-    canonical = canonical_orientations(clip, recognised)
+def rest_pose_summary(canonical: dict[str, Rotation]) -> dict:
+    """What the canonical pose (``canonical_orientations``) corrects in a clip's rest pose: its facing
+    (the yaw Y removes) [deg] and each segment's swing onto its canonical direction above 1 degree
+    [deg] (a T-pose: the upper arms' 90)."""
     facing = canonical["pelvis"]  # the pelvis has no swing: K = Y
     swings = {name: float(np.degrees((k * facing.inv()).magnitude())) for name, k in canonical.items()}
     return {
@@ -123,16 +109,20 @@ def canonical_orientations(clip: MotionClip, recognised: RecognisedSkeleton) -> 
         if segment.toward is not None and segment.canonical is not None:
             direction = rest[clip.skeleton.index(recognised.joint(segment.toward))] - rest[joints[name]]
             if np.linalg.norm(direction) > 1e-6:
-                correction = _shortest_rotation(facing.apply(direction), np.asarray(segment.canonical))
+                # the rotation of least angle taking the rest direction onto the canonical one (scipy's for one pair)
+                correction = Rotation.align_vectors([segment.canonical], [facing.apply(direction)])[0]
         out[name] = correction * facing
     return out
 
 
-def segment_rotations(clip: MotionClip, recognised: RecognisedSkeleton) -> tuple[Rotation, dict[str, Rotation]]:
+def segment_rotations(
+    clip: MotionClip, recognised: RecognisedSkeleton, canonical: dict[str, Rotation] | None = None
+) -> tuple[Rotation, dict[str, Rotation]]:
     """(R_pelvis (T,), {segment: L_j (T,)}): the pelvis' world rotation from the canonical pose and
-    every other segment's rotation relative to its parent segment, per frame."""
+    every other segment's rotation relative to its parent segment, per frame; ``canonical`` the
+    segments' orientations in that pose where the caller has them (``canonical_orientations``)."""
     joints = segment_joints(clip, recognised)
-    canonical = canonical_orientations(clip, recognised)
+    canonical = canonical or canonical_orientations(clip, recognised)
     world = clip.world_rotations
     from_canonical = {name: world[joints[name]] * canonical[name].inv() for name in SEGMENTS}
     local = {

@@ -20,6 +20,7 @@ from gaitstack import GaitstackError, RobotDescription
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from scipy.spatial.transform import Rotation
 
+from gaitstack_retarget.canonical_pose import SEGMENTS
 from gaitstack_retarget.motion_clip import MotionClip, wxyz_to_rotation
 
 
@@ -87,8 +88,6 @@ class JointMapping:
         return cls(path, spec)
 
     def check_source(self, clip: MotionClip) -> None:
-        from gaitstack_retarget.canonical_pose import SEGMENTS
-
         for name, entry in self.spec.joints.items():
             where = f"{self.path}: joints.{name}.source"
             if self.spec.sources == "joints":

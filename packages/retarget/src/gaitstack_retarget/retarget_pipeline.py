@@ -26,7 +26,7 @@ import numpy as np
 from gaitstack import RobotDescription, wrap_angle
 from scipy.spatial.transform import Rotation
 
-from gaitstack_retarget.canonical_pose import rest_pose_summary, segment_rotations
+from gaitstack_retarget.canonical_pose import canonical_orientations, rest_pose_summary, segment_rotations
 from gaitstack_retarget.joint_mapping import map_joints
 from gaitstack_retarget.keypoint_ik import Floor, KeypointIK
 from gaitstack_retarget.motion_clip import MotionClip, rotation_to_wxyz, wxyz_to_rotation
@@ -107,8 +107,9 @@ def retarget(
     segments, rest_pose = None, None
     if mapping.spec.sources == "segments":
         assert recognised is not None  # choose_mapping recognises the skeleton for a segment mapping
-        pelvis, segments = segment_rotations(clip, recognised)
-        rest_pose = rest_pose_summary(clip, recognised)
+        canonical = canonical_orientations(clip, recognised)
+        pelvis, segments = segment_rotations(clip, recognised, canonical)
+        rest_pose = rest_pose_summary(canonical)
         root_wxyz = rotation_to_wxyz(pelvis, (clip.n_frames,))
     elif not mapping.spec.joints and source_pelvis is not None:
         root_wxyz = rotation_to_wxyz(

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import tomllib
 from pathlib import Path
-from typing import Literal
 
 from gaitstack import GaitstackError, RobotDescription
 from pydantic import BaseModel, ConfigDict, ValidationError
@@ -33,8 +32,7 @@ class RobotScale(BaseModel):
 
 class RobotRoles(BaseModel):
     model_config = ConfigDict(extra="forbid")
-    sources: Literal["segments"] = "segments"  # [joints] name body segments (canonical_pose.SEGMENTS)
-    joints: dict[str, JointEntry] = {}  # robot joint -> a segment's Euler component
+    joints: dict[str, JointEntry] = {}  # robot joint -> a body segment's Euler component (canonical_pose.SEGMENTS)
     keypoints: dict[str, str]  # role -> robot frame
     regularization: dict[str, float] = {}  # robot joint -> IK weight toward the seed
     groups: dict[str, list[str]]
@@ -68,7 +66,7 @@ def mapping_from_roles(recognised: RecognisedSkeleton, robot: RobotDescription) 
     path, roles = robot_roles(robot)
     spec = MappingFile(
         source_skeleton=recognised.name,
-        sources=roles.sources,
+        sources="segments",  # a roles file maps by body segment
         joints=roles.joints,
         keypoints={
             frame: recognised.roles[role] for role, frame in roles.keypoints.items() if role in recognised.roles
