@@ -80,7 +80,6 @@ class PrimitiveController(Controller):
         self.q_default = np.asarray(act["q_default"])
         self.scale = float(act["scale"])
         self.kp, self.kd = np.asarray(act["kp"]), np.asarray(act["kd"])
-        n = len(self.q_default)
         self.vrm = None
         if meta.get("reward_machine"):
             from gaitstack_reward_machines.reward_machine import VectorRewardMachine
@@ -98,7 +97,6 @@ class PrimitiveController(Controller):
             )
         self.control_dt = context.control_dt
         self.obs = RunObservation(meta, self.spec, context.world, state, context.control_dt)
-        self.last_action = np.zeros(n)
 
     def _load_reference(self, prim) -> None:
         info = prim.meta.get("reference")
@@ -147,7 +145,6 @@ class PrimitiveController(Controller):
         )
         a = np.clip(self.policy(obs)[0].astype(float), -1.0, 1.0)
         self.obs.act(a)
-        self.last_action = a
         self.phase_s += self.control_dt * self._phase_rate(command.vx)
         stride, q_ref = self._stride(command.vx), self.reference[self._reference_index()]
         if stride != 1.0:
@@ -165,13 +162,12 @@ class PrimitiveController(Controller):
         obs = self.obs.locomotion(state, command, self.vrm.observation() if self.vrm is not None else None)
         a = np.clip(self.policy(obs)[0].astype(float), -1.0, 1.0)
         self.obs.act(a)
-        self.last_action = a
         q = self.q_default + self.scale * a
         zeros = np.zeros_like(q)
         return JointCommand(q, zeros, self.kp, self.kd, zeros)
 
     def signals(self) -> dict:
-        out = {"action": self.last_action.copy()}
+        out = {"action": self.obs.a1[0].copy()}  # the action just taken
         if self.reference is not None:
             out["phase"] = float(np.mod(self.phase_s, self.ref_info["period_s"]) / self.ref_info["period_s"])
             out["reference_q"] = self.reference[self._reference_index()].copy()

@@ -81,19 +81,24 @@ def cast(
     return dist
 
 
+def mount_pose(data: mujoco.MjData, base_body: int, mount: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(rotation (3, 3), origin (3,)) of the base body, the origin at ``mount`` (3,) in its frame [m]."""
+    rot = data.xmat[base_body].reshape(3, 3)
+    return rot, data.xpos[base_body] + rot @ mount
+
+
 class DepthRays:
     """The depth image of robots from their MjData (one ``mj_multiRay`` per robot)."""
 
     def __init__(self, params: DepthRaysParams, base_body: int) -> None:
-        self.p, self.base_body = params, base_body
+        self.p, self.base_body, self.mount = params, base_body, np.asarray(params.mount, dtype=float)
         self.local = depth_directions(params)  # (P, 3) base frame
         self.size = len(self.local)
 
     def read(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         """(rows * cols,) float32 distance / far in [near / far, 1]."""
         p = self.p
-        rot = data.xmat[self.base_body].reshape(3, 3)
-        origin = data.xpos[self.base_body] + rot @ np.asarray(p.mount)
+        rot, origin = mount_pose(data, self.base_body, self.mount)
         dist = cast(model, data, origin, self.local @ rot.T, self.base_body, p.far)
         dist = np.where(dist < 0, p.far, np.clip(dist, p.near, p.far))
         return (dist / p.far).astype(np.float32)
@@ -103,18 +108,17 @@ class TerrainLidar:
     """The terrain lidar's heights of robots from their MjData (one ``mj_multiRay`` per robot)."""
 
     def __init__(self, params: TerrainLidarParams, base_body: int) -> None:
-        self.p, self.base_body = params, base_body
+        self.p, self.base_body, self.mount = params, base_body, np.asarray(params.mount, dtype=float)
         self.heading_dirs = lidar_directions(params)  # (L, 3) heading frame
         self.size = len(self.heading_dirs)
 
     def read(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         """(bins,) float32 terrain heights relative to the nominal ground under the scanner [m], clipped to +-1."""
         p = self.p
-        rot = data.xmat[self.base_body].reshape(3, 3)
+        rot, origin = mount_pose(data, self.base_body, self.mount)
         yaw = math.atan2(rot[1, 0], rot[0, 0])
         c, s = math.cos(yaw), math.sin(yaw)
         heading = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-        origin = data.xpos[self.base_body] + rot @ np.asarray(p.mount)
         directions = self.heading_dirs @ heading.T
         dist = cast(model, data, origin, directions, self.base_body, p.range_max)
         z_hit = origin[2] + dist * directions[:, 2]
