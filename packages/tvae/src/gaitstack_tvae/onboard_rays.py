@@ -81,45 +81,51 @@ def cast(
     return dist
 
 
-def mount_pose(data: mujoco.MjData, base_body: int, mount: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(rotation (3, 3), origin (3,)) of the base body, the origin at ``mount`` (3,) in its frame [m]."""
-    rot = data.xmat[base_body].reshape(3, 3)
-    return rot, data.xpos[base_body] + rot @ mount
+class MountedRays:
+    """Rays from a mount on a robot's base body: ``directions`` (N, 3) in the frame the subclass reads them in."""
+
+    def __init__(self, params: DepthRaysParams | TerrainLidarParams, base_body: int, directions: np.ndarray) -> None:
+        self.base_body, self.mount = base_body, np.asarray(params.mount, dtype=float)
+        self.directions, self.size = directions, len(directions)
+
+    def mount_pose(self, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+        """(base rotation (3, 3), the mount's world position (3,) [m])."""
+        rot = data.xmat[self.base_body].reshape(3, 3)
+        return rot, data.xpos[self.base_body] + rot @ self.mount
 
 
-class DepthRays:
-    """The depth image of robots from their MjData (one ``mj_multiRay`` per robot)."""
+class DepthRays(MountedRays):
+    """The depth image of robots from their MjData (one ``mj_multiRay`` per robot); directions in the base frame."""
 
     def __init__(self, params: DepthRaysParams, base_body: int) -> None:
-        self.p, self.base_body, self.mount = params, base_body, np.asarray(params.mount, dtype=float)
-        self.local = depth_directions(params)  # (P, 3) base frame
-        self.size = len(self.local)
+        super().__init__(params, base_body, depth_directions(params))
+        self.p = params
 
     def read(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         """(rows * cols,) float32 distance / far in [near / far, 1]."""
         p = self.p
-        rot, origin = mount_pose(data, self.base_body, self.mount)
-        dist = cast(model, data, origin, self.local @ rot.T, self.base_body, p.far)
+        rot, origin = self.mount_pose(data)
+        dist = cast(model, data, origin, self.directions @ rot.T, self.base_body, p.far)
         dist = np.where(dist < 0, p.far, np.clip(dist, p.near, p.far))
         return (dist / p.far).astype(np.float32)
 
 
-class TerrainLidar:
-    """The terrain lidar's heights of robots from their MjData (one ``mj_multiRay`` per robot)."""
+class TerrainLidar(MountedRays):
+    """The terrain lidar's heights of robots from their MjData (one ``mj_multiRay`` per robot); directions in the
+    heading frame."""
 
     def __init__(self, params: TerrainLidarParams, base_body: int) -> None:
-        self.p, self.base_body, self.mount = params, base_body, np.asarray(params.mount, dtype=float)
-        self.heading_dirs = lidar_directions(params)  # (L, 3) heading frame
-        self.size = len(self.heading_dirs)
+        super().__init__(params, base_body, lidar_directions(params))
+        self.p = params
 
     def read(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         """(bins,) float32 terrain heights relative to the nominal ground under the scanner [m], clipped to +-1."""
         p = self.p
-        rot, origin = mount_pose(data, self.base_body, self.mount)
+        rot, origin = self.mount_pose(data)
         yaw = math.atan2(rot[1, 0], rot[0, 0])
         c, s = math.cos(yaw), math.sin(yaw)
         heading = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-        directions = self.heading_dirs @ heading.T
+        directions = self.directions @ heading.T
         dist = cast(model, data, origin, directions, self.base_body, p.range_max)
         z_hit = origin[2] + dist * directions[:, 2]
         height = z_hit - (origin[2] - p.nominal_height)
