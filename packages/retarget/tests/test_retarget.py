@@ -248,6 +248,21 @@ def test_crouched_walk_keeps_the_head_low():
     assert m["max_head_height_m"] < 1.6
 
 
+@pytest.mark.slow
+def test_a_crouched_walk_derived_from_the_walk():
+    """crouch_depth 0.10: the walk's pelvis and head 0.10 m lower (within 1 cm), the feet still met
+    (the knees and hips bend; the ankle reaches its dorsiflexion limit, not past it)."""
+    walk = retarget(real_clip("walk"), ROBOT, "ik", foot_lock=True)
+    low = retarget(real_clip("walk"), ROBOT, "ik", foot_lock=True, crouch_depth=0.10)
+    assert walk.metrics["max_head_height_m"] - low.metrics["max_head_height_m"] == pytest.approx(0.10, abs=0.01)
+    assert walk.root_pos[:, 2].mean() - low.root_pos[:, 2].mean() == pytest.approx(0.10, abs=0.01)
+    assert low.metrics["joint_limit_violations"] == 0 and low.metrics["rms_keypoint_error_m"]["feet"] <= 0.01
+    knee = ROBOT.joint_names.index("L_knee")
+    assert low.q[:, knee].min() > walk.q[:, knee].min() + 0.3
+    with pytest.raises(gaitstack.GaitstackError, match="a crouched reference needs the ik method"):
+        retarget(real_clip("walk"), ROBOT, "joint-map", crouch_depth=0.10)
+
+
 def test_reference_round_trip_and_validation(tmp_path):
     t = 30
     q = robot_motion(t=t)

@@ -33,6 +33,9 @@ def add_retarget_command(app: typer.Typer) -> None:
         crop: Annotated[str, typer.Option(help="'auto' (stationary ends), 'none' or START:END frames")] = "auto",
         video: Annotated[bool, typer.Option("--video/--no-video", help="kinematic playback MP4")] = False,
         slope: Annotated[float, typer.Option("--slope", help="derive the motion on an incline [deg] (ik)")] = 0.0,
+        crouch: Annotated[
+            float, typer.Option("--crouch", help="derive a crouched version: pelvis and hands lowered by this [m] (ik)")
+        ] = 0.0,
         fps: Annotated[
             float | None, typer.Option(help="resample the clip to this rate [frames/s] (default: the clip's own)")
         ] = None,
@@ -72,9 +75,10 @@ def add_retarget_command(app: typer.Typer) -> None:
             source, _ = clean_clip(source, clean)  # type: ignore[arg-type]
         if fps is not None:
             source = source.resample(fps)
-        if slope and method != "ik":
-            raise GaitstackError("--slope needs --method ik", where="--slope")
-        params = {"foot_lock": foot_lock, "slope_deg": slope} if method == "ik" else {}
+        for flag, value in (("--slope", slope), ("--crouch", crouch)):
+            if value and method != "ik":
+                raise GaitstackError(f"{flag} needs --method ik", where=flag)
+        params = {"foot_lock": foot_lock, "slope_deg": slope, "crouch_depth": crouch} if method == "ik" else {}
         if mapping is not None:
             params["mapping"] = str(mapping)
         result = spec.factory(spec.params.model_validate(params)).retarget(source, robot_desc)

@@ -87,13 +87,19 @@ def retarget(
     mapping_path: Path | None = None,
     foot_lock: bool = False,
     slope_deg: float = 0.0,
+    crouch_depth: float = 0.0,
 ) -> RetargetResult:
     """Retarget ``clip`` onto ``robot``. ``slope_deg`` (ik) derives the same motion on a constant
     incline along the direction of travel (+x of the clip after alignment), a reference the clips do
     not contain: every keypoint target is raised by the ground height under it, ``h(x) = tan(slope) x``,
     stance feet are pinned onto the incline, and IK finds the joint angles (more knee and ankle uphill,
     less downhill). The result's ``root_ground`` (T,) is the ground height under the pelvis, so the
-    reference's pelvis height can be read relative to the ground."""
+    reference's pelvis height can be read relative to the ground.
+
+    ``crouch_depth`` [m] (ik) derives a crouched version of the motion, which no walking clip holds at
+    its own cadence: every keypoint target but the feet (pelvis, hands) lowered by that much, the feet
+    where the clip put them, so that IK bends hips, knees and ankles to reach them (the pelvis and head
+    run ``crouch_depth`` lower; the metrics' ``max_head_height_m`` says how high the head goes)."""
     mapping, recognised = choose_mapping(clip.skeleton, robot, method, mapping_path, where=clip.source or "clip")
     mapping.check_source(clip)
     source_pelvis = None  # (T,) the pelvis frame read from the hips and neck, where the roles are known
@@ -128,6 +134,18 @@ def retarget(
     targets[..., 2] -= shift
     root_pos = clip.root_pos * scale - np.array([0.0, 0.0, shift])
     contact = stance_mask(targets[:, feet_k], clip.fps, spec.scale.ankle_height)
+    if crouch_depth:
+        if method != "ik" or crouch_depth < 0:
+            from gaitstack import GaitstackError
+
+            raise GaitstackError(
+                f"a crouched reference needs the ik method and a depth >= 0 [m], got {method} and {crouch_depth}",
+                where="--crouch",
+                fix="Use --method ik and a depth such as 0.12",
+            )
+        upper = [i for i in range(len(names)) if i not in feet_k]
+        targets[:, upper, 2] -= crouch_depth
+        root_pos = root_pos - np.array([0.0, 0.0, crouch_depth])
     grade = float(np.tan(np.radians(slope_deg)))
     if grade != 0.0:
         if method != "ik":
@@ -233,6 +251,7 @@ def retarget(
         "source_rest_pose": rest_pose,  # what the canonical pose corrected (segment mappings), else None
         "pelvis_heading_error_deg": heading_error,
         "slope_deg": float(slope_deg),
+        "crouch_depth_m": float(crouch_depth),
         "foot_lock": bool(foot_lock),
         "frames": clip.n_frames,
         "fps": clip.fps,

@@ -30,6 +30,13 @@ class IKParams(JointMapParams):
         description="derive the motion on a constant incline along the "
         "direction of travel [deg] (up > 0, down < 0); 0: flat ground",
     )
+    crouch_depth: float = Field(
+        0.0,
+        ge=0,
+        le=0.4,
+        description="derive a crouched version of the motion: pelvis and hands lowered by this much, feet "
+        "where the clip put them [m]; 0: as the clip",
+    )
 
 
 class Retargeter:
@@ -47,6 +54,7 @@ class Retargeter:
             mapping_path=mapping,
             foot_lock=getattr(self.params, "foot_lock", False),
             slope_deg=getattr(self.params, "slope_deg", 0.0),
+            crouch_depth=getattr(self.params, "crouch_depth", 0.0),
         )
 
 
