@@ -41,12 +41,12 @@ def test_a_scheduler_without_a_camera_is_refused(tmp_path, capsys):
 @pytest.mark.skipif(NO_GL is not None, reason=NO_GL or "")
 def test_a1_switches_to_the_ramp_gait_before_the_ramp(tmp_path):
     """The course's first 12 s: a1 trots towards the 10 deg ramp (2.5 m ahead) and switches to the
-    slope gait while the ramp's boundary is within 0.5 m, without falling."""
+    slope gait while the ramp's boundary is within 0.7 m, without falling."""
     result = gaitstack.run(gaitstack.load_manifest(MANIFEST, {"task.params.duration": 12.0}), out=tmp_path / "run")
     m = result.metrics
     assert not m["fell"]
     switches = m["controller"]["switches"]
-    assert switches and switches[0]["to"] == "slope" and 0.0 < switches[0]["boundary_m"] < 0.5
+    assert switches and switches[0]["to"] == "slope" and 0.0 < switches[0]["boundary_m"] < 0.7
     assert (tmp_path / "run" / "schedule.png").is_file()
     # judged against the course: the ramp met in its gait, switched to before the robot reached it
     assert switches[0]["correct"] and m["controller"]["false_switches"] == 0

@@ -180,3 +180,52 @@ def test_via_flat_holds_a_terrain_gait_until_flat_ground_ends_it():
     assert held[15] == "stairs"  # via_flat holds the stair gait ...
     assert held[19] == "walk"  # ... until flat ground ends it
     assert held[-1] == "slope"  # and a ramp met from the flat gait is switched to
+
+
+def _gaits(params, sequence):
+    scheduler, t, gaits = GaitScheduler(params), 0.0, []
+    for label, boundary in sequence:
+        t += 0.1
+        gaits.append(scheduler.update(TerrainEstimate(label=label, confidence=0.95, boundary_distance=boundary), t))
+    return gaits
+
+
+def test_leave_when_clear_leaves_a_ramps_gait_with_stairs_in_view():
+    """Off a ramp with a staircase 1.5 m ahead every frame reads "stairs": under the hysteresis the
+    ramp's gait is held onto the stairs; with leave_when_clear the flat run-up counts, the ramp's gait
+    is left for the flat gait and the stairs are switched to from it once near."""
+    sequence = [("slope", 0.3)] * 8 + [("slope", -1.0)] * 5 + [("stairs", 1.5)] * 6 + [("stairs", 0.3)] * 8
+    held = _gaits(GaitSchedulerParams(switch_distance=0.5, leave_frames=4, via_flat=("stairs",)), sequence)
+    clear = _gaits(
+        GaitSchedulerParams(switch_distance=0.5, leave_frames=4, via_flat=("stairs",), leave_when_clear=True), sequence
+    )
+    assert held[12] == "slope" and held[18] == "slope" and held[-1] == "slope"
+    assert clear[12] == "slope"  # on the ramp
+    assert clear[18] == "walk"  # four frames of stairs beyond 0.5 m: the run-up is flat
+    assert clear[-1] == "stairs"
+
+
+def test_enter_ahead_refuses_a_terrain_that_began_behind_a_robot_on_flat_ground():
+    sequence = [("slope", -0.05)] * 8 + [("flat", math.inf)] * 3 + [("slope", 0.4)] * 8
+    method = _gaits(GaitSchedulerParams(switch_distance=0.5), sequence)
+    ahead = _gaits(GaitSchedulerParams(switch_distance=0.5, enter_ahead=True), sequence)
+    assert method[7] == "slope"  # the floor misread as a ramp underfoot
+    assert ahead[7] == "walk" and ahead[-1] == "slope"  # only the ramp seen ahead
+
+
+def test_a_window_of_frames_switches_through_flicker_that_restarts_the_consecutive_count():
+    """An approach read as stairs with every fourth frame lost (read flat): the method's
+    count of consecutive frames never passes five; more than five of the last ten does, and the switch
+    is told the latest stairs read's boundary."""
+    sequence = [("stairs", 0.45 - 0.02 * k) if k % 4 else ("flat", math.inf) for k in range(16)]
+    method = _gaits(GaitSchedulerParams(switch_distance=0.5), sequence)
+    windowed = GaitScheduler(GaitSchedulerParams(switch_distance=0.5, window_frames=10))
+    gaits = [
+        windowed.update(TerrainEstimate(label=lab, confidence=0.95, boundary_distance=b), 0.1 * k)
+        for k, (lab, b) in enumerate(sequence)
+    ]
+    assert set(method) == {"walk"}
+    assert gaits[6] == "walk" and gaits[7] == "stairs"  # k = 7: six stairs reads in the last eight frames
+    assert windowed.switches[0].boundary_distance == pytest.approx(0.45 - 0.02 * 7)
+    with pytest.raises(ValueError, match="window_frames 5 cannot hold more than min_frames 5"):
+        GaitSchedulerParams(window_frames=5)
