@@ -59,15 +59,21 @@ def test_episodes_start_on_their_tiles_platform_and_levels_follow_the_distance_w
         cx, cy = b.grid.spawn_point(int(b.level[i]), int(b.terrain_type[i]))
         assert np.abs(b.spawn_xy[i] - (cx, cy)).max() <= 0.5
         assert np.abs(b.qpos[i, :2] - b.spawn_xy[i]).max() < 1e-9
+    b.level[:4] = 2  # room to move either way
     before = b.level.copy()
-    b.steps[:] = 100
+    b.steps[:] = b.max_steps  # whole episodes
     b.commanded_m[:] = 2.0
+    b.steps[3], b.commanded_m[3] = b.max_steps // 2, 1.0  # half an episode, then a fall
+    speed = float(np.linalg.norm(b.command[3, :2]))
     xy = b.qpos[:, :2]
     xy[0] = b.spawn_xy[0] + (3.5, 0.0)  # past half a tile (3 m): up
     xy[1] = b.spawn_xy[1] + (0.2, 0.0)  # under half the 2 m asked for: down
     xy[2] = b.spawn_xy[2] + (1.5, 0.0)  # in between: stays
-    b._next_levels(np.arange(3))
-    assert b.level[0] == min(before[0] + 1, 4) and b.level[1] == max(before[1] - 1, 0) and b.level[2] == before[2]
+    # the 1 m asked for until the fall walked, but not half of what the whole episode asked for: down
+    xy[3] = b.spawn_xy[3] + (1.0, 0.0)
+    assert speed * b.max_steps // 2 * b.control_dt > 1.0
+    b._next_levels(np.arange(4))
+    assert list(b.level[:4]) == [3, 1, 2, 1]
 
 
 def test_a_curriculum_without_its_grid_is_a_clear_error():

@@ -101,7 +101,8 @@ class CurriculumParams(Params):
     """A terrain curriculum on a ``curriculum-grid`` terrain (legged_gym's rule): each environment keeps
     a terrain type (environment index modulo the grid's types) and a level; at the end of an episode
     it moves a level up when it walked farther than ``promote`` x half a tile from its start, down when
-    it covered less than ``demote`` x the distance its commands asked for; past the top level it goes
+    it covered less than ``demote`` x the distance its commands asked for over the whole episode (an
+    episode cut short by a fall owes the rest at its last command); past the top level it goes
     to a random level. Episodes start on the tile's centre platform, up to ``spawn_jitter`` m off it."""
 
     start_level_max: int = Field(0, ge=0, description="levels at the start drawn from [0, this]")

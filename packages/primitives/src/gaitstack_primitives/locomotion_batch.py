@@ -224,7 +224,12 @@ class LocomotionBatch:
             return
         walked = np.linalg.norm(self.qpos[ran, self.ix.base_qpos : self.ix.base_qpos + 2] - self.spawn_xy[ran], axis=1)
         up = walked > c.promote * g.params.tile / 2
-        down = ~up & (walked < c.demote * self.commanded_m[ran])
+        # what the whole episode asked for (legged_gym's rule): an episode that ended early, in a fall,
+        # is owed the rest of it at its last command (else a robot that falls forward covers what its
+        # commands asked so far and is never moved down, and the levels only climb)
+        rest = (self.max_steps - self.steps[ran]).clip(0) * self.control_dt
+        asked = self.commanded_m[ran] + rest * np.linalg.norm(self.command[ran, :2], axis=1)
+        down = ~up & (walked < c.demote * asked)
         level = self.level[ran] + up - down
         top = g.params.levels - 1
         past = level > top
