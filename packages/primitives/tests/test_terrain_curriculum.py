@@ -60,7 +60,6 @@ def test_episodes_start_on_their_tiles_platform_and_levels_follow_the_distance_w
         assert np.abs(b.spawn_xy[i] - (cx, cy)).max() <= 0.5
         assert np.abs(b.qpos[i, :2] - b.spawn_xy[i]).max() < 1e-9
     b.level[:4] = 2  # room to move either way
-    before = b.level.copy()
     b.steps[:] = b.max_steps  # whole episodes
     b.commanded_m[:] = 2.0
     b.steps[3], b.commanded_m[3] = b.max_steps // 2, 1.0  # half an episode, then a fall

@@ -450,3 +450,38 @@ def test_fine_tune_from_the_best_evaluated_policy(tmp_path):
     refused = tune.replace(str(init), str(tmp_path / "plain" / "checkpoint"))
     with pytest.raises(GaitstackError, match="keeps no best evaluated policy"):
         api.run_job(api.loads_manifest(refused), out=tmp_path / "tune2")
+
+
+@pytest.mark.slow
+def test_eval_reports_the_features_touched_and_the_crossings(tmp_path):
+    """The library's aliengo trot at 1 m/s for 3 s (2 s after standing: about 2 m): under a bar 0.25 m up
+    (below its trunk) every episode touches the bar; under one 1 m up none does, and every episode passes
+    x = 1 m (crossed); x = 5 m, which it cannot reach, none."""
+    from gaitstack_primitives.primitive_eval import evaluate_manifest
+
+    def summary(clearance: float, cross_x: float, name: str) -> dict:
+        manifest = tmp_path / f"{name}.toml"
+        manifest.write_text(
+            f"""name = "{name}"
+[robot]
+name = "aliengo"
+[world]
+terrain = [{{ name = "flat" }}, {{ name = "overhead-bar", params = {{ x = 1.2, clearance = {clearance}, depth = 0.3 }} }}]
+[controller]
+name = "primitive"
+params = {{ name = "aliengo-trot-gated" }}
+[task]
+name = "track-velocity"
+params = {{ duration = 3.0, stand_time = 1.0, command = [1.0, 0.0, 0.0] }}
+[run]
+physics_dt = 0.005
+control_dt = 0.02
+"""
+        )
+        return evaluate_manifest(manifest, episodes=2, out=tmp_path / name, cross_x=cross_x)
+
+    low, high, far = summary(0.25, 1.0, "low"), summary(1.0, 1.0, "high"), summary(1.0, 5.0, "far")
+    assert low["touched_episodes"] == {"0:flat": 2, "1:overhead-bar": 2}
+    assert high["touched_episodes"] == {"0:flat": 2, "1:overhead-bar": 0}
+    assert high["crossed"] == 2 and far["crossed"] == 0 and high["cross_x_m"] == 1.0
+    assert "crossed" not in evaluate_manifest(tmp_path / "high.toml", episodes=1, out=tmp_path / "plain")

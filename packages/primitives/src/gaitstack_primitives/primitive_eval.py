@@ -6,7 +6,10 @@ and |vy error| over the task's scored ticks, lateral drift (track-velocity's), t
 over 1 s windows (:func:`vx_error_over_windows`, :func:`yaw_rate_error_over_windows`) beside the per-tick
 ones, and, when the
 primitive has a reward machine, the share of 2 s windows whose contacts follow its automaton
-(:mod:`.contact_windows`). The first episode's run folder (plots, optional video) is written to
+(:mod:`.contact_windows`). Every episode lists the world's terrain features a robot geom touched
+(``touched``, as ``<index>:<name>`` in manifest order: an overhead bar's or a wall's touch is a fault,
+a ramp's is its footing) and, with ``cross_x``, whether the base passed ``x = cross_x`` [m] without
+falling (``crossed``: a course crossed). The first episode's run folder (plots, optional video) is written to
 ``<out>/episode-0``; ``<out>/eval.json`` holds every episode and the summary.
 """
 
@@ -73,6 +76,7 @@ def evaluate_manifest(
     yaw_jitter: float = 0.1,
     video: bool = False,
     overrides: dict[str, Any] | None = None,
+    cross_x: float | None = None,
 ) -> dict[str, Any]:
     base = gaitstack.load_manifest(manifest_path, overrides)
     out = out or Path("runs") / f"eval-{base.name}"
@@ -105,6 +109,12 @@ def evaluate_manifest(
             # share of ticks with every foot off the ground (a run's flight phase; 0 for a walk)
             "flight_share": float(np.mean(~result.recording.foot_contact.any(axis=1))) if result.recording.n else 0.0,
         }
+        features = [f"{i}:{name}" for i, (name, _) in enumerate(stack.world.terrains)]
+        touched = result.recording.terrain_contact.any(axis=0) if result.recording.n else []
+        row["touched"] = [f for f, hit in zip(features, touched, strict=True) if hit]
+        if cross_x is not None:
+            row["max_x_m"] = float(result.recording.base_pos[:, 0].max()) if result.recording.n else float("nan")
+            row["crossed"] = bool(not m["fell"] and row["max_x_m"] >= cross_x)
         row["yaw_rate_error_1s"] = yaw_rate_error_over_windows(result.recording, manifest.run.control_dt, stand_s)
         row["vx_error_1s"] = vx_error_over_windows(result.recording, manifest.run.control_dt, stand_s)
         reference_q = result.recording.extra.get("reference_q")
@@ -148,6 +158,10 @@ def evaluate_manifest(
         "mean_vx": float(np.mean([r["mean_vx"] for r in rows])),
         "mean_flight_share": float(np.mean([r["flight_share"] for r in rows])),
     }
+    summary["touched_episodes"] = {f: sum(f in r["touched"] for r in rows) for f in features}
+    if cross_x is not None:
+        summary["cross_x_m"] = cross_x
+        summary["crossed"] = int(sum(r["crossed"] for r in rows))
     if "joint_rms_to_reference_rad" in rows[0]:
         summary["mean_joint_rms_to_reference_rad"] = float(np.mean([r["joint_rms_to_reference_rad"] for r in rows]))
     for key in rows[0]:
