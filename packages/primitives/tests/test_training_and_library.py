@@ -45,21 +45,32 @@ TRAIN = textwrap.dedent("""\
     """)
 
 
-def eval_manifest(folder: Path, robot: str = "aliengo") -> str:
+def eval_manifest(
+    folder: Path | str,
+    robot: str = "aliengo",
+    *,
+    terrain: str = '[{ name = "flat" }]',
+    duration: float = 2.0,
+    stand_time: float = 0.5,
+    vx: float = 0.5,
+    detect_falls: bool = False,
+) -> str:
     return textwrap.dedent(f"""\
         name = "eval-tiny"
         [robot]
         name = "{robot}"
+        [world]
+        terrain = {terrain}
         [controller]
         name = "primitive"
         params = {{ name = "{folder}" }}
         [task]
         name = "track-velocity"
-        params = {{ duration = 2.0, stand_time = 0.5, command = [0.5, 0.0, 0.0] }}
+        params = {{ duration = {duration}, stand_time = {stand_time}, command = [{vx}, 0.0, 0.0] }}
         [run]
         physics_dt = 0.005
         control_dt = 0.02
-        detect_falls = false
+        detect_falls = {str(detect_falls).lower()}
         """)
 
 
@@ -461,22 +472,16 @@ def test_eval_reports_the_features_touched_and_the_crossings(tmp_path):
 
     def summary(clearance: float, cross_x: float, name: str) -> dict:
         manifest = tmp_path / f"{name}.toml"
+        bar = f'{{ name = "overhead-bar", params = {{ x = 1.2, clearance = {clearance}, depth = 0.3 }} }}'
         manifest.write_text(
-            f"""name = "{name}"
-[robot]
-name = "aliengo"
-[world]
-terrain = [{{ name = "flat" }}, {{ name = "overhead-bar", params = {{ x = 1.2, clearance = {clearance}, depth = 0.3 }} }}]
-[controller]
-name = "primitive"
-params = {{ name = "aliengo-trot-gated" }}
-[task]
-name = "track-velocity"
-params = {{ duration = 3.0, stand_time = 1.0, command = [1.0, 0.0, 0.0] }}
-[run]
-physics_dt = 0.005
-control_dt = 0.02
-"""
+            eval_manifest(
+                "aliengo-trot-gated",
+                terrain=f'[{{ name = "flat" }}, {bar}]',
+                duration=3.0,
+                stand_time=1.0,
+                vx=1.0,
+                detect_falls=True,
+            )
         )
         return evaluate_manifest(manifest, episodes=2, out=tmp_path / name, cross_x=cross_x)
 
