@@ -396,3 +396,55 @@ def test_the_heading_frame_quaternion_keeps_the_tilt_and_drops_the_yaw():
     out = remove_yaw(quat)
     assert np.allclose(np.linalg.norm(out, axis=1), 1.0)
     assert np.allclose(quat_to_rpy(out), np.column_stack([rpy[:, :2], np.zeros(50)]), atol=1e-9)
+
+
+def test_a_reference_curriculum_moves_from_one_derivation_of_a_clip_to_another():
+    walk = LocomotionBatch(_params(), 1).reference
+    low = LocomotionBatch(_params(reference="walk-crouched-10"), 1).reference
+    blend = {"blend_from": "walk", "blend_start": 1000, "blend_samples": 4000}
+    batch = LocomotionBatch(_params(reference="walk-crouched-10", imitation=blend), 1)
+    assert batch.blend_weight == 0.0 and np.array_equal(batch.reference.q, walk.q)  # starts as blend_from
+    assert [batch.blend_at(t) for t in (0, 1000, 3000, 5000, 9000)] == [0.0, 0.0, 0.5, 1.0, 1.0]
+    batch.set_blend(0.5)
+    assert np.allclose(batch.reference.root_height, (walk.root_height + low.root_height) / 2)
+    assert np.allclose(batch._q_mean, (walk.q.mean(axis=0) + low.q.mean(axis=0)) / 2)
+    assert np.allclose(np.linalg.norm(batch.reference.root_quat, axis=1), 1.0)
+    batch.set_blend(1.0)
+    assert np.array_equal(batch.reference.q, low.q) and batch.blend_weight == 1.0
+    assert walk.root_height.mean() - low.root_height.mean() == pytest.approx(0.10, abs=0.01)
+    with pytest.raises(GaitstackError, match="cannot blend reference 'run.npz'") as err:
+        LocomotionBatch(_params(reference="walk", imitation={"blend_from": "run"}), 1)
+    assert "env.imitation.blend_from" in str(err.value)
+
+
+@pytest.mark.slow
+def test_a_reference_curriculum_keeps_the_library_to_the_full_reference(tmp_path):
+    """The walk blended into the crouched walk over the first 2048 samples, evaluated every 1024: the
+    evaluation at half the blend is logged but never kept; the library's policy comes from an evaluation
+    at the full reference and its reference is the crouched walk's."""
+    import json
+
+    from gaitstack import api
+
+    text = IMITATION_TRAIN.format(total=5120, state=tmp_path / "state", library=tmp_path / "library")
+    text = text.replace('reference = "walk"\n', 'reference = "walk-crouched-10"\n')
+    text = text.replace(
+        "[task.params.env.rewards]",
+        "imitation = { blend_from = 'walk', blend_start = 0, blend_samples = 2048 }\n[task.params.env.rewards]",
+    )
+    text = text.replace(
+        "checkpoint_every = 8192", "checkpoint_every = 8192\nevaluation = { every = 1024, episodes = 2, seed = 7 }"
+    )
+    metrics = api.run_job(api.loads_manifest(text), out=tmp_path / "run")
+    assert metrics["selected"]["timesteps"] >= 2048
+    meta = json.loads((tmp_path / "library/humanoid22-tiny/primitive.json").read_text())
+    assert meta["reference"]["source"] == "walk-crouched-10"
+    exported = np.load(tmp_path / "library/humanoid22-tiny/reference.npz")
+    low = LocomotionBatch(_params(reference="walk-crouched-10"), 1).reference
+    assert np.allclose(exported["root_height"], low.root_height)
+    from gaitstack_primitives.learning_curve_csv import read_learning_curve
+
+    curve = read_learning_curve(tmp_path / "state" / "learning_curve.csv.gz")
+    evals = [r for r in curve if r.get("eval/return") not in (None, "")]
+    blends = [r.get("eval/blend") for r in evals]
+    assert blends[0] == pytest.approx(0.5) and not evals[0]["eval/best"]  # at 1024 samples: half the blend

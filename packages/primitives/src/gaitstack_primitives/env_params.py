@@ -95,6 +95,14 @@ class ImitationParams(Params):
         gt=0,
         description="early termination when the RMS joint error to the reference exceeds this [rad]; unset: off",
     )
+    blend_from: str | None = Field(
+        None,
+        description="a reference curriculum: the environment's reference starts as this one (a name or .npz, "
+        "another derivation of the same clip) and moves to ``reference`` linearly over blend_samples from "
+        "blend_start; the library's policy is chosen only among evaluations at the full reference",
+    )
+    blend_start: int = Field(0, ge=0, description="training sample count where the blend begins [samples]")
+    blend_samples: int = Field(1, ge=1, description="samples over which blend_from turns into reference")
 
 
 class CurriculumParams(Params):

@@ -112,6 +112,12 @@ class LocomotionBatch:
         )
         self.control_dt = params.physics_dt * params.decimation  # = params.control_dt, on the physics grid
         self.reference = self._load_reference(params.reference) if params.reference else None
+        self._blend_pair = None  # (from, to) of a reference curriculum (imitation.blend_from)
+        self.blend_weight = 1.0
+        if self.reference is not None and params.imitation.blend_from:
+            start = self._load_reference(params.imitation.blend_from, where="env.imitation.blend_from")
+            self._blend_pair = (start, self.reference)
+            self.set_blend(0.0)
         self._q_mean = self.reference.q.mean(axis=0) if self.reference is not None else None  # (n,)
         self._unit_corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=float)
         self._stride_mask = stride_mask(self.robot.joint_names, params.imitation.stride_joints)  # (n,)
@@ -236,7 +242,24 @@ class LocomotionBatch:
         level[past] = self.rng.integers(0, top + 1, int(past.sum()))
         self.level[ran] = np.clip(level, 0, top)
 
-    def _load_reference(self, value: str) -> ReferenceMotion:
+    def set_blend(self, w: float) -> None:
+        """Put the reference curriculum at weight w in [0, 1] (0: ``imitation.blend_from``, 1: ``reference``);
+        episodes under way go on with the new cycle. Without a curriculum only w = 1 exists."""
+        if self._blend_pair is None:
+            return
+        self.blend_weight = float(np.clip(w, 0.0, 1.0))
+        start, target = self._blend_pair
+        self.reference = start.blended(target, self.blend_weight)
+        self._q_mean = self.reference.q.mean(axis=0)
+
+    def blend_at(self, timesteps: int) -> float:
+        """The reference curriculum's weight after ``timesteps`` training samples (1 without one)."""
+        if self._blend_pair is None:
+            return 1.0
+        im = self.p.imitation
+        return float(np.clip((timesteps - im.blend_start) / im.blend_samples, 0.0, 1.0))
+
+    def _load_reference(self, value: str, where: str = "env.reference") -> ReferenceMotion:
         """The reference named by ``env.reference``: a path, or a bare name for the robot folder's
         ``references/<name>.npz``."""
         from pathlib import Path
@@ -249,7 +272,7 @@ class LocomotionBatch:
                 have = sorted(f.stem for f in folder.glob("*.npz")) if folder.is_dir() else []
                 raise GaitstackError(
                     f"robot '{self.robot.name}' has no reference motion '{value}'",
-                    where="env.reference",
+                    where=where,
                     choices=have,
                     fix="Name one of them, or a .npz path made by `gaitstack retarget`",
                 )
@@ -264,6 +287,7 @@ class LocomotionBatch:
             ix.foot_sites,
             self.control_dt,
             self.p.imitation.contact_height,
+            where=where,
         )
 
     def _gather(self, i: int, d: mujoco.MjData) -> None:

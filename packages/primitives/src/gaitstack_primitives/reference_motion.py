@@ -37,7 +37,7 @@ Arrays (K samples, n joints in robot.toml order, f feet):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import mujoco
@@ -103,6 +103,44 @@ class ReferenceMotion:
     @property
     def samples(self) -> int:
         return len(self.q)
+
+    def blended(self, other: ReferenceMotion, w: float, where: str = "env.imitation.blend_from") -> ReferenceMotion:
+        """The cycle ``(1 - w) self + w other`` sample by sample (w in [0, 1]): joints, velocities, pelvis
+        height and period linearly, the pelvis orientation by nlerp, contacts from the nearer one. For two
+        derivations of one clip (e.g. a walk and the walk crouched: the same samples on the same grid), the
+        reference a curriculum moves along from ``self`` to ``other``."""
+        if other.samples != self.samples or other.control_dt != self.control_dt:
+            raise GaitstackError(
+                f"cannot blend reference '{Path(self.path).name}' ({self.samples} samples at {self.control_dt} s) "
+                f"with '{Path(other.path).name}' ({other.samples} at {other.control_dt} s)",
+                where=where,
+                fix="Blend two derivations of one clip (the same frames), e.g. gaitstack retarget with and without --crouch",
+            )
+        w = float(np.clip(w, 0.0, 1.0))
+        if w == 0.0:
+            return self
+        if w == 1.0:
+            return other
+
+        def mix(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+            return (1.0 - w) * a + w * b
+
+        sign = np.where(np.sum(self.root_quat * other.root_quat, axis=1, keepdims=True) < 0, -1.0, 1.0)
+        quat = mix(self.root_quat, sign * other.root_quat)
+        return replace(
+            self,
+            path=f"{self.path} -> {other.path} at {w:.3f}",
+            period_s=float(mix(np.array(self.period_s), np.array(other.period_s))),
+            speed=float(mix(np.array(self.speed), np.array(other.speed))),
+            q=mix(self.q, other.q),
+            qd=mix(self.qd, other.qd),
+            root_height=mix(self.root_height, other.root_height),
+            root_quat=quat / np.linalg.norm(quat, axis=1, keepdims=True),
+            root_lin_vel=mix(self.root_lin_vel, other.root_lin_vel),
+            root_ang_vel=mix(self.root_ang_vel, other.root_ang_vel),
+            foot_contact=other.foot_contact if w >= 0.5 else self.foot_contact,
+            seam_error=max(self.seam_error, other.seam_error),
+        )
 
     @classmethod
     def from_file(

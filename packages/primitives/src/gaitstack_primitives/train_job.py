@@ -321,11 +321,21 @@ class TrainPrimitive(Job):
             self.make_vec_env(env_params, evaluation.episodes, evaluation.seed) if evaluation is not None else None
         )
 
+        def follow_blend(timesteps: int) -> None:  # a reference curriculum: training and held-out envs alike
+            w = venv.batch.blend_at(timesteps)
+            for env in (venv, eval_env):
+                if env is not None:
+                    env.batch.set_blend(w)
+
         def evaluate() -> None:
             assert evaluation is not None and eval_env is not None
             metrics = evaluate_policy(model, vecnorm, eval_env, evaluation.seed, eval_env.batch.max_steps)
             value = score(metrics, evaluation.metric)
-            kept = best.offer(model, vecnorm, model.num_timesteps, value, metrics)
+            # mid-curriculum the reference is not the library's: such a policy is scored but never kept
+            full = eval_env.batch.blend_weight == 1.0
+            kept = best.offer(model, vecnorm, model.num_timesteps, value, metrics) if full else False
+            if venv.batch.blend_weight < 1.0:
+                metrics["blend"] = venv.batch.blend_weight
             if state["curve"]:
                 state["curve"][-1].update({f"eval/{k}": v for k, v in metrics.items()} | {"eval/best": float(kept)})
 
@@ -341,7 +351,10 @@ class TrainPrimitive(Job):
             max_action_std=p.ppo.max_action_std,
             evaluate=evaluate if evaluation is not None else None,
             evaluate_every=evaluation.every if evaluation is not None else None,
+            before_rollout=follow_blend if env_params.imitation.blend_from else None,
         )
+        if env_params.imitation.blend_from:
+            follow_blend(start_steps)  # before the first rollout's episodes start
         if total > start_steps:
             model.learn(
                 total_timesteps=total - start_steps,
@@ -357,6 +370,7 @@ class TrainPrimitive(Job):
         last_timesteps = int(model.num_timesteps)
         if best.record is not None:  # the library gets the best evaluated policy, the state keeps the last
             best.apply(model, vecnorm)
+        venv.batch.set_blend(1.0)  # the library's reference is the curriculum's end
         folder = self._export(
             library / name, manifest, model, vecnorm, venv, env_params, state, context.budget, best.record
         )

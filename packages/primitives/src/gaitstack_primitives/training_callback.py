@@ -25,8 +25,10 @@ class TrainingCallback(BaseCallback):
         max_action_std: float | None = None,
         evaluate: Callable[[], None] | None = None,
         evaluate_every: int | None = None,
+        before_rollout: Callable[[int], None] | None = None,
     ) -> None:
         super().__init__()
+        self.before_rollout = before_rollout  # told the sample count before each rollout (a reference curriculum)
         self.evaluate, self.eval_every = evaluate, evaluate_every
         self._next_eval: int | None = None
         self.venv, self.out, self.total, self.every = venv, out, total, checkpoint_every
@@ -66,6 +68,8 @@ class TrainingCallback(BaseCallback):
         # here the previous rollout's update and its curve row are done: the state saved now resumes
         # exactly after them (saving mid-rollout would lose that rollout on resume); an evaluation due
         # now comes first, so the state saved holds its best
+        if self.before_rollout is not None:
+            self.before_rollout(self.num_timesteps)
         if self.evaluate is not None and self._next_eval is not None and self.num_timesteps >= self._next_eval:
             self._next_eval = (self.num_timesteps // self.eval_every + 1) * self.eval_every
             self.evaluate()
