@@ -109,9 +109,14 @@ def test_heading_from_a_mask_and_from_ground_points():
         mask[r, c - 8 : c + 8] = True
     assert mask_heading(mask) < -0.2  # turn right
     assert mask_heading(mask[:, ::-1]) > 0.2  # mirrored: left
-    x = np.linspace(0.5, 3.0, 200)
+    x = np.linspace(0.5, 4.5, 200)
     points = np.column_stack([x, 0.3 * x, np.zeros_like(x)])
     assert ground_heading(points) == pytest.approx(math.atan(0.3), abs=0.02)
+    # open floor near (the field of view bounds it: centred on the camera's axis), the way turning off further out
+    near = np.column_stack([np.repeat(np.linspace(0.5, 1.9, 15), 9), np.tile(np.linspace(-1, 1, 9), 15), np.zeros(135)])
+    assert ground_heading(np.vstack([near, points[x >= 2.0]])) == pytest.approx(math.atan(0.3), abs=0.02)
+    old_band = ground_heading(np.vstack([near, points[x >= 2.0]]), near=0.5, far=3.0)
+    assert abs(old_band - math.atan(0.3)) > 0.1  # the step from the open floor's centre onto the way
     assert mask_heading(np.zeros((10, 10), bool)) == 0.0 and ground_heading(np.zeros((0, 3))) == 0.0
     rate = YawRate()
     assert rate.update(0.0, 0.0) == 0.0 and rate.update(0.1, 0.2) == pytest.approx(0.5)

@@ -8,8 +8,11 @@ frames. Image right is the robot's right, so a positive ``a_y`` turns right (neg
 
 Alternative (``ground_heading``): the centre line of the passable ground points in the robot's
 heading frame — a least-squares line ``y = k x + b`` through the points' per-bin lateral medians
-0.5-3 m ahead — and its angle ``atan(k)`` (metric, independent of the camera's pitch and of how
-far rows are apart in the image).
+2-4.5 m ahead — and its angle ``atan(k)`` (metric, independent of the camera's pitch and of how
+far rows are apart in the image). The band starts 2 m out because nearer, on open floor, the
+camera's field of view and not the way bounds the passable ground, and its centre follows the
+camera's axis (tools/scheduler/heading_table.py: from humanoid22's head camera, 0.5-3 m: 12.5 deg mean
+error against 4.6 for 2-4.5 m and 8.5 for the method's mask path).
 """
 
 from __future__ import annotations
@@ -33,7 +36,7 @@ def mask_heading(mask: np.ndarray, min_pixels: int = 3) -> float:
     return -math.atan(px.sum() / py.sum())
 
 
-def ground_heading(points: np.ndarray, near: float = 0.5, far: float = 3.0, bin_size: float = 0.25) -> float:
+def ground_heading(points: np.ndarray, near: float = 2.0, far: float = 4.5, bin_size: float = 0.25) -> float:
     """Yaw angle [rad] (positive: left) of the passable ground's centre line; 0 without enough points."""
     if points is None or len(points) < 10:
         return 0.0

@@ -44,6 +44,9 @@ class ScheduledParams(Params):
     start_gait: str = Field("walk", description="gait at the start")
     steer: bool = Field(False, description="add a yaw rate towards the passable ground's centre line")
     steer_gain: float = Field(1.0, ge=0, description="yaw rate per rad of heading error [1/s]")
+    steer_band: tuple[float, float] = Field(
+        (2.0, 4.5), description="ahead distances whose passable ground sets the heading [m] (heading.ground_heading)"
+    )
 
     @model_validator(mode="after")
     def _gait_set_covers_the_scheduler(self) -> ScheduledParams:
@@ -113,7 +116,7 @@ class Scheduled(Controller):
                 self.gait = gait
         self._final_x = max(self._final_x, float(state.base_pos[0]))
         if self.p.steer and self.estimate is not None and self.estimate.passable_points is not None:
-            yaw = ground_heading(self.estimate.passable_points)
+            yaw = ground_heading(self.estimate.passable_points, *self.p.steer_band)
             command = VelocityCommand(command.vx, command.vy, command.yaw_rate + self.p.steer_gain * yaw)
         return self.controllers[self.gait].compute(state, command)
 
