@@ -130,7 +130,7 @@ class GaitScheduler:
         self._flat_streak = self._flat_streak + 1 if estimate.label == "flat" or clear else 0
         seen = self._terrain_seen(estimate, confident)
         target = self.gait
-        if seen is not None and seen.boundary_distance < p.switch_distance and not clear:
+        if seen is not None and seen.boundary_distance < p.switch_distance:
             on_terrain = self.gait not in (self._flat_gait, p.terrain_gaits["flat"])
             behind_checked = seen.label in p.ahead_only if on_terrain else p.enter_ahead
             ahead = seen.boundary_distance > 0 or not behind_checked
