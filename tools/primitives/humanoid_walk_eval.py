@@ -1,13 +1,17 @@
-"""Issue 14's walk table: `gaitstack eval` of the walk primitive over the command range, turning, a lateral push
-and friction 0.5, 20 held-out episodes each (10 s, the initial heading jittered per episode).
+"""Issue 14's tables for the humanoid22 primitives: `gaitstack eval` of one primitive over its cases, 20 held-out
+episodes each (the initial heading jittered per episode).
 
-    uv run python tools/primitives/humanoid_walk_eval.py [--manifest integration/manifests/primitive-humanoid22-walk.toml]
-        [--episodes 20] [--primitive NAME_OR_FOLDER] [--results results/primitives/eval-humanoid22-walk]
+    uv run python tools/primitives/humanoid_walk_eval.py [--gait walk|crouch|slope] [--episodes 20]
+        [--primitive NAME_OR_FOLDER] [--manifest M] [--results results/primitives/eval-humanoid22-<gait>]
 
-Each case's eval.json goes to <results>/<case>/ (the run folders of the first episodes to runs/); the table
-prints falls, the vx and yaw-rate errors per tick and over 1 s windows (speed and pelvis yaw swing within every
-step: the per-tick figures measure that ripple, the 1 s ones the walk's mean), mean vx, the joint RMS error to the
-reference and the heading change.
+walk: flat ground over the command range, turning, a lateral push and friction 0.5 (10 s). crouch: the fire scene's
+passage (3 m long, 0.8 m wide, 1.6 m high) at 0.3 and 0.5 m/s, with a push before it and on friction 0.5 (14 s):
+crossed, and the episodes that touched the ceiling bar or a wall. slope: the fire scene's 15 deg ramp up and down
+(4.4 m) at 0.5 and 0.75 m/s and on friction 0.5 (16 s): crossed. Each case's eval.json goes to <results>/<case>/ (the
+run folders of the first episodes to runs/); the table prints falls, crossings and touches where the gait has a
+course, the vx and yaw-rate errors per tick and over 1 s windows (speed and pelvis yaw swing within every step: the
+per-tick figures measure that ripple, the 1 s ones the walk's mean), mean vx, the joint RMS error to the reference and
+the heading change.
 """
 
 from __future__ import annotations
@@ -17,7 +21,8 @@ import json
 import shutil
 from pathlib import Path
 
-CASES: dict[str, dict] = {
+FRICTION_05 = {"name": "flat", "params": {"friction": 0.5}}
+WALK_CASES: dict[str, dict] = {
     "vx0.50": {"task.params.command": [0.5, 0.0, 0.0]},
     "vx0.75": {"task.params.command": [0.75, 0.0, 0.0]},
     "vx1.00": {"task.params.command": [1.0, 0.0, 0.0]},
@@ -30,42 +35,100 @@ CASES: dict[str, dict] = {
     },
     "friction0.5": {
         "task.params.command": [0.75, 0.0, 0.0],
-        "world.terrain": [{"name": "flat", "params": {"friction": 0.5}}],
+        "world.terrain": [FRICTION_05],
     },
 }
+PASSAGE = [  # as experiments/humanoid/primitive-humanoid22-crouch.toml's
+    {"name": "overhead-bar", "params": {"x": 3.5, "clearance": 1.6, "depth": 3.0, "thickness": 0.05, "width": 1.2}},
+    {"name": "box", "params": {"position": [3.5, 0.5], "size": [3.0, 0.2, 1.6]}},
+    {"name": "box", "params": {"position": [3.5, -0.5], "size": [3.0, 0.2, 1.6]}},
+]
+CROUCH_CASES: dict[str, dict] = {
+    "vx0.30": {"task.params.command": [0.3, 0.0, 0.0], "task.params.duration": 22.0},
+    "vx0.50": {"task.params.command": [0.5, 0.0, 0.0]},
+    "push-15Ns": {
+        "task.params.command": [0.5, 0.0, 0.0],
+        "task.params.pushes": [{"time": 2.0, "impulse": [0.0, 15.0, 0.0], "duration": 0.1}],
+    },
+    "friction0.5": {"task.params.command": [0.5, 0.0, 0.0], "world.terrain": [FRICTION_05, *PASSAGE]},
+}
+RAMP = [  # as experiments/humanoid/primitive-humanoid22-slope.toml's
+    {"name": "slope", "params": {"angle": 15.0, "start_x": 1.5, "length": 1.4928, "plateau": 1.4144, "width": 1.4}},
+    {
+        "name": "slope",
+        "params": {
+            "angle": 15.0,
+            "start_x": 4.4072,
+            "length": 1.4928,
+            "plateau": 0.0,
+            "width": 1.4,
+            "direction": "down",
+        },
+    },
+]
+SLOPE_CASES: dict[str, dict] = {
+    "vx0.50": {"task.params.command": [0.5, 0.0, 0.0]},
+    "vx0.75": {"task.params.command": [0.75, 0.0, 0.0], "task.params.duration": 11.0},
+    "friction0.5": {
+        "task.params.command": [0.5, 0.0, 0.0],
+        "world.terrain": [FRICTION_05, *({**r, "params": {**r["params"], "friction": 0.5}} for r in RAMP)],
+    },
+}
+GAITS = {  # cases, manifest, the x a crossing must pass [m] (None: no course)
+    "walk": (WALK_CASES, "integration/manifests/primitive-humanoid22-walk.toml", None),
+    "crouch": (CROUCH_CASES, "primitive-humanoid22-crouch.toml", 5.5),
+    "slope": (SLOPE_CASES, "primitive-humanoid22-slope.toml", 6.4),
+}
+
+
+def _manifest(name: str) -> Path:
+    """A gait's evaluation manifest: in integration/manifests once its primitive is in the library, in
+    experiments/humanoid before."""
+    for folder in (Path("."), Path("integration/manifests"), Path("experiments/humanoid")):
+        if (folder / name).is_file():
+            return folder / name
+    raise SystemExit(f"no evaluation manifest {name} in integration/manifests or experiments/humanoid")
 
 
 def main() -> None:
     from gaitstack_primitives.primitive_eval import evaluate_manifest
 
     parser = argparse.ArgumentParser()
-    parser.add_argument("--manifest", default="integration/manifests/primitive-humanoid22-walk.toml")
+    parser.add_argument("--gait", default="walk", choices=list(GAITS))
+    parser.add_argument("--manifest", default=None, help="the gait's evaluation manifest (default: its own)")
     parser.add_argument("--episodes", type=int, default=20)
     parser.add_argument("--primitive", default=None, help="evaluate this library entry or folder instead")
-    parser.add_argument("--results", default="results/primitives/eval-humanoid22-walk")
-    parser.add_argument("--cases", nargs="*", default=list(CASES))
+    parser.add_argument("--results", default=None, help="default results/primitives/eval-humanoid22-<gait>")
+    parser.add_argument("--cases", nargs="*", default=None, help="default: all of the gait's")
     args = parser.parse_args()
-    results = Path(args.results)
+    cases, manifest_name, cross_x = GAITS[args.gait]
+    manifest = Path(args.manifest) if args.manifest else _manifest(manifest_name)
+    results = Path(args.results or f"results/primitives/eval-humanoid22-{args.gait}")
     rows = []
-    for case in args.cases:
-        overrides = dict(CASES[case])
+    for case in args.cases or list(cases):
+        overrides = dict(cases[case])
         if args.primitive:
             overrides["controller.params.name"] = args.primitive
-        out = Path("runs") / f"eval-humanoid22-walk-{case}"
-        summary = evaluate_manifest(Path(args.manifest), args.episodes, out, overrides=overrides)
+        out = Path("runs") / f"eval-humanoid22-{args.gait}-{case}"
+        summary = evaluate_manifest(manifest, args.episodes, out, overrides=overrides, cross_x=cross_x)
         (results / case).mkdir(parents=True, exist_ok=True)
         shutil.copyfile(out / "eval.json", results / case / "eval.json")
         rows.append((case, summary))
         print(case, json.dumps({k: v for k, v in summary.items() if isinstance(v, (int, float))}), flush=True)
-    print(f"\n{args.episodes} episodes per case, 10 s each")
+    print(f"\n{args.episodes} episodes per case ({manifest})")
+    course = "crossed | touched bar / walls | " if cross_x is not None else ""
     print(
-        "| case | falls | vx error per tick / 1 s [m/s] | mean vx [m/s] | yaw-rate error per tick / 1 s [rad/s] | "
-        "joint RMS to reference [rad] | mean abs heading change [rad] |"
+        f"| case | falls | {course}vx error per tick / 1 s [m/s] | mean vx [m/s] | yaw-rate error per tick / 1 s "
+        "[rad/s] | joint RMS to reference [rad] | mean abs heading change [rad] |"
     )
-    print("|---|---|---|---|---|---|---|")
+    print("|---|---|" + ("---|---|" if cross_x is not None else "") + "---|---|---|---|---|")
     for case, s in rows:
+        crossed = ""
+        if cross_x is not None:
+            touched = {k: v for k, v in s["touched_episodes"].items() if k.split(":")[1] in ("overhead-bar", "box")}
+            crossed = f"{s['crossed']}/{s['episodes']} | {', '.join(f'{v}' for v in touched.values()) or '-'} | "
         print(
-            f"| {case} | {s['falls']}/{s['episodes']} | {s['mean_vx_error']:.3f} / {s['mean_vx_error_1s']:.3f} | "
+            f"| {case} | {s['falls']}/{s['episodes']} | {crossed}{s['mean_vx_error']:.3f} / {s['mean_vx_error_1s']:.3f} | "
             f"{s['mean_vx']:.2f} | "
             f"{s['mean_yaw_rate_error']:.2f} / {s['mean_yaw_rate_error_1s']:.3f} | "
             f"{s.get('mean_joint_rms_to_reference_rad', float('nan')):.3f} | {s['mean_abs_heading_change_rad']:.2f} |"
