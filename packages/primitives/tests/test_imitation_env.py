@@ -448,3 +448,29 @@ def test_a_reference_curriculum_keeps_the_library_to_the_full_reference(tmp_path
     evals = [r for r in curve if r.get("eval/return") not in (None, "")]
     blends = [r.get("eval/blend") for r in evals]
     assert blends[0] == pytest.approx(0.5) and not evals[0]["eval/best"]  # at 1024 samples: half the blend
+
+
+@pytest.mark.slow
+def test_a_gated_reference_curriculum_waits_for_the_policy(tmp_path):
+    """blend_gate 0: the blend advances only while the last evaluation had no fall. The tiny policy falls
+    in its first evaluation (at 1024 samples, the blend at half), and the blend stops there: no evaluation
+    at the full reference, so no policy is selected for the library."""
+    import json
+
+    from gaitstack import api
+
+    text = IMITATION_TRAIN.format(total=4096, state=tmp_path / "state", library=tmp_path / "library")
+    text = text.replace('reference = "walk"\n', 'reference = "walk-crouched-10"\n')
+    text = text.replace(
+        "[task.params.env.rewards]",
+        "imitation = { blend_from = 'walk', blend_samples = 2048, blend_gate = 0.0 }\n[task.params.env.rewards]",
+    )
+    text = text.replace(
+        "checkpoint_every = 8192", "checkpoint_every = 8192\nevaluation = { every = 1024, episodes = 2, seed = 7 }"
+    )
+    metrics = api.run_job(api.loads_manifest(text), out=tmp_path / "run")
+    saved = json.loads((tmp_path / "state" / "state.json").read_text())["blend"]
+    assert saved == {"progress": 1024, "open": False, "weight": 0.5}
+    assert metrics["selected"] is None
+    with pytest.raises(GaitstackError, match="blend_gate advances the reference curriculum"):
+        api.run_job(api.loads_manifest(text.replace("evaluation = {", "# evaluation = {")), out=tmp_path / "bad")

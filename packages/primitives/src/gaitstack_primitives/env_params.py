@@ -103,6 +103,13 @@ class ImitationParams(Params):
     )
     blend_start: int = Field(0, ge=0, description="training sample count where the blend begins [samples]")
     blend_samples: int = Field(1, ge=1, description="samples over which blend_from turns into reference")
+    blend_gate: float | None = Field(
+        None,
+        ge=0,
+        le=1,
+        description="the blend advances only while the last held-out evaluation's fall share is at most this "
+        "(needs task.params.evaluation); unset: on schedule from blend_start",
+    )
 
 
 class CurriculumParams(Params):

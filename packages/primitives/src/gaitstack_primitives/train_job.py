@@ -304,6 +304,9 @@ class TrainPrimitive(Job):
             if p.init_policy == "best":
                 _start_from_best(kept, model, init)
             _revive_constant_inputs(vecnorm)
+        # a gated reference curriculum's progress [samples] travels with a resumed run's state (a fine-tune
+        # starts its own); a run without it saved resumes where the schedule would be
+        saved_blend = state.get("blend") if ckpt is not None else None
         state = {k: state[k] for k in ("curve", "wall_s", "total") if k in state}
         state["total"] = total
         start_steps = int(model.num_timesteps)
@@ -321,8 +324,25 @@ class TrainPrimitive(Job):
             self.make_vec_env(env_params, evaluation.episodes, evaluation.seed) if evaluation is not None else None
         )
 
+        im = env_params.imitation
+        if im.blend_gate is not None and evaluation is None:
+            raise GaitstackError(
+                "env.imitation.blend_gate advances the reference curriculum on held-out evaluations; there are none",
+                where="task.params.evaluation",
+                fix="Add evaluation = { every = ..., episodes = ... }, or drop blend_gate",
+            )
+        blend = saved_blend or {"progress": max(int(model.num_timesteps) - im.blend_start, 0), "open": True}
+        blend["last"] = int(model.num_timesteps)
+
         def follow_blend(timesteps: int) -> None:  # a reference curriculum: training and held-out envs alike
-            w = venv.batch.blend_at(timesteps)
+            if im.blend_gate is None:
+                w = venv.batch.blend_at(timesteps)
+            else:  # the samples since the last call count while the gate is open
+                if blend["open"] and timesteps >= im.blend_start:
+                    blend["progress"] += timesteps - max(blend["last"], im.blend_start)
+                blend["last"] = timesteps
+                w = float(np.clip(blend["progress"] / im.blend_samples, 0.0, 1.0))
+                state["blend"] = {"progress": int(blend["progress"]), "open": bool(blend["open"]), "weight": w}
             for env in (venv, eval_env):
                 if env is not None:
                     env.batch.set_blend(w)
@@ -336,6 +356,8 @@ class TrainPrimitive(Job):
             kept = best.offer(model, vecnorm, model.num_timesteps, value, metrics) if full else False
             if venv.batch.blend_weight < 1.0:
                 metrics["blend"] = venv.batch.blend_weight
+            if im.blend_gate is not None:
+                blend["open"] = metrics["fell_share"] <= im.blend_gate
             if state["curve"]:
                 state["curve"][-1].update({f"eval/{k}": v for k, v in metrics.items()} | {"eval/best": float(kept)})
 
