@@ -19,9 +19,10 @@ from __future__ import annotations
 import argparse
 import json
 import shutil
+import tomllib
 from pathlib import Path
 
-FRICTION_05 = {"name": "flat", "params": {"friction": 0.5}}
+# "friction": every terrain feature of the gait's manifest (ground and course alike) at that friction
 WALK_CASES: dict[str, dict] = {
     "vx0.50": {"task.params.command": [0.5, 0.0, 0.0]},
     "vx0.75": {"task.params.command": [0.75, 0.0, 0.0]},
@@ -33,16 +34,8 @@ WALK_CASES: dict[str, dict] = {
         "task.params.command": [0.75, 0.0, 0.0],
         "task.params.pushes": [{"time": 5.0, "impulse": [0.0, 15.0, 0.0], "duration": 0.1}],
     },
-    "friction0.5": {
-        "task.params.command": [0.75, 0.0, 0.0],
-        "world.terrain": [FRICTION_05],
-    },
+    "friction0.5": {"task.params.command": [0.75, 0.0, 0.0], "friction": 0.5},
 }
-PASSAGE = [  # as experiments/humanoid/primitive-humanoid22-crouch.toml's
-    {"name": "overhead-bar", "params": {"x": 3.5, "clearance": 1.6, "depth": 3.0, "thickness": 0.05, "width": 1.2}},
-    {"name": "box", "params": {"position": [3.5, 0.5], "size": [3.0, 0.2, 1.6]}},
-    {"name": "box", "params": {"position": [3.5, -0.5], "size": [3.0, 0.2, 1.6]}},
-]
 CROUCH_CASES: dict[str, dict] = {
     "vx0.30": {"task.params.command": [0.3, 0.0, 0.0], "task.params.duration": 22.0},
     "vx0.50": {"task.params.command": [0.5, 0.0, 0.0]},
@@ -50,29 +43,12 @@ CROUCH_CASES: dict[str, dict] = {
         "task.params.command": [0.5, 0.0, 0.0],
         "task.params.pushes": [{"time": 2.0, "impulse": [0.0, 15.0, 0.0], "duration": 0.1}],
     },
-    "friction0.5": {"task.params.command": [0.5, 0.0, 0.0], "world.terrain": [FRICTION_05, *PASSAGE]},
+    "friction0.5": {"task.params.command": [0.5, 0.0, 0.0], "friction": 0.5},
 }
-RAMP = [  # as experiments/humanoid/primitive-humanoid22-slope.toml's
-    {"name": "slope", "params": {"angle": 15.0, "start_x": 1.5, "length": 1.4928, "plateau": 1.4144, "width": 1.4}},
-    {
-        "name": "slope",
-        "params": {
-            "angle": 15.0,
-            "start_x": 4.4072,
-            "length": 1.4928,
-            "plateau": 0.0,
-            "width": 1.4,
-            "direction": "down",
-        },
-    },
-]
 SLOPE_CASES: dict[str, dict] = {
     "vx0.50": {"task.params.command": [0.5, 0.0, 0.0]},
     "vx0.75": {"task.params.command": [0.75, 0.0, 0.0], "task.params.duration": 11.0},
-    "friction0.5": {
-        "task.params.command": [0.5, 0.0, 0.0],
-        "world.terrain": [FRICTION_05, *({**r, "params": {**r["params"], "friction": 0.5}} for r in RAMP)],
-    },
+    "friction0.5": {"task.params.command": [0.5, 0.0, 0.0], "friction": 0.5},
 }
 GAITS = {  # cases, manifest, the x a crossing must pass [m] (None: no course)
     "walk": (WALK_CASES, "integration/manifests/primitive-humanoid22-walk.toml", None),
@@ -88,6 +64,15 @@ def _manifest(name: str) -> Path:
         if (folder / name).is_file():
             return folder / name
     raise SystemExit(f"no evaluation manifest {name} in integration/manifests or experiments/humanoid")
+
+
+def _overrides(case: dict, manifest: Path) -> dict:
+    """A case's manifest overrides; its "friction" becomes the manifest's terrain list at that friction."""
+    out = {k: v for k, v in case.items() if k != "friction"}
+    if "friction" in case:
+        terrain = tomllib.loads(manifest.read_text()).get("world", {}).get("terrain", [{"name": "flat"}])
+        out["world.terrain"] = [{**t, "params": {**t.get("params", {}), "friction": case["friction"]}} for t in terrain]
+    return out
 
 
 def main() -> None:
@@ -106,7 +91,7 @@ def main() -> None:
     results = Path(args.results or f"results/primitives/eval-humanoid22-{args.gait}")
     rows = []
     for case in args.cases or list(cases):
-        overrides = dict(cases[case])
+        overrides = _overrides(cases[case], manifest)
         if args.primitive:
             overrides["controller.params.name"] = args.primitive
         out = Path("runs") / f"eval-humanoid22-{args.gait}-{case}"

@@ -19,28 +19,30 @@ import numpy as np
 
 YAWS_DEG = (-20.0, -10.0, 0.0, 10.0, 20.0)
 LATERAL_M = (-0.3, 0.0, 0.3)
-PLACES_X = (0.8, 1.6, 8.2, 9.0)  # 2.2 and 1.4 m before the ramp (3.0 m), 2.2 and 1.4 m before the stairs (10.4 m)
 
 
 def main() -> None:
+    import gaitstack
     import mujoco
-    from gaitstack import RGBDCamera, RGBDCameraParams, RobotDescription, build_world, get_registry
+    from gaitstack import RGBDCamera, RobotDescription, build_world, get_registry
     from gaitstack_perception.camera_model import CameraModel
-    from gaitstack_scheduler.fire_scene import FireScene, FireSceneParams
     from gaitstack_scheduler.heading import ground_heading, mask_heading
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--noise", default="heavy", choices=("none", "light", "heavy"))
     parser.add_argument("--perceptor", default="depth-geometry")
+    parser.add_argument("--manifest", default="integration/manifests/perceive-humanoid22-fire-scene.toml")
     args = parser.parse_args()
+    # the course, the robot and the head camera of the perception scenario, the camera carried by hand
+    manifest = gaitstack.load_manifest(args.manifest)
     registry = get_registry()
-    robot = RobotDescription.from_folder(registry.get("robots", "humanoid22").folder)
-    flat = registry.get("terrains", "flat")
-    terrains = [("flat", flat.factory(flat.params())), ("fire-scene", FireScene(FireSceneParams(start_x=3.0, gap=3.0)))]
-    camera = RGBDCamera(
-        RGBDCameraParams(mount_body="torso", mount_position=(0.11, 0.0, 0.5), pitch=28.0, noise=args.noise)
-    )
-    world = build_world(robot, terrains, seed=0, sensors=[("head", camera)])
+    robot = RobotDescription.from_folder(manifest.robot.spec.folder)
+    terrains = [(r.spec.name, r.spec.factory(r.params)) for r in manifest.terrains]
+    course = next(r.params for r in manifest.terrains if hasattr(r.params, "course_features"))
+    ramp, stairs = (start for start, _, _ in course.course_features()[:2])
+    places_x = (ramp - 2.2, ramp - 1.4, stairs - 2.2, stairs - 1.4)  # on the flat floor before each
+    camera = RGBDCamera(manifest.task.params.camera_params(noise=args.noise))
+    world = build_world(robot, terrains, seed=manifest.model.seed, sensors=[("head", camera)])
     camera.reset(world)
     spec = registry.get("perceptors", args.perceptor)
     perceptor = spec.factory(spec.params())
@@ -51,7 +53,7 @@ def main() -> None:
         "ground points 2-4.5 m (default)": [],
         "ground points 0.5-3 m": [],
     }
-    for x in PLACES_X:
+    for x in places_x:
         for y in LATERAL_M:
             for yaw_deg in YAWS_DEG:
                 yaw = math.radians(yaw_deg)
@@ -74,7 +76,8 @@ def main() -> None:
                 errors["ground points 0.5-3 m"].append(abs(math.degrees(ground_heading(pts, 0.5, 3.0) - truth)))
     camera.close()
     n = len(errors["mask (method)"])
-    print(f"{args.perceptor}, noise {args.noise}: {n} frames (x {PLACES_X} m, y {LATERAL_M} m, yaw {YAWS_DEG} deg)")
+    where = tuple(round(x, 2) for x in places_x)
+    print(f"{args.perceptor}, noise {args.noise}: {n} frames (x {where} m, y {LATERAL_M} m, yaw {YAWS_DEG} deg)")
     print("| heading from | mean abs error [deg] | worst [deg] | frames within 5 deg |")
     print("|---|---|---|---|")
     for name, e in errors.items():

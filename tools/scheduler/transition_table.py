@@ -6,8 +6,8 @@ standing pose to the crouching pose (the transition path walk -> stand -> crouch
 
 Switch points: ``--phases`` phases spread over the walk's cycle (the library primitive's reference on its control
 grid); the targets' velocity and acceleration there by central differences of the cycle. Durations from
-``transition_duration`` (the walk's cycle as the gait cycle), the same for both shapes. PD gains: the primitive's
-training manifest's ``kp`` (the gains its run plays), so the torque-rate proxy is ``kp x`` the jump of the target
+``transition_duration`` (the walk's cycle as the gait cycle), the same for both shapes. PD gains: the ``kp`` the
+primitive plays (its primitive.json), so the torque-rate proxy is ``kp x`` the jump of the target
 velocity per second (``transitions.smoothness``, sampled at 1 ms). Prints a markdown table: median and worst over the
 switch phases, and the quintic's share of the linear's.
 """
@@ -15,9 +15,6 @@ switch phases, and the quintic's share of the linear's.
 from __future__ import annotations
 
 import argparse
-import json
-import tomllib
-from pathlib import Path
 
 import numpy as np
 
@@ -31,17 +28,10 @@ def main() -> None:
     parser.add_argument("--phases", type=int, default=24)
     parser.add_argument("--primitive", default="humanoid22-walk")
     args = parser.parse_args()
-    folder = find_primitive(args.primitive).folder
-    meta = json.loads((folder / "primitive.json").read_text())
+    primitive = find_primitive(args.primitive)
+    folder, meta = primitive.folder, primitive.meta
     robot = RobotDescription.from_folder(get_registry().get("robots", meta["robot"]).folder)
-    names = list(robot.joint_names)
-    manifest = tomllib.loads(Path(meta["training"]["manifest"]).read_text())
-    groups = robot.config.joint_groups
-    kp_table = manifest["task"]["params"]["env"]["kp"]
-    kp = np.zeros(len(names))
-    for group, joints in groups.items():
-        for joint, gain in zip(joints, kp_table[group], strict=True):
-            kp[names.index(joint)] = gain
+    kp = np.asarray(meta["action"]["kp"])  # (n,) the gains the primitive plays, per joint
     pose = {name: np.array(robot.pose(name)) for name in ("stand", "crouch")}
     ref = np.load(folder / meta["reference"]["file"])["q"]  # (T, n) one cycle on the control grid
     dt = float(meta["reference"]["control_dt"])
@@ -59,9 +49,7 @@ def main() -> None:
     linear = smoothness(JointTrajectory(pose["stand"], pose["crouch"], T, "linear"), kp)
     quintic = smoothness(JointTrajectory(pose["stand"], pose["crouch"], T, "quintic"), kp)
     cases["stand -> crouch"].append((linear, quintic, T))
-    print(
-        f"{args.primitive}: {args.phases} switch phases over its {period:.2f} s cycle; kp from {meta['training']['manifest']}"
-    )
+    print(f"{args.primitive}: {args.phases} switch phases over its {period:.2f} s cycle; kp from its primitive.json")
     print(
         "| transition | duration [s] | peak jerk linear / quintic [rad/s^3] | quintic / linear | "
         "peak torque rate linear / quintic [N m/s] | quintic / linear |"

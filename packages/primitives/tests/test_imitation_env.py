@@ -12,6 +12,7 @@ from gaitstack.errors import GaitstackError
 from gaitstack_primitives.env_params import LocomotionEnvParams
 from gaitstack_primitives.locomotion_batch import LocomotionBatch
 from gaitstack_primitives.locomotion_env import LocomotionEnv
+from gaitstack_primitives.reference_curriculum import ReferenceCurriculum
 from gymnasium.utils.env_checker import check_env
 
 WALK = dict(
@@ -404,7 +405,16 @@ def test_a_reference_curriculum_moves_from_one_derivation_of_a_clip_to_another()
     blend = {"blend_from": "walk", "blend_start": 1000, "blend_samples": 4000}
     batch = LocomotionBatch(_params(reference="walk-crouched-10", imitation=blend), 1)
     assert batch.blend_weight == 0.0 and np.array_equal(batch.reference.q, walk.q)  # starts as blend_from
-    assert [batch.blend_at(t) for t in (0, 1000, 3000, 5000, 9000)] == [0.0, 0.0, 0.5, 1.0, 1.0]
+    curriculum = ReferenceCurriculum(batch.p.imitation, 0)
+    assert [curriculum.advance(t) for t in (0, 1000, 3000, 5000, 9000)] == [0.0, 0.0, 0.5, 1.0, 1.0]
+    gated = ReferenceCurriculum(batch.p.imitation.model_copy(update={"blend_gate": 0.25}), 0)
+    gated.advance(3000)
+    gated.judge(0.5)  # an evaluation with half its episodes fallen: the blend waits
+    assert gated.advance(4000) == 0.5 and gated.state() == {"progress": 2000, "open": False, "weight": 0.5}
+    gated.judge(0.25)
+    assert gated.advance(4400) == pytest.approx(0.6)
+    resumed = ReferenceCurriculum(batch.p.imitation, 4400, gated.state())
+    assert resumed.advance(4800) == pytest.approx(0.7)  # a resumed run goes on from the saved progress
     batch.set_blend(0.5)
     assert np.allclose(batch.reference.root_height, (walk.root_height + low.root_height) / 2)
     assert np.allclose(batch._q_mean, (walk.q.mean(axis=0) + low.q.mean(axis=0)) / 2)
@@ -417,6 +427,17 @@ def test_a_reference_curriculum_moves_from_one_derivation_of_a_clip_to_another()
     assert "env.imitation.blend_from" in str(err.value)
 
 
+def _crouch_curriculum_manifest(tmp_path: Path, total: int, imitation: str) -> str:
+    """The tiny imitation training on the crouched walk, with ``env.imitation = { <imitation> }`` and
+    evaluations of 2 held-out episodes every 1024 samples."""
+    text = IMITATION_TRAIN.format(total=total, state=tmp_path / "state", library=tmp_path / "library")
+    text = text.replace('reference = "walk"\n', 'reference = "walk-crouched-10"\n')
+    text = text.replace("[task.params.env.rewards]", f"imitation = {{ {imitation} }}\n[task.params.env.rewards]")
+    return text.replace(
+        "checkpoint_every = 8192", "checkpoint_every = 8192\nevaluation = { every = 1024, episodes = 2, seed = 7 }"
+    )
+
+
 @pytest.mark.slow
 def test_a_reference_curriculum_keeps_the_library_to_the_full_reference(tmp_path):
     """The walk blended into the crouched walk over the first 2048 samples, evaluated every 1024: the
@@ -426,15 +447,7 @@ def test_a_reference_curriculum_keeps_the_library_to_the_full_reference(tmp_path
 
     from gaitstack import api
 
-    text = IMITATION_TRAIN.format(total=5120, state=tmp_path / "state", library=tmp_path / "library")
-    text = text.replace('reference = "walk"\n', 'reference = "walk-crouched-10"\n')
-    text = text.replace(
-        "[task.params.env.rewards]",
-        "imitation = { blend_from = 'walk', blend_start = 0, blend_samples = 2048 }\n[task.params.env.rewards]",
-    )
-    text = text.replace(
-        "checkpoint_every = 8192", "checkpoint_every = 8192\nevaluation = { every = 1024, episodes = 2, seed = 7 }"
-    )
+    text = _crouch_curriculum_manifest(tmp_path, 5120, "blend_from = 'walk', blend_start = 0, blend_samples = 2048")
     metrics = api.run_job(api.loads_manifest(text), out=tmp_path / "run")
     assert metrics["selected"]["timesteps"] >= 2048
     meta = json.loads((tmp_path / "library/humanoid22-tiny/primitive.json").read_text())
@@ -459,18 +472,10 @@ def test_a_gated_reference_curriculum_waits_for_the_policy(tmp_path):
 
     from gaitstack import api
 
-    text = IMITATION_TRAIN.format(total=4096, state=tmp_path / "state", library=tmp_path / "library")
-    text = text.replace('reference = "walk"\n', 'reference = "walk-crouched-10"\n')
-    text = text.replace(
-        "[task.params.env.rewards]",
-        "imitation = { blend_from = 'walk', blend_samples = 2048, blend_gate = 0.0 }\n[task.params.env.rewards]",
-    )
-    text = text.replace(
-        "checkpoint_every = 8192", "checkpoint_every = 8192\nevaluation = { every = 1024, episodes = 2, seed = 7 }"
-    )
+    text = _crouch_curriculum_manifest(tmp_path, 4096, "blend_from = 'walk', blend_samples = 2048, blend_gate = 0.0")
     metrics = api.run_job(api.loads_manifest(text), out=tmp_path / "run")
     saved = json.loads((tmp_path / "state" / "state.json").read_text())["blend"]
     assert saved == {"progress": 1024, "open": False, "weight": 0.5}
     assert metrics["selected"] is None
-    with pytest.raises(GaitstackError, match="blend_gate advances the reference curriculum"):
-        api.run_job(api.loads_manifest(text.replace("evaluation = {", "# evaluation = {")), out=tmp_path / "bad")
+    with pytest.raises(GaitstackError, match="blend_gate advances the reference curriculum"):  # at validation
+        api.loads_manifest(text.replace("evaluation = {", "# evaluation = {"))

@@ -64,6 +64,18 @@ class PerceiveCourseParams(Params):
     noise: str = Field("heavy", pattern="^(none|light|heavy)$", description="camera noise profile")
     video: bool = Field(True, description="write masks.mp4")
 
+    def camera_params(self, noise: str | None = None) -> RGBDCameraParams:
+        """The head camera these settings describe (``noise``: another profile than theirs)."""
+        return RGBDCameraParams(
+            width=self.width,
+            height=self.height,
+            fov_y=self.fov_y,
+            mount_body=self.mount_body,
+            mount_position=self.mount_position,
+            pitch=self.pitch,
+            noise=noise or self.noise,
+        )
+
 
 def course_truth(terrains: list[tuple[str, Any]]) -> list[tuple[float, float, str]]:
     """(start, end, class) of every feature of the course, sorted by start [m]. A composite course
@@ -106,17 +118,7 @@ class PerceiveCourse(Job):
             )
         robot = RobotDescription.from_folder(manifest.robot.spec.folder)
         terrains = [(r.spec.name, r.spec.factory(r.params)) for r in manifest.terrains]
-        camera = RGBDCamera(
-            RGBDCameraParams(
-                width=p.width,
-                height=p.height,
-                fov_y=p.fov_y,
-                mount_body=p.mount_body,
-                mount_position=p.mount_position,
-                pitch=p.pitch,
-                noise=p.noise,
-            )
-        )
+        camera = RGBDCamera(p.camera_params())
         world = build_world(robot, terrains, seed=manifest.model.seed, sensors=[("head", camera)])
         camera.reset(world)
         features = course_truth([(r.spec.name, r.params) for r in manifest.terrains])

@@ -252,13 +252,6 @@ class LocomotionBatch:
         self.reference = start.blended(target, self.blend_weight)
         self._q_mean = self.reference.q.mean(axis=0)
 
-    def blend_at(self, timesteps: int) -> float:
-        """The reference curriculum's weight after ``timesteps`` training samples (1 without one)."""
-        if self._blend_pair is None:
-            return 1.0
-        im = self.p.imitation
-        return float(np.clip((timesteps - im.blend_start) / im.blend_samples, 0.0, 1.0))
-
     def _load_reference(self, value: str, where: str = "env.reference") -> ReferenceMotion:
         """The reference named by ``env.reference``: a path, or a bare name for the robot folder's
         ``references/<name>.npz``."""

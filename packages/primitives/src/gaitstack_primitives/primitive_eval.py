@@ -110,7 +110,7 @@ def evaluate_manifest(
             "flight_share": float(np.mean(~result.recording.foot_contact.any(axis=1))) if result.recording.n else 0.0,
         }
         features = [f"{i}:{name}" for i, (name, _) in enumerate(stack.world.terrains)]
-        touched = result.recording.terrain_contact.any(axis=0) if result.recording.n else []
+        touched = result.recording.terrain_contact.any(axis=0) if result.recording.n else np.zeros(len(features), bool)
         row["touched"] = [f for f, hit in zip(features, touched, strict=True) if hit]
         if cross_x is not None:
             row["max_x_m"] = float(result.recording.base_pos[:, 0].max()) if result.recording.n else float("nan")

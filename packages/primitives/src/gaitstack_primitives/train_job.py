@@ -25,11 +25,12 @@ from typing import Any, Literal
 
 import numpy as np
 from gaitstack import GaitstackError, Job, JobContext, Params
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from gaitstack_primitives.env_params import LocomotionEnvParams
 from gaitstack_primitives.learning_curve_csv import write_learning_curve
 from gaitstack_primitives.policy_evaluation import BestPolicy, EvaluationParams, evaluate_policy, score
+from gaitstack_primitives.reference_curriculum import ReferenceCurriculum
 from gaitstack_primitives.training_state import find_training_state, load_training_state, save_training_state
 
 
@@ -229,6 +230,15 @@ class TrainPrimitiveParams(Params):
         "statistics and a fresh optimiser; needs a state trained with evaluation)",
     )
 
+    @model_validator(mode="after")
+    def _a_gate_needs_evaluations(self) -> TrainPrimitiveParams:
+        if self.env.imitation.blend_gate is not None and self.evaluation is None:
+            raise ValueError(
+                "env.imitation.blend_gate advances the reference curriculum on held-out evaluations; there are "
+                "none: add evaluation = { every = ..., episodes = ... }, or drop blend_gate"
+            )
+        return self
+
 
 ACTIVATIONS = {"leaky_relu": "LeakyReLU", "elu": "ELU", "tanh": "Tanh", "relu": "ReLU"}
 
@@ -304,8 +314,7 @@ class TrainPrimitive(Job):
             if p.init_policy == "best":
                 _start_from_best(kept, model, init)
             _revive_constant_inputs(vecnorm)
-        # a gated reference curriculum's progress [samples] travels with a resumed run's state (a fine-tune
-        # starts its own); a run without it saved resumes where the schedule would be
+        # a reference curriculum's progress travels with a resumed run's state (a fine-tune starts its own)
         saved_blend = state.get("blend") if ckpt is not None else None
         state = {k: state[k] for k in ("curve", "wall_s", "total") if k in state}
         state["total"] = total
@@ -325,24 +334,12 @@ class TrainPrimitive(Job):
         )
 
         im = env_params.imitation
-        if im.blend_gate is not None and evaluation is None:
-            raise GaitstackError(
-                "env.imitation.blend_gate advances the reference curriculum on held-out evaluations; there are none",
-                where="task.params.evaluation",
-                fix="Add evaluation = { every = ..., episodes = ... }, or drop blend_gate",
-            )
-        blend = saved_blend or {"progress": max(int(model.num_timesteps) - im.blend_start, 0), "open": True}
-        blend["last"] = int(model.num_timesteps)
+        curriculum = ReferenceCurriculum(im, int(model.num_timesteps), saved_blend) if im.blend_from else None
 
         def follow_blend(timesteps: int) -> None:  # a reference curriculum: training and held-out envs alike
-            if im.blend_gate is None:
-                w = venv.batch.blend_at(timesteps)
-            else:  # the samples since the last call count while the gate is open
-                if blend["open"] and timesteps >= im.blend_start:
-                    blend["progress"] += timesteps - max(blend["last"], im.blend_start)
-                blend["last"] = timesteps
-                w = float(np.clip(blend["progress"] / im.blend_samples, 0.0, 1.0))
-                state["blend"] = {"progress": int(blend["progress"]), "open": bool(blend["open"]), "weight": w}
+            assert curriculum is not None
+            w = curriculum.advance(timesteps)
+            state["blend"] = curriculum.state()
             for env in (venv, eval_env):
                 if env is not None:
                     env.batch.set_blend(w)
@@ -356,8 +353,8 @@ class TrainPrimitive(Job):
             kept = best.offer(model, vecnorm, model.num_timesteps, value, metrics) if full else False
             if venv.batch.blend_weight < 1.0:
                 metrics["blend"] = venv.batch.blend_weight
-            if im.blend_gate is not None:
-                blend["open"] = metrics["fell_share"] <= im.blend_gate
+            if curriculum is not None:
+                curriculum.judge(metrics["fell_share"])
             if state["curve"]:
                 state["curve"][-1].update({f"eval/{k}": v for k, v in metrics.items()} | {"eval/best": float(kept)})
 
@@ -373,9 +370,9 @@ class TrainPrimitive(Job):
             max_action_std=p.ppo.max_action_std,
             evaluate=evaluate if evaluation is not None else None,
             evaluate_every=evaluation.every if evaluation is not None else None,
-            before_rollout=follow_blend if env_params.imitation.blend_from else None,
+            before_rollout=follow_blend if curriculum is not None else None,
         )
-        if env_params.imitation.blend_from:
+        if curriculum is not None:
             follow_blend(start_steps)  # before the first rollout's episodes start
         if total > start_steps:
             model.learn(

@@ -143,16 +143,8 @@ class GaitScheduler:
             if p.leave_frames == 0 or self._flat_streak >= p.leave_frames:
                 target = self._flat_gait
         if target != self.gait and t - self._last_switch_t >= p.min_dwell:
-            self.switches.append(
-                Switch(
-                    t,
-                    self.gait,
-                    target,
-                    seen.label if seen else estimate.label,
-                    (seen or estimate).boundary_distance,
-                    (seen or estimate).confidence,
-                )
-            )
+            cause = seen or estimate  # the read the switch acts on
+            self.switches.append(Switch(t, self.gait, target, cause.label, cause.boundary_distance, cause.confidence))
             self.gait, self._last_switch_t = target, t
         return self.gait
 
