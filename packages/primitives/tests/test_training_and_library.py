@@ -194,6 +194,8 @@ def test_eval_scores_episodes_and_every_matching_automaton(trained, tmp_path):
     assert (tmp_path / "eval" / "episode-0" / "metrics.json").is_file()
     data = json.loads((tmp_path / "eval" / "eval.json").read_text())
     assert len(data["episodes"]) == 2 and data["episodes"][0]["base_yaw"] != data["episodes"][1]["base_yaw"]
+    for axis in ("vx", "vy"):  # the summary's tracking errors are the episodes' means
+        assert summary[f"mean_{axis}_error"] == pytest.approx(np.mean([e[f"{axis}_error"] for e in data["episodes"]]))
 
 
 @pytest.mark.slow

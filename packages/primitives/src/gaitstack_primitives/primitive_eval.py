@@ -144,6 +144,7 @@ def evaluate_manifest(
         "fall_times_s": [round(r["episode_s"], 2) for r in rows if r["fell"]],
         "mean_vx_error": float(np.mean([r["vx_error"] for r in rows])),
         "max_vx_error": float(np.max([r["vx_error"] for r in rows])),
+        "mean_vy_error": float(np.mean([r["vy_error"] for r in rows])),
         "mean_lateral_drift_m": float(np.mean([r["lateral_drift_m"] or 0.0 for r in rows])),
         "max_lateral_drift_m": float(np.max([r["lateral_drift_m"] or 0.0 for r in rows])),
         "mean_abs_heading_change_rad": float(np.mean([abs(r["heading_change_rad"] or 0.0) for r in rows])),
