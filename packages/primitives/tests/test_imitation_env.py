@@ -479,3 +479,41 @@ def test_a_gated_reference_curriculum_waits_for_the_policy(tmp_path):
     assert metrics["selected"] is None
     with pytest.raises(GaitstackError, match="blend_gate advances the reference curriculum"):  # at validation
         api.loads_manifest(text.replace("evaluation = {", "# evaluation = {"))
+
+
+def test_a_primitive_takes_over_one_on_the_same_cycle_mid_stride():
+    """A scheduler's switch between two imitation primitives of one clip (the library's humanoid22 walk and crouch):
+    the phase clock and the previous actions carry on, and the reference moves from the walk's to the crouch's
+    over handover_s instead of jumping (with handover_s = 0 it jumps)."""
+    import gaitstack
+    from gaitstack.sim.state_reader import StateReader
+    from gaitstack_primitives.primitive_controller import PrimitiveController, PrimitiveParams
+
+    manifest = gaitstack.loads_manifest(
+        'name = "handover"\n[robot]\nname = "humanoid22"\n[controller]\nname = "primitive"\n'
+        'params = { name = "humanoid22-walk" }\n[task]\nname = "stand"\n[run]\nphysics_dt = 0.004\ncontrol_dt = 0.02\n'
+    )
+    world = gaitstack.build(manifest).world
+    state = StateReader(world).read(world.make_data())
+    context = gaitstack.ControlContext(world.robot, world, 0.004, 0.02, 0)
+    command = gaitstack.VelocityCommand(0.5, 0.0, 0.0)
+    walk = PrimitiveController(PrimitiveParams(name="humanoid22-walk"))
+    walk.reset(context, state)
+    for _ in range(17):  # into the stride
+        walk.compute(state, command)
+    targets = {}
+    for handover_s in (0.0, 1.0):
+        crouch = PrimitiveController(PrimitiveParams(name="humanoid22-crouch", handover_s=handover_s))
+        crouch.takeover(walk, context, state)
+        assert crouch.same_cycle(walk)
+        assert crouch.phase_s == pytest.approx(walk.phase_s) and crouch.phase_s > 0.2
+        assert np.array_equal(crouch.obs.a1, walk.obs.a1)
+        targets[handover_s] = [crouch.compute(state, command).q for _ in range(60)]
+        assert crouch._handover is None  # over after 1 s (50 ticks)
+    jump, smooth = np.asarray(targets[0.0]), np.asarray(targets[1.0])
+    knee = world.robot.joint_names.index("L_knee")
+    # the same actions (same observations) on both: the targets differ by the reference blend only, all of it at the
+    # first tick for the jump, almost none for the handover; equal once the handover is over
+    walk_gap = np.abs(jump[0] - smooth[0])[knee]
+    assert walk_gap > 0.05
+    assert np.allclose(jump[-5:], smooth[-5:])

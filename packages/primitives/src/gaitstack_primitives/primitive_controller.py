@@ -32,6 +32,13 @@ from gaitstack_primitives.run_observation import RunObservation
 
 class PrimitiveParams(Params):
     name: str = Field(..., description="gait-library entry (e.g. aliengo-trot) or a primitive folder")
+    handover_s: float = Field(
+        1.27,
+        ge=0,
+        description="taking over from an imitation primitive on the same cycle (a scheduler's switch): seconds over "
+        "which the reference moves from the previous primitive's to this one's (smoothstep; 0: at once); the default "
+        "is humanoid22's walk cycle",
+    )
 
 
 class PrimitiveController(Controller):
@@ -114,6 +121,7 @@ class PrimitiveController(Controller):
         self.stride_mask = stride_mask(prim.meta["action"]["joint_names"], info.get("stride_joints", []))
         self.ref_info = info
         self.phase_s = 0.0
+        self._handover: tuple[np.ndarray, np.ndarray, float] | None = None  # (reference, its mean, seconds in)
 
     def _phase_rate(self, vx: float) -> float:
         info = self.ref_info
@@ -149,10 +157,25 @@ class PrimitiveController(Controller):
         stride, q_ref = self._stride(command.vx), self.reference[self._reference_index()]
         if stride != 1.0:
             q_ref = scaled_reference(q_ref, self.reference_mean, stride, self.stride_mask)
+        if self._handover is not None:
+            q_ref = self._handed_over(q_ref, stride)
         base = q_ref if self.ref_info["residual"] else self.q_default
         q = base + self.scale * a
         zeros = np.zeros_like(q)
         return JointCommand(q, zeros, self.kp, self.kd, zeros)
+
+    def _handed_over(self, q_ref: np.ndarray, stride: float) -> np.ndarray:
+        """The reference during a handover: the previous primitive's at this phase blended into ``q_ref``."""
+        assert self._handover is not None
+        reference, mean, elapsed = self._handover
+        elapsed += self.control_dt
+        s = min(elapsed / self.p.handover_s, 1.0)
+        w = 3.0 * s * s - 2.0 * s * s * s
+        self._handover = None if s >= 1.0 else (reference, mean, elapsed)
+        q_prev = reference[self._reference_index()]
+        if stride != 1.0:
+            q_prev = scaled_reference(q_prev, mean, stride, self.stride_mask)
+        return (1.0 - w) * q_prev + w * q_ref
 
     def compute(self, state: RobotState, command: VelocityCommand) -> JointCommand:
         if self.reference is not None:
@@ -165,6 +188,34 @@ class PrimitiveController(Controller):
         q = self.q_default + self.scale * a
         zeros = np.zeros_like(q)
         return JointCommand(q, zeros, self.kp, self.kd, zeros)
+
+    def takeover(self, previous: Controller, context: ControlContext, state: RobotState) -> None:
+        """Take over from ``previous`` mid-motion (a gait scheduler's switch): reset, then, where both are imitation
+        primitives on the same cycle (equal period and samples: derivations of one clip, e.g. the walk and the walk
+        retargeted crouched), carry the phase clock and the previous actions on instead of restarting at phase 0.
+        A restart puts the legs' targets at the cycle's start wherever the stride is (humanoid22 walk -> crouch
+        before the fire scene's passage: a fall 1.6 s after the switch, tilted 62 deg); with the phase carried on
+        but the crouch's reference at once, the pelvis sank from 0.85 to 0.6 m within 0.4 s. So the reference moves
+        from the previous one's to this one's over ``handover_s`` (``w = 3 s^2 - 2 s^3``, ``s = t / handover_s``),
+        as the training's reference curriculum moved it."""
+        self.reset(context, state)
+        if not (isinstance(previous, PrimitiveController) and self.same_cycle(previous)):
+            return
+        self.phase_s = float(np.mod(previous.phase_s, self.ref_info["period_s"]))
+        self.obs.a1, self.obs.a2 = previous.obs.a1.copy(), previous.obs.a2.copy()
+        if self.p.handover_s > 0:
+            self._handover = (previous.reference, previous.reference_mean, 0.0)
+
+    def same_cycle(self, other: PrimitiveController) -> bool:
+        """Whether ``other`` replays a reference cycle of this one's period and samples (phase carries over)."""
+        if self.reference is None or getattr(other, "reference", None) is None:
+            return False
+        mine, theirs = self.ref_info, other.ref_info
+        return bool(
+            abs(mine["period_s"] - theirs["period_s"]) < 1e-6
+            and mine["samples"] == theirs["samples"]
+            and len(self.q_default) == len(other.q_default)
+        )
 
     def signals(self) -> dict:
         out = {"action": self.obs.a1[0].copy()}  # the action just taken
