@@ -71,6 +71,18 @@ def test_tracking_kernel_scale_is_a_parameter():
         RewardTable.from_config({"lin_vel_xy_tracking": {"params": {"scale": -1.0}}})
 
 
+def test_yaw_rate_tracking_follows_the_heading_held_command_when_asked():
+    # batch(): yaw rates 0.3 and 0 rad/s at a raw yaw-rate command of 0; the policy was shown 0.3 and -0.5
+    b = batch()
+    b.held_command = np.array([[1.0, 0.0, 0.3], [0.5, 0.5, -0.5]])
+    raw = RewardTable.from_config({"ang_vel_z_tracking": {"weight": 1.0}})(b)[1]["ang_vel_z_tracking"]
+    held = RewardTable.from_config({"ang_vel_z_tracking": {"weight": 1.0, "params": {"heading_held": True}}})(b)[1]
+    assert np.allclose(raw, [np.exp(-4.0 * 0.09), 1.0])
+    assert np.allclose(held["ang_vel_z_tracking"], [1.0, np.exp(-4.0 * 0.25)])
+    with pytest.raises(GaitstackError, match="held_command"):  # a batch without it says so
+        RewardTable.from_config({"ang_vel_z_tracking": {"params": {"heading_held": True}}})(batch())
+
+
 def test_default_weights_are_the_issues():
     table = RewardTable.from_config({"lin_vel_xy_tracking": {}, "terminal": {}, "torques": {}})
     assert table.weights == {"lin_vel_xy_tracking": 10.0, "terminal": -200.0, "torques": -1e-4}

@@ -516,6 +516,8 @@ class LocomotionBatch:
         fallen = (up_z < self.cos_max_tilt) | (height < self.min_height)
         forbidden = self.forbidden | (fallen if self.p.terminate_on_fall else False)
         rpy = quat_to_rpy(quat)
+        # the command the policy acted on (its yaw rate with the heading correction of the error before this step)
+        held = observed_command(self.command, self.yaw_error, self.p.heading_gain, self.p.heading_rate_limit)
         self.heading += self.command[:, 2] * self.control_dt
         self.commanded_m += np.linalg.norm(self.command[:, :2], axis=1) * self.control_dt
         self.yaw_error = wrap_angle(self.heading - rpy[:, 2])
@@ -524,6 +526,7 @@ class LocomotionBatch:
         q = self.qpos[:, ix.joint_qpos]
         batch = RewardBatch(
             command=self.command,
+            held_command=held,
             base_lin_vel=lin_body,
             base_ang_vel=self.qvel[:, ix.base_dof + 3 : ix.base_dof + 6],
             yaw_error=self.yaw_error,

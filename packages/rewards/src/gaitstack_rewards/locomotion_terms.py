@@ -50,11 +50,22 @@ def lin_vel_xy_tracking(b: RewardBatch, scale: float = 0.8) -> np.ndarray:
 
 class YawTrackingScaleParams(Params):
     scale: float = Field(4.0, gt=0, description="kernel sharpness c of exp(-c (omega_d - omega_z)^2) [s^2/rad^2]")
+    heading_held: bool = Field(
+        False,
+        description="track the yaw rate the policy was shown (heading hold: omega_d + clip(k e)), legged_gym's heading "
+        "mode, instead of the raw command omega_d",
+    )
 
 
-def ang_vel_z_tracking(b: RewardBatch, scale: float = 4.0) -> np.ndarray:
-    """exp(-scale (omega_d - omega_z)^2) (B,): yaw-rate command tracking [rad/s], scale [s^2/rad^2]."""
-    err = b.need("command", "ang_vel_z_tracking")[:, 2] - b.need("base_ang_vel", "ang_vel_z_tracking")[:, 2]
+def ang_vel_z_tracking(b: RewardBatch, scale: float = 4.0, heading_held: bool = False) -> np.ndarray:
+    """exp(-scale (omega_d - omega_z)^2) (B,): yaw-rate command tracking [rad/s], scale [s^2/rad^2].
+
+    ``heading_held``: omega_d is the yaw rate of the command the policy observed (``held_command``: with heading hold
+    the commanded rate plus the heading correction), as legged_gym's heading mode rewards it. Against the raw rate,
+    a policy shown a correction it is not paid to follow can learn to ignore the yaw input: aliengo's trot fine-tuned
+    with heading hold turned at 0.2 rad/s whatever the yaw-rate command (-1, 0 or 1 rad/s) after 11 M samples."""
+    command = b.need("held_command" if heading_held else "command", "ang_vel_z_tracking")
+    err = command[:, 2] - b.need("base_ang_vel", "ang_vel_z_tracking")[:, 2]
     return np.exp(-scale * err * err)
 
 

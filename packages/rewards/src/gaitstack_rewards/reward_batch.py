@@ -38,6 +38,7 @@ from gaitstack import GaitstackError
 @dataclass
 class RewardBatch:
     command: np.ndarray | None = None
+    held_command: np.ndarray | None = None  # (B, 3) the command as the policy saw it (heading hold's yaw rate)
     base_lin_vel: np.ndarray | None = None
     base_ang_vel: np.ndarray | None = None
     yaw_error: np.ndarray | None = None
