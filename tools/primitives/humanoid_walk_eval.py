@@ -17,8 +17,6 @@ the heading change.
 from __future__ import annotations
 
 import argparse
-import json
-import shutil
 import tomllib
 from pathlib import Path
 
@@ -76,7 +74,7 @@ def _overrides(case: dict, manifest: Path) -> dict:
 
 
 def main() -> None:
-    from gaitstack_primitives.primitive_eval import evaluate_manifest
+    from gaitstack_primitives.primitive_eval import evaluate_cases
 
     parser = argparse.ArgumentParser()
     parser.add_argument("--gait", default="walk", choices=list(GAITS))
@@ -89,17 +87,13 @@ def main() -> None:
     cases, manifest_name, cross_x = GAITS[args.gait]
     manifest = Path(args.manifest) if args.manifest else _manifest(manifest_name)
     results = Path(args.results or f"results/primitives/eval-humanoid22-{args.gait}")
-    rows = []
+    chosen = {}
     for case in args.cases or list(cases):
         overrides = _overrides(cases[case], manifest)
         if args.primitive:
             overrides["controller.params.name"] = args.primitive
-        out = Path("runs") / f"eval-humanoid22-{args.gait}-{case}"
-        summary = evaluate_manifest(manifest, args.episodes, out, overrides=overrides, cross_x=cross_x)
-        (results / case).mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(out / "eval.json", results / case / "eval.json")
-        rows.append((case, summary))
-        print(case, json.dumps({k: v for k, v in summary.items() if isinstance(v, (int, float))}), flush=True)
+        chosen[case] = (overrides, cross_x)
+    rows = evaluate_cases(manifest, chosen, args.episodes, results, f"eval-humanoid22-{args.gait}")
     print(f"\n{args.episodes} episodes per case ({manifest})")
     course = "crossed | touched bar / walls | " if cross_x is not None else ""
     print(

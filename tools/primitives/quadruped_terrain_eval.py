@@ -20,110 +20,64 @@ Each case's eval.json goes to <results>/<case>/ (the run folders of the first ep
 from __future__ import annotations
 
 import argparse
-import json
-import shutil
 from pathlib import Path
 
 WIDE = 3.0  # the courses' width [m]: wider than the flat trot's old lateral drift over their length
+
+
+def _command(vx: float, vy: float = 0.0, yaw_rate: float = 0.0) -> tuple[dict, None]:
+    return {"task.params.command": [vx, vy, yaw_rate]}, None
+
+
+def _ground(*features: dict) -> dict:
+    """The flat ground with these terrain features on it."""
+    return {"world.terrain": [{"name": "flat"}, *features]}
+
+
+def _rough(std: float) -> tuple[dict, None]:
+    """Smoothed noise of standard deviation ``std`` [m] from x = 1 to 13 m."""
+    patch = {"mode": "rough", "center": [7.0, 0.0], "size": [12.0, 6.0], "amplitude": std}
+    return _ground({"name": "heightfield", "params": patch}), None
+
+
+def _up_and_down(name: str, up: dict, down: dict, cross_x: float) -> tuple[dict, float]:
+    """A ``name`` feature up, then the same down (``direction = "down"``), both ``WIDE`` wide."""
+    return _ground(
+        {"name": name, "params": {**up, "width": WIDE}},
+        {"name": name, "params": {**down, "width": WIDE, "direction": "down"}},
+    ), cross_x
+
+
+STEPS = {"step_height": 0.08, "step_depth": 0.3, "count": 6}
 CASES: dict[str, tuple[dict, float | None]] = {  # overrides, the x a crossing must pass [m] (None: no course)
-    "vx+0.5": ({"task.params.command": [0.5, 0.0, 0.0]}, None),
-    "vx+1.0": ({"task.params.command": [1.0, 0.0, 0.0]}, None),
-    "vx+1.5": ({"task.params.command": [1.5, 0.0, 0.0]}, None),
-    "vx-1.0": ({"task.params.command": [-1.0, 0.0, 0.0]}, None),
-    "vy+0.6": ({"task.params.command": [0.0, 0.6, 0.0]}, None),
-    "vy-0.6": ({"task.params.command": [0.0, -0.6, 0.0]}, None),
-    "yaw+1.0": ({"task.params.command": [0.0, 0.0, 1.0]}, None),
-    "yaw-1.0": ({"task.params.command": [0.0, 0.0, -1.0]}, None),
-    "mixed": ({"task.params.command": [0.8, 0.3, -0.5]}, None),
-    "rough3": (
-        {
-            "world.terrain": [
-                {"name": "flat"},
-                {
-                    "name": "heightfield",
-                    "params": {"mode": "rough", "center": [7.0, 0.0], "size": [12.0, 6.0], "amplitude": 0.015},
-                },
-            ]
-        },
-        None,
-    ),
-    "rough-std2": (
-        {
-            "world.terrain": [
-                {"name": "flat"},
-                {
-                    "name": "heightfield",
-                    "params": {"mode": "rough", "center": [7.0, 0.0], "size": [12.0, 6.0], "amplitude": 0.02},
-                },
-            ]
-        },
-        None,
-    ),
-    "slope15": (
-        {
-            "world.terrain": [
-                {"name": "flat"},
-                {
-                    "name": "slope",
-                    "params": {"angle": 15.0, "start_x": 1.5, "length": 2.0, "plateau": 1.5, "width": WIDE},
-                },
-                {
-                    "name": "slope",
-                    "params": {
-                        "angle": 15.0,
-                        "start_x": 5.0,
-                        "length": 2.0,
-                        "plateau": 0.0,
-                        "width": WIDE,
-                        "direction": "down",
-                    },
-                },
-            ]
-        },
+    "vx+0.5": _command(0.5),
+    "vx+1.0": _command(1.0),
+    "vx+1.5": _command(1.5),
+    "vx-1.0": _command(-1.0),
+    "vy+0.6": _command(0.0, 0.6),
+    "vy-0.6": _command(0.0, -0.6),
+    "yaw+1.0": _command(0.0, 0.0, 1.0),
+    "yaw-1.0": _command(0.0, 0.0, -1.0),
+    "mixed": _command(0.8, 0.3, -0.5),
+    "rough3": _rough(0.015),
+    "rough-std2": _rough(0.02),
+    "slope15": _up_and_down(
+        "slope",
+        {"angle": 15.0, "start_x": 1.5, "length": 2.0, "plateau": 1.5},
+        {"angle": 15.0, "start_x": 5.0, "length": 2.0, "plateau": 0.0},
         7.5,
     ),
-    "stairs8": (
-        {
-            "world.terrain": [
-                {"name": "flat"},
-                {
-                    "name": "stairs",
-                    "params": {
-                        "step_height": 0.08,
-                        "step_depth": 0.3,
-                        "count": 6,
-                        "start_x": 1.5,
-                        "landing": 1.5,
-                        "width": WIDE,
-                    },
-                },
-                {
-                    "name": "stairs",
-                    "params": {
-                        "step_height": 0.08,
-                        "step_depth": 0.3,
-                        "count": 6,
-                        "start_x": 4.8,
-                        "landing": 0.0,
-                        "width": WIDE,
-                        "direction": "down",
-                    },
-                },
-            ]
-        },
-        7.0,
+    "stairs8": _up_and_down(
+        "stairs", {**STEPS, "start_x": 1.5, "landing": 1.5}, {**STEPS, "start_x": 4.8, "landing": 0.0}, 7.0
     ),
-    "push20Ns": (
-        {"task.params.pushes": [{"time": 5.0, "impulse": [0.0, 20.0, 0.0], "duration": 0.1}]},
-        None,
-    ),
+    "push20Ns": ({"task.params.pushes": [{"time": 5.0, "impulse": [0.0, 20.0, 0.0], "duration": 0.1}]}, None),
     "friction0.3": ({"world.terrain": [{"name": "flat", "params": {"friction": 0.3}}]}, None),
 }
 FORWARD = {"task.params.command": [1.0, 0.0, 0.0]}  # the terrain cases' command unless they set one
 
 
 def main() -> None:
-    from gaitstack_primitives.primitive_eval import evaluate_manifest
+    from gaitstack_primitives.primitive_eval import evaluate_cases
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--manifest", default="integration/manifests/primitive-aliengo-trot.toml")
@@ -137,18 +91,14 @@ def main() -> None:
         raise SystemExit(f"unknown cases {unknown}; the cases: {list(CASES)}")
     name = Path(args.primitive).name if args.primitive else Path(args.manifest).stem.removeprefix("primitive-")
     results = Path(args.results or f"results/primitives/eval-{name}-terrain")
-    rows = []
+    chosen = {}
     for case in args.cases or list(CASES):
         overrides, cross_x = CASES[case]
         overrides = {**FORWARD, **overrides}
         if args.primitive:
             overrides["controller.params.name"] = args.primitive
-        out = Path("runs") / f"eval-{name}-{case}"
-        summary = evaluate_manifest(Path(args.manifest), args.episodes, out, overrides=overrides, cross_x=cross_x)
-        (results / case).mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(out / "eval.json", results / case / "eval.json")
-        rows.append((case, summary))
-        print(case, json.dumps({k: v for k, v in summary.items() if isinstance(v, (int, float))}), flush=True)
+        chosen[case] = (overrides, cross_x)
+    rows = evaluate_cases(Path(args.manifest), chosen, args.episodes, results, f"eval-{name}")
     print(f"\n{args.episodes} episodes per case ({args.manifest}, primitive {args.primitive or 'of the manifest'})")
     print(
         "| case | command (vx, vy, yaw rate) | falls | crossed | mean abs error vx / vy [m/s] | yaw rate per tick / 1 s [rad/s] | "

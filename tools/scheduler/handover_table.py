@@ -16,6 +16,7 @@ import argparse
 import gaitstack
 from gaitstack import Controller
 from gaitstack.sim.run_loop import run_loop
+from gaitstack_primitives.gait_library import find_primitive
 from gaitstack_primitives.primitive_controller import PrimitiveController, PrimitiveParams
 
 MANIFEST = """
@@ -65,9 +66,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--switches", type=int, default=12, help="switch times spread over one walk cycle")
     parser.add_argument("--vx", type=float, default=0.5)
-    parser.add_argument("--handovers", type=float, nargs="*", default=[1.27, 2.5], help="handover_s values [s]")
+    parser.add_argument(
+        "--handovers", type=float, nargs="*", default=[1.27, 2.5], help="handover_s values [s] (1.27: one walk cycle)"
+    )
     args = parser.parse_args()
-    cycle = 1.266616  # humanoid22's walk reference cycle [s] (primitive.json reference.period_s)
+    cycle = find_primitive("humanoid22-walk").meta["reference"]["period_s"]  # the walk's reference cycle [s]
     forms: list[tuple[str, float | None]] = [("restart", None), ("phase", 0.0)]
     forms += [(f"handover {h:g} s", h) for h in args.handovers]
     print(f"| crouch takes over by | falls in {args.switches} switches (vx {args.vx} m/s, 9 s) |")

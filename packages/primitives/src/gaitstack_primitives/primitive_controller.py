@@ -32,12 +32,12 @@ from gaitstack_primitives.run_observation import RunObservation
 
 class PrimitiveParams(Params):
     name: str = Field(..., description="gait-library entry (e.g. aliengo-trot) or a primitive folder")
-    handover_s: float = Field(
-        1.27,
+    handover_s: float | None = Field(
+        None,
         ge=0,
         description="taking over from an imitation primitive on the same cycle (a scheduler's switch): seconds over "
-        "which the reference moves from the previous primitive's to this one's (smoothstep; 0: at once); the default "
-        "is humanoid22's walk cycle",
+        "which the reference moves from the previous primitive's to this one's (smoothstep; 0: at once; unset: one "
+        "reference cycle)",
     )
 
 
@@ -154,28 +154,29 @@ class PrimitiveController(Controller):
         a = np.clip(self.policy(obs)[0].astype(float), -1.0, 1.0)
         self.obs.act(a)
         self.phase_s += self.control_dt * self._phase_rate(command.vx)
-        stride, q_ref = self._stride(command.vx), self.reference[self._reference_index()]
-        if stride != 1.0:
-            q_ref = scaled_reference(q_ref, self.reference_mean, stride, self.stride_mask)
+        stride, k = self._stride(command.vx), self._reference_index()
+        q_ref = self._reference_q(self.reference, self.reference_mean, k, stride)
         if self._handover is not None:
-            q_ref = self._handed_over(q_ref, stride)
+            q_ref = self._handed_over(q_ref, k, stride)
         base = q_ref if self.ref_info["residual"] else self.q_default
         q = base + self.scale * a
         zeros = np.zeros_like(q)
         return JointCommand(q, zeros, self.kp, self.kd, zeros)
 
-    def _handed_over(self, q_ref: np.ndarray, stride: float) -> np.ndarray:
+    def _reference_q(self, reference: np.ndarray, mean: np.ndarray, k: int, stride: float) -> np.ndarray:
+        """Row ``k`` of a reference (K, n) under the stride law (its excursions about ``mean`` scaled)."""
+        q = reference[k]
+        return q if stride == 1.0 else scaled_reference(q, mean, stride, self.stride_mask)
+
+    def _handed_over(self, q_ref: np.ndarray, k: int, stride: float) -> np.ndarray:
         """The reference during a handover: the previous primitive's at this phase blended into ``q_ref``."""
         assert self._handover is not None
         reference, mean, elapsed = self._handover
         elapsed += self.control_dt
-        s = min(elapsed / self.p.handover_s, 1.0)
+        s = min(elapsed / self._handover_s, 1.0)
         w = 3.0 * s * s - 2.0 * s * s * s
         self._handover = None if s >= 1.0 else (reference, mean, elapsed)
-        q_prev = reference[self._reference_index()]
-        if stride != 1.0:
-            q_prev = scaled_reference(q_prev, mean, stride, self.stride_mask)
-        return (1.0 - w) * q_prev + w * q_ref
+        return (1.0 - w) * self._reference_q(reference, mean, k, stride) + w * q_ref
 
     def compute(self, state: RobotState, command: VelocityCommand) -> JointCommand:
         if self.reference is not None:
@@ -196,26 +197,27 @@ class PrimitiveController(Controller):
         A restart puts the legs' targets at the cycle's start wherever the stride is (humanoid22 walk -> crouch
         before the fire scene's passage: a fall 1.6 s after the switch, tilted 62 deg); with the phase carried on
         but the crouch's reference at once, the pelvis sank from 0.85 to 0.6 m within 0.4 s. So the reference moves
-        from the previous one's to this one's over ``handover_s`` (``w = 3 s^2 - 2 s^3``, ``s = t / handover_s``),
-        as the training's reference curriculum moved it."""
+        from the previous one's to this one's over ``handover_s`` (``w = 3 s^2 - 2 s^3``, ``s = t / handover_s``;
+        by default one cycle), as the training's reference curriculum moved it."""
         self.reset(context, state)
         if not (isinstance(previous, PrimitiveController) and self.same_cycle(previous)):
             return
         self.phase_s = float(np.mod(previous.phase_s, self.ref_info["period_s"]))
         self.obs.a1, self.obs.a2 = previous.obs.a1.copy(), previous.obs.a2.copy()
-        if self.p.handover_s > 0:
+        if self._handover_s > 0:
             self._handover = (previous.reference, previous.reference_mean, 0.0)
 
     def same_cycle(self, other: PrimitiveController) -> bool:
-        """Whether ``other`` replays a reference cycle of this one's period and samples (phase carries over)."""
+        """Whether ``other`` replays a reference cycle of this one's period and samples (phase carries over; both
+        were reset for the run's robot, so their joints match)."""
         if self.reference is None or getattr(other, "reference", None) is None:
             return False
         mine, theirs = self.ref_info, other.ref_info
-        return bool(
-            abs(mine["period_s"] - theirs["period_s"]) < 1e-6
-            and mine["samples"] == theirs["samples"]
-            and len(self.q_default) == len(other.q_default)
-        )
+        return abs(mine["period_s"] - theirs["period_s"]) < 1e-6 and mine["samples"] == theirs["samples"]
+
+    @property
+    def _handover_s(self) -> float:
+        return self.ref_info["period_s"] if self.p.handover_s is None else self.p.handover_s
 
     def signals(self) -> dict:
         out = {"action": self.obs.a1[0].copy()}  # the action just taken

@@ -175,3 +175,26 @@ def evaluate_manifest(
     (out / "eval.json").write_text(json.dumps({"summary": summary, "episodes": rows}, indent=1) + "\n")
     summary["out_dir"] = str(out)
     return summary
+
+
+def evaluate_cases(
+    manifest_path: Path,
+    cases: dict[str, tuple[dict[str, Any], float | None]],
+    episodes: int,
+    results: Path,
+    runs_prefix: str,
+) -> list[tuple[str, dict[str, Any]]]:
+    """:func:`evaluate_manifest` once per case (name -> (manifest overrides, cross_x or None)), in order: each
+    case's run folder under ``runs/<runs_prefix>-<case>``, its eval.json copied to ``results/<case>/eval.json``,
+    a progress line per case. Returns (case, summary) pairs, for a table per primitive."""
+    import shutil
+
+    rows = []
+    for case, (overrides, cross_x) in cases.items():
+        out = Path("runs") / f"{runs_prefix}-{case}"
+        summary = evaluate_manifest(manifest_path, episodes, out, overrides=overrides, cross_x=cross_x)
+        (results / case).mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(out / "eval.json", results / case / "eval.json")
+        rows.append((case, summary))
+        print(case, json.dumps({k: v for k, v in summary.items() if isinstance(v, (int, float))}), flush=True)
+    return rows
