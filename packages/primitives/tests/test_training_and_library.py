@@ -289,10 +289,25 @@ def _run_train_process(manifest: Path, out: Path):
     )
 
 
+def _checkpointed_samples(folder) -> int:
+    """The sample count of the checkpoint in ``folder`` (0 while none is complete on disk)."""
+    import json
+
+    try:
+        return int(json.loads((folder / "state.json").read_text())["num_timesteps"])
+    except (OSError, ValueError, KeyError):  # none yet, or between the atomic renames
+        return 0
+
+
 @pytest.mark.slow
 def test_train_killed_at_random_moments_and_resumed_ends_equal_to_the_uninterrupted_run(tmp_path):
     """SIGKILL at 5 random moments, resumed each time from what is on disk: the same learning curve
-    and bit-identical weights, optimiser and normaliser as a run that was never stopped."""
+    and bit-identical weights, optimiser and normaliser as a run that was never stopped.
+
+    The moments are drawn in training progress, not in seconds (a fast machine once finished the
+    whole run inside a drawn sleep): each kill comes once the checkpoint on disk has passed a drawn
+    sample count, after a drawn number of further polls, so it may land mid-rollout, mid-update or
+    mid-checkpoint."""
     import signal
     import time
 
@@ -307,16 +322,23 @@ def test_train_killed_at_random_moments_and_resumed_ends_equal_to_the_uninterrup
     whole = _run_train_process(manifest, tmp_path / "whole")
     assert whole.wait(timeout=600) == 0, whole.stderr.read()
     rng = np.random.default_rng(7)
+    kill_after = np.sort(rng.choice(np.arange(1, 8) * 1024, size=5, replace=False))
+    checkpoint = tmp_path / "killed" / "checkpoint"
     kills = 0
     while True:
         proc = _run_train_process(manifest, tmp_path / "killed")
         if kills < 5:
-            time.sleep(float(rng.uniform(2.0, 7.0)))
-            if proc.poll() is None:
-                proc.send_signal(signal.SIGKILL)
-                proc.wait()
-                kills += 1
-                continue
+            while proc.poll() is None and _checkpointed_samples(checkpoint) < kill_after[kills]:
+                time.sleep(0.02)  # polling only: no assertion depends on how long this takes
+            for _ in range(int(rng.integers(0, 20))):
+                if proc.poll() is not None:
+                    break
+                time.sleep(0.01)
+            assert proc.poll() is None, f"the run ended before kill {kills + 1}: {proc.stderr.read()}"
+            proc.send_signal(signal.SIGKILL)
+            proc.wait()
+            kills += 1
+            continue
         assert proc.wait(timeout=600) == 0, proc.stderr.read()
         break
     assert kills == 5
