@@ -1,10 +1,12 @@
 """Issue 14's tables for the humanoid22 primitives: `gaitstack eval` of one primitive over its cases, 20 held-out
 episodes each (the initial heading jittered per episode).
 
-    uv run python tools/primitives/humanoid_walk_eval.py [--gait walk|crouch|slope] [--episodes 20]
+    uv run python tools/primitives/humanoid_walk_eval.py [--gait walk|run|crouch|slope] [--episodes 20]
         [--primitive NAME_OR_FOLDER] [--manifest M] [--results results/primitives/eval-humanoid22-<gait>]
 
-walk: flat ground over the command range, turning, a lateral push and friction 0.5 (10 s). crouch: the fire scene's
+walk: flat ground over the command range, turning, a lateral push and friction 0.5 (10 s). run: flat ground at 2.0,
+2.4 and 2.8 m/s, a push and friction 0.5 at 2.4 m/s (10 s); the flight share (ticks with both feet off the ground)
+is the table's last column. crouch: the fire scene's
 passage (3 m long, 0.8 m wide, 1.6 m high) at 0.3 and 0.5 m/s, with a push before it and on friction 0.5 (14 s):
 crossed, and the episodes that touched the ceiling bar or a wall. slope: the fire scene's 15 deg ramp up and down
 (4.4 m) at 0.5 and 0.75 m/s and on friction 0.5 (16 s): crossed. Each case's eval.json goes to <results>/<case>/ (the
@@ -21,35 +23,46 @@ import tomllib
 from pathlib import Path
 
 # "friction": every terrain feature of the gait's manifest (ground and course alike) at that friction
+
+
+def _forward(vx: float, **more) -> dict:
+    return {"task.params.command": [vx, 0.0, 0.0], **more}
+
+
+def _robustness(vx: float, push_time: float) -> dict[str, dict]:
+    """A 15 N s sideways push over 0.1 s at ``push_time`` [s] (0.27 m/s of the 55.7 kg robot's base velocity), and
+    friction 0.5, both at ``vx``."""
+    push = [{"time": push_time, "impulse": [0.0, 15.0, 0.0], "duration": 0.1}]
+    return {"push-15Ns": _forward(vx, **{"task.params.pushes": push}), "friction0.5": _forward(vx, friction=0.5)}
+
+
 WALK_CASES: dict[str, dict] = {
-    "vx0.50": {"task.params.command": [0.5, 0.0, 0.0]},
-    "vx0.75": {"task.params.command": [0.75, 0.0, 0.0]},
-    "vx1.00": {"task.params.command": [1.0, 0.0, 0.0]},
+    "vx0.50": _forward(0.5),
+    "vx0.75": _forward(0.75),
+    "vx1.00": _forward(1.0),
     "vx0.75-yaw+0.3": {"task.params.command": [0.75, 0.0, 0.3]},
     "vx0.75-yaw-0.3": {"task.params.command": [0.75, 0.0, -0.3]},
-    # 15 N s sideways over 0.1 s at 5 s: 0.27 m/s of the 55.7 kg robot's base velocity
-    "push-15Ns": {
-        "task.params.command": [0.75, 0.0, 0.0],
-        "task.params.pushes": [{"time": 5.0, "impulse": [0.0, 15.0, 0.0], "duration": 0.1}],
-    },
-    "friction0.5": {"task.params.command": [0.75, 0.0, 0.0], "friction": 0.5},
+    **_robustness(0.75, 5.0),
 }
 CROUCH_CASES: dict[str, dict] = {
-    "vx0.30": {"task.params.command": [0.3, 0.0, 0.0], "task.params.duration": 22.0},
-    "vx0.50": {"task.params.command": [0.5, 0.0, 0.0]},
-    "push-15Ns": {
-        "task.params.command": [0.5, 0.0, 0.0],
-        "task.params.pushes": [{"time": 2.0, "impulse": [0.0, 15.0, 0.0], "duration": 0.1}],
-    },
-    "friction0.5": {"task.params.command": [0.5, 0.0, 0.0], "friction": 0.5},
+    "vx0.30": _forward(0.3, **{"task.params.duration": 22.0}),
+    "vx0.50": _forward(0.5),
+    **_robustness(0.5, 2.0),  # the push before the passage
 }
 SLOPE_CASES: dict[str, dict] = {
-    "vx0.50": {"task.params.command": [0.5, 0.0, 0.0]},
-    "vx0.75": {"task.params.command": [0.75, 0.0, 0.0], "task.params.duration": 11.0},
-    "friction0.5": {"task.params.command": [0.5, 0.0, 0.0], "friction": 0.5},
+    "vx0.50": _forward(0.5),
+    "vx0.75": _forward(0.75, **{"task.params.duration": 11.0}),
+    "friction0.5": _forward(0.5, friction=0.5),
+}
+RUN_CASES: dict[str, dict] = {
+    "vx2.0": _forward(2.0),
+    "vx2.4": _forward(2.4),
+    "vx2.8": _forward(2.8),
+    **_robustness(2.4, 5.0),
 }
 GAITS = {  # cases, manifest, the x a crossing must pass [m] (None: no course)
     "walk": (WALK_CASES, "integration/manifests/primitive-humanoid22-walk.toml", None),
+    "run": (RUN_CASES, "primitive-humanoid22-run.toml", None),
     "crouch": (CROUCH_CASES, "primitive-humanoid22-crouch.toml", 5.5),
     "slope": (SLOPE_CASES, "primitive-humanoid22-slope.toml", 6.4),
 }
@@ -98,9 +111,9 @@ def main() -> None:
     course = "crossed | touched bar / walls | " if cross_x is not None else ""
     print(
         f"| case | falls | {course}vx error per tick / 1 s [m/s] | mean vx [m/s] | yaw-rate error per tick / 1 s "
-        "[rad/s] | joint RMS to reference [rad] | mean abs heading change [rad] |"
+        "[rad/s] | joint RMS to reference [rad] | mean abs heading change [rad] | flight share |"
     )
-    print("|---|---|" + ("---|---|" if cross_x is not None else "") + "---|---|---|---|---|")
+    print("|---|---|" + ("---|---|" if cross_x is not None else "") + "---|---|---|---|---|---|")
     for case, s in rows:
         crossed = ""
         if cross_x is not None:
@@ -110,7 +123,8 @@ def main() -> None:
             f"| {case} | {s['falls']}/{s['episodes']} | {crossed}{s['mean_vx_error']:.3f} / {s['mean_vx_error_1s']:.3f} | "
             f"{s['mean_vx']:.2f} | "
             f"{s['mean_yaw_rate_error']:.2f} / {s['mean_yaw_rate_error_1s']:.3f} | "
-            f"{s.get('mean_joint_rms_to_reference_rad', float('nan')):.3f} | {s['mean_abs_heading_change_rad']:.2f} |"
+            f"{s.get('mean_joint_rms_to_reference_rad', float('nan')):.3f} | {s['mean_abs_heading_change_rad']:.2f} | "
+            f"{s['mean_flight_share']:.2f} |"
         )
 
 

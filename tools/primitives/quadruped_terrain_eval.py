@@ -102,7 +102,7 @@ def main() -> None:
     print(f"\n{args.episodes} episodes per case ({args.manifest}, primitive {args.primitive or 'of the manifest'})")
     print(
         "| case | command (vx, vy, yaw rate) | falls | crossed | mean abs error vx / vy [m/s] | yaw rate per tick / 1 s [rad/s] | "
-        "mean vx [m/s] | mean abs heading change [rad] | windows following the automaton |"
+        "mean vx [m/s] | mean abs heading change (wrapped) / mean turned [rad] | windows following the automaton |"
     )
     print("|---|---|---|---|---|---|---|---|---|")
     for case, s in rows:
@@ -112,7 +112,7 @@ def main() -> None:
         print(
             f"| {case} | {tuple(command)} | {s['falls']}/{s['episodes']} | {crossed} | "
             f"{s['mean_vx_error']:.3f} / {s['mean_vy_error']:.3f} | {s['mean_yaw_rate_error']:.3f} / {s['mean_yaw_rate_error_1s']:.3f} | "
-            f"{s['mean_vx']:.2f} | {s['mean_abs_heading_change_rad']:.2f} | {follow} |"
+            f"{s['mean_vx']:.2f} | {s['mean_abs_heading_change_rad']:.2f} / {s['mean_heading_turned_rad']:+.2f} | {follow} |"
         )
 
 

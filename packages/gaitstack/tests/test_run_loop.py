@@ -129,3 +129,10 @@ def test_track_velocity_reports_lateral_drift_and_wrapped_heading_change():
     out = task.evaluate(recording, False, {"mean_abs_error": {"vx": 0.0, "vy": 0.0, "yaw_rate": 0.0}})
     assert out["lateral_drift_m"] == pytest.approx(0.3)
     assert out["heading_change_rad"] == pytest.approx(2 * np.pi - 6.0)
+    assert out["heading_turned_rad"] == pytest.approx(2 * np.pi - 6.0)
+    spin = SimpleNamespace(
+        t=t, rpy=np.column_stack([np.zeros((5, 2)), [0.0, 2.0, -2.3, -0.1, 2.0]]), base_pos=recording.base_pos
+    )
+    out = task.evaluate(spin, False, {"mean_abs_error": {"vx": 0.0, "vy": 0.0, "yaw_rate": 0.0}})
+    assert out["heading_turned_rad"] == pytest.approx(2 * np.pi + 2.0)  # once round and 2 rad more
+    assert out["heading_change_rad"] == pytest.approx(2.0)

@@ -128,3 +128,23 @@ def test_terrain_contacts_are_recorded_per_feature(testbot, manifest_text):
     rec = api.run(api.loads_manifest(text), write=False).recording
     assert rec.terrain_contact.shape == (rec.n, 2)
     assert rec.terrain_contact[-1, 0] and not rec.terrain_contact[:, 1].any()
+
+
+def test_a_static_prism_is_its_polygon_over_vertical_walls():
+    """A ramp face (a trapezoid rising 0.3 m over 1 m in x) on walls down to z = -0.1: rays from above meet its plane,
+    rays beside it miss it (its walls are vertical: nothing leans out over the neighbouring ground)."""
+    from gaitstack import add_static_prism
+
+    spec = mujoco.MjSpec()
+    top = np.array([[0.0, -0.5, 0.0], [1.0, -1.0, 0.3], [1.0, 1.0, 0.3], [0.0, 0.5, 0.0]])
+    add_static_prism(spec, "face", top, -0.1, 1.0)
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    geom = np.zeros(1, np.int32)
+    down = np.array([0.0, 0.0, -1.0])
+    for x, y in [(0.2, 0.0), (0.5, 0.6), (0.9, -0.9), (0.7, 0.0)]:
+        hit = 5.0 - mujoco.mj_ray(model, data, np.array([x, y, 5.0]), down, None, 1, -1, geom)
+        assert hit == pytest.approx(0.3 * x, abs=1e-6)
+    for x, y in [(1.02, 0.0), (0.1, 0.6), (-0.05, 0.0)]:  # past the high edge, outside the slanted sides, before it
+        assert mujoco.mj_ray(model, data, np.array([x, y, 5.0]), down, None, 1, -1, geom) == -1

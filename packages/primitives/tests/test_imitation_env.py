@@ -399,6 +399,12 @@ def test_the_heading_frame_quaternion_keeps_the_tilt_and_drops_the_yaw():
     assert np.allclose(quat_to_rpy(out), np.column_stack([rpy[:, :2], np.zeros(50)]), atol=1e-9)
 
 
+def _sole_heights(batch: LocomotionBatch) -> np.ndarray:
+    """(K, f) sole-site heights over the floor along the batch's reference cycle."""
+    r, ix = batch.reference, batch.ix
+    return r._sole_heights(batch.model, r.q, r.root_height, r.root_quat, ix.joint_qpos, ix.base_qpos, ix.foot_sites)
+
+
 def test_a_reference_curriculum_moves_from_one_derivation_of_a_clip_to_another():
     walk = LocomotionBatch(_params(), 1).reference
     low = LocomotionBatch(_params(reference="walk-crouched-10"), 1).reference
@@ -416,15 +422,71 @@ def test_a_reference_curriculum_moves_from_one_derivation_of_a_clip_to_another()
     resumed = ReferenceCurriculum(batch.p.imitation, 4400, gated.state())
     assert resumed.advance(4800) == pytest.approx(0.7)  # a resumed run goes on from the saved progress
     batch.set_blend(0.5)
-    assert np.allclose(batch.reference.root_height, (walk.root_height + low.root_height) / 2)
+    mixed = (walk.root_height + low.root_height) / 2
+    lifted = batch.reference.root_height - mixed  # the pelvis raised only where a sole would be under the floor
+    assert lifted.min() >= -1e-12 and lifted.max() < 0.03
+    assert np.allclose(_sole_heights(batch).min(axis=1)[lifted > 1e-9], 0.0, atol=1e-6)
     assert np.allclose(batch._q_mean, (walk.q.mean(axis=0) + low.q.mean(axis=0)) / 2)
     assert np.allclose(np.linalg.norm(batch.reference.root_quat, axis=1), 1.0)
     batch.set_blend(1.0)
     assert np.array_equal(batch.reference.q, low.q) and batch.blend_weight == 1.0
     assert walk.root_height.mean() - low.root_height.mean() == pytest.approx(0.10, abs=0.01)
-    with pytest.raises(GaitstackError, match="cannot blend reference 'run.npz'") as err:
-        LocomotionBatch(_params(reference="walk", imitation={"blend_from": "run"}), 1)
-    assert "env.imitation.blend_from" in str(err.value)
+
+
+def test_a_reference_curriculum_between_two_clips_mixes_by_phase_with_the_touchdowns_aligned():
+    """Walk (1.27 s, 63 samples) -> jog (0.83 s, 42): the period, sample count and speed move from one to the
+    other, the touch-downs stay at the walk's phases, a phase under way keeps its place in the cycle, and with
+    blend_commands the drawn forward speeds follow the blended reference's."""
+    jog_params = {"reference": "jog", "commands": {"mode": "uniform", "vx_range": (2.0, 2.8)}}
+    walk = LocomotionBatch(_params(), 1).reference
+    jog = LocomotionBatch(_params(**jog_params), 1).reference
+    blend = {"blend_from": "walk", "blend_samples": 4000, "blend_commands": True}
+    batch = LocomotionBatch(_params(imitation=blend, **jog_params), 64, seed=1)
+    assert (walk.samples, jog.samples) == (63, 42)
+    assert np.array_equal(batch.reference.q, walk.q) and np.allclose(batch.reference.qd, walk.qd)  # w = 0: the walk
+    du = walk.phase_offset(jog)
+    assert np.allclose(np.mod(walk.touchdown_phases() + du - jog.touchdown_phases() + 0.5, 1.0) - 0.5, 0, atol=0.02)
+    batch.reset()
+    assert batch.command[:, 0].min() >= 2.0 * walk.speed / jog.speed - 1e-9  # commands at the walk's pace
+    assert batch.command[:, 0].max() <= 2.8 * walk.speed / jog.speed + 1e-9
+    phase_fraction = batch.phase_s / batch.reference.period_s
+    for w in (0.25, 0.5, 1.0):
+        batch.set_blend(w)
+        ref = batch.reference
+        assert ref.period_s == pytest.approx((1 - w) * walk.period_s + w * jog.period_s)
+        assert ref.samples == round(ref.period_s / walk.control_dt)
+        assert ref.speed == pytest.approx((1 - w) * walk.speed + w * jog.speed)
+        assert np.allclose(np.mod(ref.touchdown_phases() - walk.touchdown_phases() + 0.5, 1.0) - 0.5, 0, atol=0.04)
+        assert np.allclose(batch.phase_s / ref.period_s, phase_fraction)
+        if w < 1.0:  # mixed joints bend no clip's legs: raised out of the floor (the clip itself is as retargeted)
+            assert _sole_heights(batch).min() > -1e-6
+    # w = 1: the jog itself, its phase origin moved onto the walk's (a fractional shift: interpolated)
+    shifted = np.roll(jog.q, -int(round(du * jog.samples)), axis=0)
+    assert np.abs(batch.reference.q - shifted).max() < 0.1
+    assert np.abs(batch.reference.q - jog.q).max() > 0.5  # the unshifted jog is not what is played
+    batch.reset()
+    assert 2.0 - 1e-9 <= batch.command[:, 0].min() and batch.command[:, 0].max() <= 2.8 + 1e-9
+
+
+def test_a_state_saved_mid_curriculum_restores_the_phase_clocks_on_its_cycle():
+    """Saved at blend 0.5 of walk -> jog and restored into a fresh batch (which starts at the walk's cycle), the
+    episodes' phase clocks come back as saved when the blend is set back without rescaling (what a resumed training
+    does); scaled from the walk's period they would shift."""
+    params = _params(reference="jog", imitation={"blend_from": "walk", "blend_commands": True})
+    batch = LocomotionBatch(params, 4, seed=2)
+    batch.set_blend(0.5)
+    batch.reset()
+    for _ in range(7):
+        batch.step(np.zeros((4, batch.action_dim)))
+    saved = batch.get_state()
+    fresh = LocomotionBatch(params, 4, seed=2)
+    fresh.set_state(saved)
+    fresh.set_blend(0.5, rescale_phase=False)
+    assert np.array_equal(fresh.phase_s, batch.phase_s) and fresh.reference.period_s == batch.reference.period_s
+    shifted = LocomotionBatch(params, 4, seed=2)
+    shifted.set_state(saved)
+    shifted.set_blend(0.5)
+    assert not np.allclose(shifted.phase_s, batch.phase_s)
 
 
 def _crouch_curriculum_manifest(tmp_path: Path, total: int, imitation: str) -> str:
@@ -504,7 +566,10 @@ def test_a_primitive_takes_over_one_on_the_same_cycle_mid_stride():
     targets = {}
     for handover_s in (0.0, 1.0):
         crouch = PrimitiveController(PrimitiveParams(name="humanoid22-crouch", handover_s=handover_s))
+        walk.obs.heading = 0.3  # as if the task had turned it: the commanded heading is the task's, carried over
         crouch.takeover(walk, context, state)
+        assert crouch.obs.heading == 0.3 and not crouch.obs.first
+        crouch.obs.heading = walk.obs.heading = 0.0  # the target comparison below: both from the robot's heading
         assert crouch.same_cycle(walk)
         assert crouch.phase_s == pytest.approx(walk.phase_s) and crouch.phase_s > 0.2
         assert np.array_equal(crouch.obs.a1, walk.obs.a1)

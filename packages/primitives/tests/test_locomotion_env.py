@@ -109,6 +109,24 @@ def test_machine_gate_scales_the_machine_reward_by_the_tracking_error():
     assert info_p["terms"]["reward_machine"][0] == 400.0
 
 
+def test_machine_yaw_gate_pays_the_pattern_only_while_the_robot_turns_as_asked():
+    """A 1 rad/s yaw-rate command to a robot that stands: the yaw gate scales the bonus by exp(-(1 - omega)^2 /
+    0.5^2), ~2 % of it; the linear gate alone would pay it whole (nothing to track in x and y)."""
+    params = dict(robot="aliengo", reward_machine="trot", commands={"mode": "fixed", "fixed": (0.0, 0.0, 1.0)})
+    gated = LocomotionBatch(LocomotionEnvParams(**params, machine_gate=0.5, machine_gate_yaw=0.5), 1)
+    linear = LocomotionBatch(LocomotionEnvParams(**params, machine_gate=0.5), 1)
+    for batch in (gated, linear):
+        batch.reset()
+        batch.vrm.step = lambda contacts: (np.array([400.0]), np.array([True]))
+    _, _, _, _, info_g = gated.step(np.zeros((1, 12)))
+    _, _, _, _, info_l = linear.step(np.zeros((1, 12)))
+    v, omega = info_g["base_lin_vel"][0, :2], gated.qvel[0, gated.ix.base_dof + 5]
+    expected = 400.0 * np.exp(-np.sum(v**2) / 0.25) * np.exp(-((1.0 - omega) ** 2) / 0.25)
+    assert info_g["terms"]["reward_machine"][0] == pytest.approx(expected)
+    assert info_g["terms"]["reward_machine"][0] < 10.0
+    assert info_l["terms"]["reward_machine"][0] > 300.0
+
+
 def test_observed_command_adds_the_wrapped_clipped_heading_correction():
     from gaitstack_primitives.observation import observed_command
 

@@ -40,6 +40,40 @@ def test_the_tiles_have_their_shapes_and_the_hardest_level_its_sizes():
     assert 1.4 < on.min() < 1.6 and np.all((np.abs(on - 1.55) < 0.1) | (np.abs(on - 2.55) < 0.1))
 
 
+def test_the_solid_surface_is_the_same_terrain_as_the_heightfields():
+    """surface = "geoms": rays straight down onto the boxes and prisms meet the tiles' height function wherever it is
+    smooth (away from stair edges and tile borders, where the lookup interpolates across a cell), on every solid type
+    and level; rough tiles stay heightfields."""
+    import mujoco
+
+    types = ("flat", "slope-up", "slope-down", "stairs-up", "stairs-down", "rough")
+    grid = CurriculumGrid(CurriculumGridParams(types=types, levels=3, tile=6.0, surface="geoms"))
+    spec = mujoco.MjSpec()
+    grid.add_to(spec, np.random.default_rng(0), "g_")
+    model = spec.compile()
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    kinds = [mujoco.mjtGeom(t).name for t in model.geom_type]
+    assert kinds.count("mjGEOM_HFIELD") == 3 and kinds.count("mjGEOM_MESH") > 40  # rough only; prisms for the rest
+    rng = np.random.default_rng(1)
+    geom = np.zeros(1, np.int32)
+    checked = 0
+    for level in range(3):
+        for t in range(len(types) - 1):
+            cx, cy = grid.spawn_point(level, t)
+            for u, v in rng.uniform(-2.9, 2.9, (40, 2)):
+                x, y = cx + u, cy + v
+                s = max(max(abs(u), abs(v)) - grid.params.platform / 2, 0.0)
+                if abs(abs(u) - abs(v)) < 0.05 or min(s % 0.3, 0.3 - s % 0.3) < 0.06:
+                    continue  # a diagonal seam or a stair edge
+                top = 5.0 - mujoco.mj_ray(
+                    model, data, np.array([x, y, 5.0]), np.array([0.0, 0.0, -1.0]), None, 1, -1, geom
+                )
+                assert top == pytest.approx(grid.height_at(x, y), abs=2e-3), (types[t], level, u, v)
+                checked += 1
+    assert checked > 300
+
+
 def test_unknown_types_are_refused():
     with pytest.raises(GaitstackError, match="unknown terrain types.*gravel"):
         CurriculumGrid(CurriculumGridParams(types=("flat", "gravel")))
@@ -111,6 +145,26 @@ def test_evaluations_on_a_curriculum_start_the_same_every_time():
     assert first == second
     env.batch.rewind(3)
     assert np.array_equal(env.batch.level, levels)
+
+
+def test_evaluation_reports_the_yaw_rate_error_against_the_raw_command():
+    """A robot that stands still under a (0.4, 0, 0.5) command misses 0.4 m/s and 0.5 rad/s on every step."""
+    from gaitstack_primitives.policy_evaluation import evaluate_policy
+    from gaitstack_primitives.sb3_vec_env import LocomotionVecEnv
+
+    fixed = {"mode": "fixed", "fixed": (0.4, 0.0, 0.5)}
+    env = LocomotionVecEnv(LocomotionEnvParams(robot="aliengo", commands=fixed, heading_gain=1.0, episode_s=0.5), 2, 0)
+
+    class StandStill:
+        def predict(self, obs, deterministic):
+            return np.zeros((len(obs), env.batch.n)), None
+
+    class NoNormaliser:
+        norm_obs = False
+
+    metrics = evaluate_policy(StandStill(), NoNormaliser(), env, 3, env.batch.max_steps)
+    assert metrics["yaw_rate_error"] == pytest.approx(0.5, abs=0.05)
+    assert metrics["vx_error"] == pytest.approx(0.4, abs=0.1)  # it settles a little as it stands
 
 
 def test_batched_ground_heights_equal_the_pointwise_ones():

@@ -91,6 +91,7 @@ _LAZY = {
     "Terrain": "gaitstack.world.terrain",
     "add_static_box": "gaitstack.world.terrain",
     "add_heightfield": "gaitstack.world.terrain",
+    "add_static_prism": "gaitstack.world.terrain",
     # robots and worlds
     "RobotDescription": "gaitstack.robot",
     "World": "gaitstack.world.builder",
@@ -158,7 +159,7 @@ if TYPE_CHECKING:  # the lazy names, for type checkers and editors
         wrap_angle,
     )
     from gaitstack.world.builder import World, build_world
-    from gaitstack.world.terrain import Terrain, add_heightfield, add_static_box
+    from gaitstack.world.terrain import Terrain, add_heightfield, add_static_box, add_static_prism
 
 __all__ = sorted(
     [

@@ -13,12 +13,17 @@ class CommandSchedule:
     def __init__(self, params: CommandParams, batch: int) -> None:
         self.p = params
         self.table = np.zeros((batch, 5, 3))
+        self.vx_scale = 1.0  # drawn forward speeds are scaled by it (a reference curriculum's blend_commands)
 
     def reset(self, index: np.ndarray, rng: np.random.Generator) -> None:
-        p, k = self.p, len(index)
-        if p.mode == "fixed":
-            self.table[index] = np.asarray(p.fixed)
+        if self.p.mode == "fixed":
+            self.table[index] = np.asarray(self.p.fixed)
             return
+        self._draw(index, rng)
+        self.table[index, :, 0] *= self.vx_scale
+
+    def _draw(self, index: np.ndarray, rng: np.random.Generator) -> None:
+        p, k = self.p, len(index)
         if p.mode == "uniform":
             segs = np.zeros((k, 5, 3))  # five segments of segment_s, each its own (vx, 0, yaw rate)
             segs[:, :, 0] = rng.uniform(*p.vx_range, (k, 5))

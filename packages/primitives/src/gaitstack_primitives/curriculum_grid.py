@@ -20,19 +20,29 @@ hurdles        ``hurdle`` on bars ``hurdle_width`` wide every ``hurdle_spacing``
 
 with ``theta = d max_slope_deg``, ``step = min_step + d (max_step - min_step)`` and
 ``hurdle = min_hurdle + d (max_hurdle - min_hurdle)``; a hurdle bar covers
-``(s - hurdle_spacing / 2) mod hurdle_spacing < hurdle_width`` (the first half a spacing past the platform's edge). The grid is one
-MuJoCo heightfield (``resolution`` m cells), its lowest point at z = 0; ``height_at`` samples the
+``(s - hurdle_spacing / 2) mod hurdle_spacing < hurdle_width`` (the first half a spacing past the platform's edge). The grid is
+MuJoCo heightfields, one per tile (``resolution`` m cells), its lowest point at z = 0; ``height_at`` samples the
 same surface bilinearly. ``spawn_point(level, type_index)`` is a tile's centre.
+
+``surface = "geoms"`` builds the flat, slope and stairs tiles from exact solids instead (rough and hurdle tiles stay
+heightfields): a box under the whole grid with its top at z = 0, each pyramid face a convex prism between the tile's
+diagonals (its top the face's plane), each stair ring four such prisms with flat tops. Why: a box foot on a heightfield
+touches many prisms at once; humanoid22's walk, which never falls on a plane in 16 held-out episodes, fell in 1, 4 and
+14 of 16 on the grid's *flat* level at 0.05, 0.1 and 0.2 m cells, and its environment runs 1.9x faster on the solids
+(``tools/bench/bench_grid_surface.py``). Point-footed quadrupeds gain nothing (aliengo: 0.87x, the stair rings' prisms
+cost the broad phase more than its sphere feet cost on a heightfield). The surface is the same function, so
+``height_at`` is unchanged.
 """
 
 from __future__ import annotations
 
 import math
 from functools import cached_property
+from typing import Literal
 
 import mujoco
 import numpy as np
-from gaitstack import Params, Terrain, add_heightfield
+from gaitstack import Params, Terrain, add_heightfield, add_static_box, add_static_prism
 from pydantic import Field
 
 TYPES = ("flat", "rough", "slope-up", "slope-down", "stairs-up", "stairs-down", "hurdles")
@@ -54,6 +64,11 @@ class CurriculumGridParams(Params):
     hurdle_width: float = Field(0.1, gt=0, description="hurdles: bar width along the way [m]")
     hurdle_spacing: float = Field(1.0, gt=0, description="hurdles: distance between bars [m]")
     friction: float = Field(1.0, gt=0, description="sliding friction [-]")
+    surface: Literal["heightfield", "geoms"] = Field(
+        "heightfield",
+        description="how flat, slope and stairs tiles are built: heightfields, or exact boxes and convex prisms "
+        "(rough and hurdle tiles are heightfields either way)",
+    )
 
 
 class CurriculumGrid(Terrain):
@@ -143,14 +158,67 @@ class CurriculumGrid(Terrain):
         p = self.params
         heights = self.heights(rng)
         cells = int(round(p.tile / p.resolution))
+        solid = ("flat", "slope-up", "slope-down", "stairs-up", "stairs-down") if p.surface == "geoms" else ()
+        if solid:
+            half = (p.levels * p.tile / 2, len(p.types) * p.tile / 2)
+            add_static_box(spec, f"{prefix}grid_base", (half[0], half[1], -0.05), (half[0], half[1], 0.05), p.friction)
         for t in range(len(p.types)):
             for level in range(p.levels):
+                if p.types[t] in solid:
+                    self._add_solid_tile(spec, f"{prefix}tile_{t}_{level}", p.types[t], level, t)
+                    continue
                 tile = heights[t * cells : (t + 1) * cells + 1, level * cells : (level + 1) * cells + 1]
                 low = float(tile.min())
                 centre = ((level + 0.5) * p.tile, (t + 0.5) * p.tile)
                 add_heightfield(
                     spec, f"{prefix}hfield_{t}_{level}", tile - low, (p.tile, p.tile), centre, p.friction, base=low
                 )
+
+    def _add_solid_tile(self, spec: mujoco.MjSpec, name: str, kind: str, level: int, type_index: int) -> None:
+        """One tile of the ``geoms`` surface: ``tile_heights``'s function as prisms over the grid's base box."""
+        p = self.params
+        d = self.difficulty(level)
+        cx, cy = self.spawn_point(level, type_index)
+        r_p, r_t = p.platform / 2, p.tile / 2
+        s_max = r_t - r_p
+        sides = ((1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0))  # outward axis of each face
+
+        def face(k: int, r0: float, z0: float, r1: float, z1: float, j: int) -> None:
+            """The tile's part between the diagonals on side k from Chebyshev radius r0 (height z0) to r1 (z1)."""
+            ax, ay = sides[k]
+            bx, by = -ay, ax  # along the side
+            corners = [(r0, -r0, z0), (r0, r0, z0), (r1, r1, z1), (r1, -r1, z1)]
+            top = [(cx + a * ax + b * bx, cy + a * ay + b * by, z) for a, b, z in corners]
+            add_static_prism(spec, f"{name}_{j}", np.array(top), -0.1, p.friction)
+
+        def square(r: float, z: float) -> None:
+            top = [(cx - r, cy - r, z), (cx + r, cy - r, z), (cx + r, cy + r, z), (cx - r, cy + r, z)]
+            add_static_prism(spec, f"{name}_top", np.array(top), -0.1, p.friction)
+
+        theta = math.radians(d * p.max_slope_deg)
+        step = p.min_step + d * (p.max_step - p.min_step)
+        if kind in ("slope-up", "slope-down") and theta > 0:
+            rise = math.tan(theta) * s_max
+            z_in, z_out = (0.0, rise) if kind == "slope-up" else (rise, 0.0)
+            for k in range(4):
+                face(k, r_p, z_in, r_t, z_out, k)
+            if kind == "slope-down":
+                square(r_p, rise)
+        elif kind in ("stairs-up", "stairs-down") and step > 0:
+            n = int(math.floor(s_max / p.step_depth + 1e-9))  # rings k = 0 .. n (the last one to the tile's edge)
+            height = (lambda k: step * k) if kind == "stairs-up" else (lambda k: step * (n - k))
+            j = 0
+            for k in range(n + 1):
+                r0, r1 = r_p + k * p.step_depth, min(r_p + (k + 1) * p.step_depth, r_t)
+                z = height(k)
+                if r1 <= r0 + 1e-9 or z <= 0.0:
+                    continue
+                if kind == "stairs-down" and k == 0:
+                    square(r1, z)  # the platform and the first ring: one level
+                    continue
+                for side in range(4):
+                    face(side, r0, z, r1, z, j)
+                    j += 1
 
     def height_at(self, x: float, y: float) -> float:
         if self._heights is None:

@@ -97,8 +97,9 @@ class ImitationParams(Params):
     )
     blend_from: str | None = Field(
         None,
-        description="a reference curriculum: the environment's reference starts as this one (a name or .npz, "
-        "another derivation of the same clip) and moves to ``reference`` linearly over blend_samples from "
+        description="a reference curriculum: the environment's reference starts as this one (a name or .npz: "
+        "another derivation of the same clip, mixed sample by sample, or another clip, mixed by cycle phase with "
+        "the touch-downs aligned) and moves to ``reference`` linearly over blend_samples from "
         "blend_start; the library's policy is chosen only among evaluations at the full reference",
     )
     blend_start: int = Field(0, ge=0, description="training sample count where the blend begins [samples]")
@@ -109,6 +110,11 @@ class ImitationParams(Params):
         le=1,
         description="the blend advances only while the last held-out evaluation's fall share is at most this "
         "(needs task.params.evaluation); unset: on schedule from blend_start",
+    )
+    blend_commands: bool = Field(
+        False,
+        description="during the blend the drawn forward-speed commands scale with the blended reference's speed, "
+        "vx * v_ref(w) / v_ref(1) (a curriculum between clips of other speeds, e.g. walk -> jog); off: as drawn",
     )
 
 
@@ -155,6 +161,14 @@ class LocomotionEnvParams(Params):
         description="if set, the machine's reward is scaled by "
         "exp(-|v_d,xy - v_xy|^2 / gate^2) [m/s]: the pattern pays only while the "
         "command is tracked (unset: no gate, as the issue's default)",
+    )
+    machine_gate_yaw: float | None = Field(
+        None,
+        gt=0,
+        description="if set, the machine's reward is also scaled by exp(-(omega_d - omega_z)^2 / gate^2) [rad/s], "
+        "omega_d the yaw rate the policy is shown (with heading hold: the command plus the heading correction): the "
+        "pattern pays only while the robot turns as asked. Without it aliengo's trot, whose pattern bonus is most of "
+        "its reward, circled left at 0.3-0.5 rad/s whatever the yaw-rate command (unset: no yaw gate)",
     )
     heading_gain: float = Field(
         0.0,

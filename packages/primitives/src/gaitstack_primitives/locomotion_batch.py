@@ -116,8 +116,7 @@ class LocomotionBatch:
         self.blend_weight = 1.0
         if self.reference is not None and params.imitation.blend_from:
             start = self._load_reference(params.imitation.blend_from, where="env.imitation.blend_from")
-            self._blend_pair = (start, self.reference)
-            self.set_blend(0.0)
+            self._blend_pair = (start, self.reference)  # at w = 1 until set_blend(0) once the clocks exist (below)
         self._q_mean = self.reference.q.mean(axis=0) if self.reference is not None else None  # (n,)
         self._unit_corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], dtype=float)
         self._stride_mask = stride_mask(self.robot.joint_names, params.imitation.stride_joints)  # (n,)
@@ -181,6 +180,8 @@ class LocomotionBatch:
         self.yaw_error = np.zeros(B)  # psi_d - psi after the last step [rad]
         self.command = np.zeros((B, 3))
         self.phase_s = np.zeros(B)  # time into the reference cycle [s]
+        if self._blend_pair is not None:
+            self.set_blend(0.0)
         self.q_prev = np.zeros((B, n))  # joint positions before the last step (imitation shaping)
         self.grid = self._curriculum_grid(terrains)
         self.level = np.zeros(B, dtype=np.int64)  # terrain level (curriculum)
@@ -242,15 +243,27 @@ class LocomotionBatch:
         level[past] = self.rng.integers(0, top + 1, int(past.sum()))
         self.level[ran] = np.clip(level, 0, top)
 
-    def set_blend(self, w: float) -> None:
+    def set_blend(self, w: float, rescale_phase: bool = True) -> None:
         """Put the reference curriculum at weight w in [0, 1] (0: ``imitation.blend_from``, 1: ``reference``);
-        episodes under way go on with the new cycle. Without a curriculum only w = 1 exists."""
-        if self._blend_pair is None:
+        episodes under way go on with the new cycle, at the same phase of it (their clocks scaled by the ratio of
+        the periods; ``rescale_phase = False`` for clocks restored from a state saved at weight w). Without a
+        curriculum only w = 1 exists. The same weight again (every rollout asks) changes nothing and costs nothing."""
+        w = float(np.clip(w, 0.0, 1.0))
+        if self._blend_pair is None or w == self.blend_weight:
             return
-        self.blend_weight = float(np.clip(w, 0.0, 1.0))
+        self.blend_weight = w
         start, target = self._blend_pair
+        period = self.reference.period_s
         self.reference = start.blended(target, self.blend_weight)
+        if 0.0 < self.blend_weight < 1.0:
+            self.reference = self.reference.out_of_the_floor(
+                self.model, self.ix.joint_qpos, self.ix.base_qpos, self.ix.foot_sites
+            )
         self._q_mean = self.reference.q.mean(axis=0)
+        if rescale_phase:
+            self.phase_s *= self.reference.period_s / period  # the same cycle phase in a longer or shorter cycle
+        if self.p.imitation.blend_commands:  # forward-speed commands at the blended reference's pace
+            self.commands.vx_scale = self.reference.speed / target.speed
 
     def _load_reference(self, value: str, where: str = "env.reference") -> ReferenceMotion:
         """The reference named by ``env.reference``: a path, or a bare name for the robot folder's
@@ -560,6 +573,9 @@ class LocomotionBatch:
             if self.p.machine_gate is not None:
                 err = self.command[:, :2] - lin_body[:, :2]
                 machine_reward = machine_reward * np.exp(-np.sum(err * err, axis=1) / self.p.machine_gate**2)
+            if self.p.machine_gate_yaw is not None:  # the yaw rate the policy was shown (with heading hold)
+                yaw_err = held[:, 2] - self.qvel[:, ix.base_dof + 5]
+                machine_reward = machine_reward * np.exp(-(yaw_err * yaw_err) / self.p.machine_gate_yaw**2)
             terms["reward_machine"] = machine_reward
             reward = reward + machine_reward
         self.a2, self.a1 = self.a1, a
@@ -573,6 +589,7 @@ class LocomotionBatch:
             "fallen": fallen,
             "forbidden": self.forbidden.copy(),
             "base_lin_vel": lin_body,
+            "base_ang_vel": self.qvel[:, ix.base_dof + 3 : ix.base_dof + 6].copy(),  # body frame [rad/s]
             "terrain_level": self.level,
         }
         return obs, reward.astype(np.float32), forbidden.copy(), truncated & ~forbidden, info

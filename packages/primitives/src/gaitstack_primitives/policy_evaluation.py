@@ -8,6 +8,8 @@ initial states at every evaluation, the training normaliser's statistics frozen.
     fell_share  share of the episodes that ended in a fall or a forbidden contact
     length_s    mean episode length [s]
     vx_error    mean |v_x - v_x command| over every step [m/s]
+    yaw_rate_error  mean |omega_z - yaw-rate command| over every step [rad/s] (the raw command, not the
+                heading-held one)
     score       the selection metric: ``return`` (default) or ``survival`` (1 - fell_share, ties
                 broken by the return)
 
@@ -44,18 +46,19 @@ def evaluate_policy(model, vecnorm, eval_env, seed: int, max_steps: int) -> dict
     returns, lengths = np.zeros(n), np.zeros(n, dtype=int)
     fell = np.zeros(n, dtype=bool)
     done = np.zeros(n, dtype=bool)
-    vx_err, vx_count = 0.0, 0
+    vx_err, yaw_err, count = 0.0, 0.0, 0
     for _ in range(max_steps + 1):
         norm = vecnorm.normalize_obs(obs) if vecnorm.norm_obs else obs
         action, _ = model.predict(norm, deterministic=True)
-        command = eval_env.batch.command[:, 0].copy()
+        command = eval_env.batch.command[:, [0, 2]].copy()
         obs, reward, dones, infos = eval_env.step(action)
         live = ~done
         returns[live] += reward[live]
         lengths[live] += 1
         velocity = eval_env.last_info["base_lin_vel"][:, 0]
-        vx_err += float(np.abs(velocity - command)[live].sum())
-        vx_count += int(live.sum())
+        vx_err += float(np.abs(velocity - command[:, 0])[live].sum())
+        yaw_err += float(np.abs(eval_env.last_info["base_ang_vel"][:, 2] - command[:, 1])[live].sum())
+        count += int(live.sum())
         for i in np.flatnonzero(dones & live):
             fell[i] = bool(infos[i].get("fell", False))
         done |= dones
@@ -66,7 +69,8 @@ def evaluate_policy(model, vecnorm, eval_env, seed: int, max_steps: int) -> dict
         "return": float(returns.mean()),
         "fell_share": float(fell.mean()),
         "length_s": float(lengths.mean() * control_dt),
-        "vx_error": vx_err / max(vx_count, 1),
+        "vx_error": vx_err / max(count, 1),
+        "yaw_rate_error": yaw_err / max(count, 1),
     }
 
 

@@ -198,8 +198,13 @@ class PrimitiveController(Controller):
         before the fire scene's passage: a fall 1.6 s after the switch, tilted 62 deg); with the phase carried on
         but the crouch's reference at once, the pelvis sank from 0.85 to 0.6 m within 0.4 s. So the reference moves
         from the previous one's to this one's over ``handover_s`` (``w = 3 s^2 - 2 s^3``, ``s = t / handover_s``;
-        by default one cycle), as the training's reference curriculum moved it."""
+        by default one cycle), as the training's reference curriculum moved it.
+
+        From any primitive the commanded heading of heading hold carries over too (it is the task's, not the gait's):
+        restarted at the robot's heading at the switch, the crouch held whatever yaw the walk had drifted to."""
         self.reset(context, state)
+        if isinstance(previous, PrimitiveController):
+            self.obs.heading, self.obs.first = previous.obs.heading, previous.obs.first
         if not (isinstance(previous, PrimitiveController) and self.same_cycle(previous)):
             return
         self.phase_s = float(np.mod(previous.phase_s, self.ref_info["period_s"]))

@@ -104,6 +104,7 @@ def evaluate_manifest(
             "lateral_drift_m": m.get("lateral_drift_m"),
             "distance_m": m.get("distance_m"),
             "heading_change_rad": m.get("heading_change_rad"),
+            "heading_turned_rad": m.get("heading_turned_rad"),
             "yaw_rate_error": m["mean_abs_error"]["yaw_rate"],
             "mean_vx": float(np.mean(result.recording.heading_vel[:, 0])) if result.recording.n else 0.0,
             # share of ticks with every foot off the ground (a run's flight phase; 0 for a walk)
@@ -148,6 +149,7 @@ def evaluate_manifest(
         "mean_lateral_drift_m": float(np.mean([r["lateral_drift_m"] or 0.0 for r in rows])),
         "max_lateral_drift_m": float(np.max([r["lateral_drift_m"] or 0.0 for r in rows])),
         "mean_abs_heading_change_rad": float(np.mean([abs(r["heading_change_rad"] or 0.0) for r in rows])),
+        "mean_heading_turned_rad": float(np.mean([r["heading_turned_rad"] or 0.0 for r in rows])),
         "mean_yaw_rate_error": float(np.mean([r["yaw_rate_error"] for r in rows])),
         # over the episodes that lasted a window past the settling second (a fall at once leaves none)
         **{

@@ -105,42 +105,127 @@ class ReferenceMotion:
         return len(self.q)
 
     def blended(self, other: ReferenceMotion, w: float, where: str = "env.imitation.blend_from") -> ReferenceMotion:
-        """The cycle ``(1 - w) self + w other`` sample by sample (w in [0, 1]): joints, velocities, pelvis
-        height and period linearly, the pelvis orientation by nlerp, contacts from the nearer one. For two
-        derivations of one clip (e.g. a walk and the walk crouched: the same samples on the same grid), the
-        reference a curriculum moves along from ``self`` to ``other``."""
-        if other.samples != self.samples or other.control_dt != self.control_dt:
+        """The cycle ``(1 - w) self + w other`` (w in [0, 1]): joints, pelvis height, velocities and period
+        linearly, the pelvis orientation by nlerp, contacts from the nearer one; the reference a curriculum
+        moves along from ``self`` to ``other``.
+
+        Two derivations of one clip (e.g. a walk and the walk crouched: the same period and samples) mix sample by
+        sample. Two different clips (e.g. a walk and a jog: other periods, other sample counts) mix by
+        cycle phase ``u`` in [0, 1): the blended period ``P_w = (1 - w) P_self + w P_other`` sets
+        ``K_w = round(P_w / control_dt)`` samples, each cycle is interpolated at ``u_k = k / K_w``, ``other``'s at
+        ``u_k + du``, where ``du`` (``phase_offset``) puts its foot touch-downs on ``self``'s; joint velocities are
+        central differences of the blended joints. The phase origin stays ``self``'s up to w = 1, so that a policy
+        that learnt ``self`` sees the same phase throughout: the curriculum ends on ``other`` shifted by ``du``."""
+        if other.control_dt != self.control_dt:
             raise GaitstackError(
-                f"cannot blend reference '{Path(self.path).name}' ({self.samples} samples at {self.control_dt} s) "
-                f"with '{Path(other.path).name}' ({other.samples} at {other.control_dt} s)",
+                f"cannot blend reference '{Path(self.path).name}' (control step {self.control_dt} s) with "
+                f"'{Path(other.path).name}' ({other.control_dt} s)",
                 where=where,
-                fix="Blend two derivations of one clip (the same frames), e.g. gaitstack retarget with and without --crouch",
+                fix="Load both references on the same control grid (env.control_dt)",
             )
         w = float(np.clip(w, 0.0, 1.0))
+        if other.samples != self.samples or other.period_s != self.period_s:
+            return self._blended_by_phase(other, w, where)
         if w == 0.0:
             return self
         if w == 1.0:
             return other
+        return self._mixed(other, self._arrays(), other._arrays(), w, (1.0 - w) * self.qd + w * other.qd, "")
 
-        def mix(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-            return (1.0 - w) * a + w * b
+    def _arrays(self) -> dict[str, np.ndarray]:
+        """The per-sample arrays ``at_phases`` interpolates, as they are."""
+        return {
+            "q": self.q,
+            "root_height": self.root_height,
+            "root_quat": self.root_quat,
+            "root_lin_vel": self.root_lin_vel,
+            "root_ang_vel": self.root_ang_vel,
+            "foot_contact": self.foot_contact,
+        }
 
-        sign = np.where(np.sum(self.root_quat * other.root_quat, axis=1, keepdims=True) < 0, -1.0, 1.0)
-        quat = mix(self.root_quat, sign * other.root_quat)
+    def _mixed(
+        self, other: ReferenceMotion, a: dict, b: dict, w: float, qd: np.ndarray | None, note: str
+    ) -> ReferenceMotion:
+        """``(1 - w) a + w b`` of two sample grids of equal length (``_arrays`` or ``at_phases``) as a cycle of the
+        blended period and speed; ``qd`` None: central differences of the mixed joints."""
+        sign = np.where(np.sum(a["root_quat"] * b["root_quat"], axis=1, keepdims=True) < 0, -1.0, 1.0)
+        quat = (1.0 - w) * a["root_quat"] + w * sign * b["root_quat"]
+        q = (1.0 - w) * a["q"] + w * b["q"]
+        period = (1.0 - w) * self.period_s + w * other.period_s
+        if qd is None:
+            step = period / len(q)
+            qd = (np.roll(q, -1, 0) - np.roll(q, 1, 0)) / (2.0 * step)
         return replace(
             self,
-            path=f"{self.path} -> {other.path} at {w:.3f}",
-            period_s=float(mix(np.array(self.period_s), np.array(other.period_s))),
-            speed=float(mix(np.array(self.speed), np.array(other.speed))),
-            q=mix(self.q, other.q),
-            qd=mix(self.qd, other.qd),
-            root_height=mix(self.root_height, other.root_height),
+            path=f"{self.path} -> {other.path}{note} at {w:.3f}",
+            period_s=float(period),
+            speed=float((1.0 - w) * self.speed + w * other.speed),
+            q=q,
+            qd=qd,
+            root_height=(1.0 - w) * a["root_height"] + w * b["root_height"],
             root_quat=quat / np.linalg.norm(quat, axis=1, keepdims=True),
-            root_lin_vel=mix(self.root_lin_vel, other.root_lin_vel),
-            root_ang_vel=mix(self.root_ang_vel, other.root_ang_vel),
-            foot_contact=other.foot_contact if w >= 0.5 else self.foot_contact,
+            root_lin_vel=(1.0 - w) * a["root_lin_vel"] + w * b["root_lin_vel"],
+            root_ang_vel=(1.0 - w) * a["root_ang_vel"] + w * b["root_ang_vel"],
+            foot_contact=b["foot_contact"] if w >= 0.5 else a["foot_contact"],
             seam_error=max(self.seam_error, other.seam_error),
         )
+
+    def touchdown_phases(self) -> np.ndarray:
+        """(f,) cycle phase in [0, 1) of each foot's touch-down (its first 0 -> 1 contact change; NaN for a foot
+        that never lands or never lifts)."""
+        c = self.foot_contact.astype(int)
+        onset = (c == 1) & (np.roll(c, 1, axis=0) == 0)  # (K, f)
+        out = np.full(c.shape[1], np.nan)
+        for f in range(c.shape[1]):
+            k = np.flatnonzero(onset[:, f])
+            if len(k):
+                out[f] = k[0] / self.samples
+        return out
+
+    def phase_offset(self, other: ReferenceMotion, where: str = "env.imitation.blend_from") -> float:
+        """``du`` in [0, 1): ``other``'s phase at ``self``'s phase ``u`` is ``u + du``, its touch-downs on
+        ``self``'s (the circular mean over the feet of the touch-down phase differences)."""
+        a, b = self.touchdown_phases(), other.touchdown_phases()
+        ok = np.isfinite(a) & np.isfinite(b)
+        if not ok.any():
+            raise GaitstackError(
+                f"cannot align reference '{Path(other.path).name}' on '{Path(self.path).name}': no foot lands and "
+                "lifts in both cycles",
+                where=where,
+                fix="Blend references with foot contacts (env.imitation.contact_height sets the contact rule)",
+            )
+        angle = 2.0 * np.pi * (b[ok] - a[ok])
+        return float(np.mod(np.arctan2(np.sin(angle).mean(), np.cos(angle).mean()) / (2.0 * np.pi), 1.0))
+
+    def at_phases(self, u: np.ndarray) -> dict[str, np.ndarray]:
+        """The cycle's arrays at phases u (K',) in [0, 1) (wrapped), by periodic linear interpolation (the pelvis
+        orientation by nlerp, contacts from the nearest sample)."""
+        x = np.mod(u, 1.0) * self.samples
+        k0 = np.floor(x).astype(int) % self.samples
+        k1 = (k0 + 1) % self.samples
+        t = (x - np.floor(x))[:, None]
+
+        def lerp(a: np.ndarray) -> np.ndarray:
+            a2 = a.reshape(len(a), -1)
+            return ((1.0 - t) * a2[k0] + t * a2[k1]).reshape((len(u), *a.shape[1:]))
+
+        q1 = self.root_quat[k1] * np.where(np.sum(self.root_quat[k0] * self.root_quat[k1], 1, keepdims=True) < 0, -1, 1)
+        quat = (1.0 - t) * self.root_quat[k0] + t * q1
+        return {
+            "q": lerp(self.q),
+            "root_height": lerp(self.root_height),
+            "root_quat": quat / np.linalg.norm(quat, axis=1, keepdims=True),
+            "root_lin_vel": lerp(self.root_lin_vel),
+            "root_ang_vel": lerp(self.root_ang_vel),
+            "foot_contact": self.foot_contact[np.rint(x).astype(int) % self.samples],
+        }
+
+    def _blended_by_phase(self, other: ReferenceMotion, w: float, where: str) -> ReferenceMotion:
+        """``blended`` for two different clips (see there)."""
+        du = self.phase_offset(other, where)
+        samples = max(2, int(round(((1.0 - w) * self.period_s + w * other.period_s) / self.control_dt)))
+        u = np.arange(samples) / samples
+        return self._mixed(other, self.at_phases(u), other.at_phases(u + du), w, None, f" (phase +{du:.3f})")
 
     @classmethod
     def from_file(
@@ -248,7 +333,8 @@ class ReferenceMotion:
         )
 
     @staticmethod
-    def _contacts(model, q, height, quat, joint_qpos, base_qpos, foot_sites, contact_height) -> np.ndarray:
+    def _sole_heights(model, q, height, quat, joint_qpos, base_qpos, foot_sites) -> np.ndarray:
+        """(K, f) height of each foot's sole site over the floor at every sample [m] (forward kinematics)."""
         data = mujoco.MjData(model)
         z = np.zeros((len(q), len(foot_sites)))
         for k in range(len(q)):
@@ -257,7 +343,20 @@ class ReferenceMotion:
             data.qpos[joint_qpos] = q[k]
             mujoco.mj_kinematics(model, data)
             z[k] = data.site_xpos[foot_sites, 2]
+        return z
+
+    @classmethod
+    def _contacts(cls, model, q, height, quat, joint_qpos, base_qpos, foot_sites, contact_height) -> np.ndarray:
+        z = cls._sole_heights(model, q, height, quat, joint_qpos, base_qpos, foot_sites)
         return z <= z.min(axis=0, keepdims=True) + contact_height
+
+    def out_of_the_floor(self, model, joint_qpos, base_qpos, foot_sites) -> ReferenceMotion:
+        """This cycle with the pelvis raised at every sample where a sole site is below the floor, by that much.
+        Mixing the joints of two clips bends the legs of neither: halfway from the walk to the jog the soles reach
+        3 cm under the floor, where a reference-state start would put them."""
+        z = self._sole_heights(model, self.q, self.root_height, self.root_quat, joint_qpos, base_qpos, foot_sites)
+        lift = np.maximum(-z.min(axis=1), 0.0)
+        return self if not lift.any() else replace(self, root_height=self.root_height + lift)
 
     def index(self, phase_s: np.ndarray) -> np.ndarray:
         """Sample index (B,) of cycle times phase_s (B,) [s] (wrapped into [0, P))."""

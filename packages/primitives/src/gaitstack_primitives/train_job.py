@@ -316,6 +316,8 @@ class TrainPrimitive(Job):
             _revive_constant_inputs(vecnorm)
         # a reference curriculum's progress travels with a resumed run's state (a fine-tune starts its own)
         saved_blend = state.get("blend") if ckpt is not None else None
+        if saved_blend is not None:  # the restored episodes' phase clocks run on the saved blend's cycle
+            venv.batch.set_blend(float(saved_blend.get("weight", 0.0)), rescale_phase=False)
         state = {k: state[k] for k in ("curve", "wall_s", "total") if k in state}
         state["total"] = total
         start_steps = int(model.num_timesteps)

@@ -104,4 +104,6 @@ class TrackVelocity(Task):
             "lateral_drift_m": float(np.abs(lateral).max()),
             # heading at the end minus at the start [rad], wrapped: how far the robot turned away
             "heading_change_rad": float(wrap_angle(recording.rpy[-1, 2] - yaw0)),
+            # the heading unwrapped over the run [rad], signed: how far it turned in all (a 1 rad/s turn for 9 s: 9)
+            "heading_turned_rad": float(np.unwrap(recording.rpy[:, 2])[-1] - yaw0),
         }

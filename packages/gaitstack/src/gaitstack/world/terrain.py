@@ -113,3 +113,29 @@ def add_heightfield(
         **TERRAIN_GEOM_DEFAULTS,
         rgba=list(rgba),
     )
+
+
+def add_static_prism(
+    spec: mujoco.MjSpec,
+    name: str,
+    top: np.ndarray,
+    base_z: float,
+    mu: float,
+    rgba: tuple[float, float, float, float] = TERRAIN_RGBA,
+) -> None:
+    """A convex prism fixed to the world: the polygon ``top`` (N, 3) [m] (a convex polygon in xy, counter-clockwise
+    or clockwise, its points on one plane) over vertical walls down to z = ``base_z`` [m]. MuJoCo collides a mesh by
+    its convex hull, so the prism is exact; an inclined box's end face would lean out over its neighbour's ground."""
+    top = np.asarray(top, dtype=float)
+    bottom = top.copy()
+    bottom[:, 2] = base_z
+    spec.add_mesh(name=name, uservert=np.concatenate([top, bottom]).ravel().tolist())
+    spec.worldbody.add_geom(
+        name=name,
+        type=mujoco.mjtGeom.mjGEOM_MESH,
+        meshname=name,
+        friction=friction_triple(mu),
+        priority=TERRAIN_PRIORITY,
+        rgba=list(rgba),
+        **TERRAIN_GEOM_DEFAULTS,
+    )
