@@ -5,7 +5,7 @@ episodes each (the initial heading jittered per episode).
         [--primitive NAME_OR_FOLDER] [--manifest M] [--results results/primitives/eval-humanoid22-<gait>]
 
 walk: flat ground over the command range, turning, a lateral push and friction 0.5 (10 s). run: flat ground at 2.0,
-2.4 and 2.8 m/s, a push and friction 0.5 at 2.4 m/s (10 s); the flight share (ticks with both feet off the ground)
+2.25 and 2.5 m/s (its command range), a push and friction 0.5 at 2.25 m/s (10 s); the flight share (ticks with both feet off the ground)
 is the table's last column. crouch: the fire scene's
 passage (3 m long, 0.8 m wide, 1.6 m high) at 0.3 and 0.5 m/s, with a push before it and on friction 0.5 (14 s):
 crossed, and the episodes that touched the ceiling bar or a wall. slope: the fire scene's 15 deg ramp up and down
@@ -56,9 +56,9 @@ SLOPE_CASES: dict[str, dict] = {
 }
 RUN_CASES: dict[str, dict] = {
     "vx2.0": _forward(2.0),
-    "vx2.4": _forward(2.4),
-    "vx2.8": _forward(2.8),
-    **_robustness(2.4, 5.0),
+    "vx2.25": _forward(2.25),
+    "vx2.5": _forward(2.5),
+    **_robustness(2.25, 5.0),
 }
 GAITS = {  # cases, manifest, the x a crossing must pass [m] (None: no course)
     "walk": (WALK_CASES, "integration/manifests/primitive-humanoid22-walk.toml", None),
