@@ -66,12 +66,13 @@ def build_ppo(ppo: PPOParams, vecnorm, seed: int, tensorboard: Path | None = Non
     """SB3's PPO with this job's settings (the same call for new runs, resumes and tools)."""
     from stable_baselines3 import PPO
 
+    from gaitstack_primitives.bounded_mean_policy import BoundedMeanPolicy
     from gaitstack_primitives.torch_setup import import_torch
 
     torch = import_torch()
     arch = list(ppo.net_arch)
     return PPO(
-        "MlpPolicy",
+        BoundedMeanPolicy,  # SB3's MlpPolicy, plus the bounds loss when ppo.mean_bound_coef > 0
         vecnorm,
         n_steps=ppo.n_steps,
         batch_size=ppo.batch_size,
@@ -92,6 +93,9 @@ def build_ppo(ppo: PPOParams, vecnorm, seed: int, tensorboard: Path | None = Non
             "net_arch": {"pi": arch, "vf": arch},
             "log_std_init": ppo.log_std_init,
             "activation_fn": getattr(torch.nn, ACTIVATIONS[ppo.activation]),
+            "mean_bound_coef": ppo.mean_bound_coef,
+            "mean_soft_bound": ppo.mean_soft_bound,
+            "ent_coef": ppo.ent_coef,
         },
     )
 
@@ -177,10 +181,29 @@ class PPOParams(Params):
         "stops the std from growing past the action range (long fine-tunes reached std 4-10: bang-bang "
         "exploration the deterministic policy never sees); unset: unbounded",
     )
+    mean_bound_coef: float = Field(
+        0.0,
+        ge=0,
+        description="weight c of the bounds loss on the Gaussian's mean, c * sum_j relu(|mu_j| - "
+        "mean_soft_bound)^2 per sample (bounded_mean_policy.py: the environment clips actions to [-1, 1], so "
+        "nothing else pulls a mean past the bound back; needs ent_coef > 0); 0: off",
+    )
+    mean_soft_bound: float = Field(
+        1.1, gt=0, description="|mu| past which the bounds loss acts (a little past the action clip of 1)"
+    )
     normalize_obs: bool = Field(True, description="VecNormalize observations")
     normalize_reward: bool = Field(True, description="VecNormalize rewards (by the return's std)")
     clip_obs: float = Field(10.0, gt=0, description="clip of normalised observations")
     torch_threads: int = Field(1, ge=1, description="torch intra-op threads (1 for small networks)")
+
+    @model_validator(mode="after")
+    def _bounds_loss_needs_entropy(self) -> PPOParams:
+        if self.mean_bound_coef > 0 and self.ent_coef <= 0:
+            raise ValueError(
+                f"ppo.mean_bound_coef = {self.mean_bound_coef} needs ppo.ent_coef > 0 (the bounds loss enters "
+                "SB3's loss through the entropy term); set ent_coef to e.g. 0.001, or mean_bound_coef = 0"
+            )
+        return self
 
 
 class TrainPrimitiveParams(Params):

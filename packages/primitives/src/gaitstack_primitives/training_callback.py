@@ -100,7 +100,12 @@ class TrainingCallback(BaseCallback):
             "ep_length_s": float(np.mean(self._lengths)) * v.batch.control_dt if self._lengths else float("nan"),
             "fell_share": v.fell / max(v.episodes, 1) if v.episodes else float("nan"),
             "action_std": float(self.model.policy.log_std.detach().exp().mean()),
+            "action_mean_outside": self._mean_outside(),
         }
+        bound_loss = getattr(self.model.policy, "last_mean_bound_loss", 0.0)
+        if getattr(self.model.policy, "mean_bound_coef", 0.0) > 0:  # the previous update's last minibatch
+            row["mean_bound_loss"] = float(bound_loss)
+            self.logger.record("policy/mean_bound_loss", row["mean_bound_loss"])
         if v.batch.grid is not None:  # a terrain curriculum: the mean level reached
             row["terrain_level"] = float(v.batch.level.mean())
             self.logger.record("curriculum/terrain_level", row["terrain_level"])
@@ -113,6 +118,7 @@ class TrainingCallback(BaseCallback):
             self.logger.record(f"reward/{k}", float(np.mean(values)))
         self.logger.record("episode/mean_step_reward_raw", row["mean_step_reward"])
         self.logger.record("policy/action_std_mean", row["action_std"])
+        self.logger.record("policy/action_mean_outside", row["action_mean_outside"])
         if v.episodes:
             self.logger.record("episode/fell_share", row["fell_share"])
         self.state["curve"].append(row)
@@ -122,6 +128,17 @@ class TrainingCallback(BaseCallback):
             self.bar.update(
                 self.task, completed=self.num_timesteps, status=f"reward/step {row['mean_step_reward']:.2f}"
             )
+
+    def _mean_outside(self) -> float:
+        """Share of the rollout's (sample, joint) pairs whose Gaussian mean is past the action clip (|mu| > 1):
+        those joints play the bound whatever the policy's gradient says (see bounded_mean_policy.py)."""
+        import torch
+
+        obs = self.model.rollout_buffer.observations
+        with torch.no_grad():
+            flat = torch.as_tensor(obs.reshape(-1, obs.shape[-1]), dtype=torch.float32)
+            mean = self.model.policy.get_distribution(flat).distribution.mean
+        return float((mean.abs() > 1.0).float().mean())
 
     def finish(self) -> None:
         if self.bar is not None:
