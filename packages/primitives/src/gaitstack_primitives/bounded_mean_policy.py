@@ -2,10 +2,10 @@
 
 The environments clip actions to [-1, 1] while PPO scores the unclipped Gaussian. A mean past the bound then
 changes nothing the robot does, so nothing in PPO's loss pulls it back: its gradient there is zero-mean noise
-and the mean drifts. Measured on the humanoid22 fine-tunes (16 environments, 3 s, no pushes): the walk v7's
-means sit past the bound for 51 % of joints and ticks (median |mu| 1.05, p99 7.2), the run's at blend 0.7 for
-68 % (median 1.94, p99 11.6); the deterministic policy is bang-bang (60-95 % of ticks at the bound on most
-joints), and the saturated joints learn nothing. rl_games (the IsaacGymEnvs humanoid trainings) adds a bounds
+and the mean drifts. Measured (``tools/primitives/action_saturation.py``, 16 environments, 3 s, no pushes): the
+humanoid22 walk v7's means lie past the bound for 52 % of joints and ticks (median |mu| 1.06, p99 6.4), the run's at
+blend 0.75 for 67 % (median 1.84, p99 10.8), the aliengo plane trot's for 80 %; the deterministic policies are
+bang-bang, and their saturated joints learn nothing. rl_games (the IsaacGymEnvs humanoid trainings) adds a bounds
 loss for this; SB3's PPO has none, so this policy adds one::
 
     L_bound = c * mean_batch( sum_j relu(mu_j - b)^2 + relu(-b - mu_j)^2 )      mu (B, n_actions)
