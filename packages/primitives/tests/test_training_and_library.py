@@ -116,6 +116,8 @@ def test_tiny_training_raises_the_mean_episode_return(trained):
     assert (trained[0] / "run" / "tb").is_dir()
     std = [float(r[header.index("action_std")]) for r in rows]
     assert max(std) <= 0.3 + 1e-6 < np.exp(-1.0)  # capped below log_std_init's 0.37 at every rollout
+    outside = [float(r[header.index("action_mean_outside")]) for r in rows]
+    assert all(0.0 <= v <= 1.0 for v in outside) and outside[0] < 0.05  # a fresh policy's means start near 0
 
 
 @pytest.mark.slow

@@ -40,6 +40,7 @@ def plot_learning_curve(
     # panels of what the run logged: the action std, a curriculum's level, a latent policy's bound share
     for key, name in (
         ("action_std", "policy action std\n(mean over joints)"),
+        ("action_mean_outside", "share of means\npast the action clip"),
         ("terrain_level", "mean terrain level"),
         ("mean/gait", "share of steps\nin the bound"),
     ):
