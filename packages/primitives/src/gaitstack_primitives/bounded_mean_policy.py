@@ -47,13 +47,20 @@ class BoundedMeanPolicy(ActorCriticPolicy):
         self.mean_soft_bound = float(mean_soft_bound)
         self._entropy_scale = self.mean_bound_coef / ent_coef if ent_coef > 0 else 0.0
         self.last_mean_bound_loss = 0.0  # the last minibatch's L_bound (read by the training callback)
+        self._mean = None  # the Gaussian mean of the last distribution made (evaluate_actions reads it)
         super().__init__(*args, **kwargs)
+
+    def _get_action_dist_from_latent(self, latent_pi):
+        # SB3's evaluate_actions makes its distribution here: keeping its mean spares a second actor pass
+        distribution = super()._get_action_dist_from_latent(latent_pi)
+        self._mean = distribution.distribution.mean
+        return distribution
 
     def evaluate_actions(self, obs, actions):
         values, log_prob, entropy = super().evaluate_actions(obs, actions)
+        mean, self._mean = self._mean, None
         if self.mean_bound_coef <= 0 or entropy is None:
             return values, log_prob, entropy
-        mean = self.get_distribution(obs).distribution.mean
         bound = mean_bound_loss(mean, self.mean_soft_bound)
         self.last_mean_bound_loss = float(self.mean_bound_coef * bound.mean().detach())
         # zero in value, grad(-ent_coef * mean(entropy)) gains + mean_bound_coef * grad(mean(bound))

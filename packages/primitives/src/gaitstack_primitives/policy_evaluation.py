@@ -50,7 +50,7 @@ def evaluate_policy(model, vecnorm, eval_env, seed: int, max_steps: int) -> dict
     for _ in range(max_steps + 1):
         norm = vecnorm.normalize_obs(obs) if vecnorm.norm_obs else obs
         action, _ = model.predict(norm, deterministic=True)
-        command = eval_env.batch.command[:, [0, 2]].copy()
+        command = eval_env.batch.command[:, [0, 2]]  # (vx, yaw rate): a copy (fancy indexing)
         obs, reward, dones, infos = eval_env.step(action)
         live = ~done
         returns[live] += reward[live]

@@ -102,9 +102,8 @@ class TrainingCallback(BaseCallback):
             "action_std": float(self.model.policy.log_std.detach().exp().mean()),
             "action_mean_outside": self._mean_outside(),
         }
-        bound_loss = getattr(self.model.policy, "last_mean_bound_loss", 0.0)
         if getattr(self.model.policy, "mean_bound_coef", 0.0) > 0:  # the previous update's last minibatch
-            row["mean_bound_loss"] = float(bound_loss)
+            row["mean_bound_loss"] = self.model.policy.last_mean_bound_loss
             self.logger.record("policy/mean_bound_loss", row["mean_bound_loss"])
         if v.batch.grid is not None:  # a terrain curriculum: the mean level reached
             row["terrain_level"] = float(v.batch.level.mean())
